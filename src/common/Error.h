@@ -1,0 +1,25 @@
+// eikomesh — the error kinds every stage throws, mapped by the CLI to its exit codes.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace eiko {
+
+/// Exit codes of the `eikomesh` CLI.
+enum ExitCode : int { kExitOk = 0, kExitBadInput = 1, kExitUsage = 2, kExitMeshingFailed = 3 };
+
+/// The input (a file, or the geometry in it) cannot be used. what() names the file and problem.
+struct InputError : std::runtime_error {
+    InputError(const std::string& file, const std::string& problem)
+        : std::runtime_error(file.empty() ? problem : file + ": " + problem), file(file) {}
+    std::string file;
+};
+
+/// A pipeline stage could not produce a valid result (exit 3). what() says where.
+struct MeshingError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+} // namespace eiko

@@ -1,0 +1,33 @@
+// eikomesh — progress messages and stage timings on stderr; silenced by -q.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace eiko {
+
+void setQuiet(bool quiet);
+bool quiet();
+/// One progress line on stderr ("eikomesh: <msg>") unless quiet.
+void logInfo(const std::string& msg);
+/// Always printed.
+void logWarning(const std::string& msg);
+
+/// Peak resident set size of this process so far, bytes (from /proc/self/status VmHWM).
+std::size_t peakRssBytes();
+
+class Stopwatch {
+public:
+    Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+    double seconds() const
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    }
+    void reset() { t0_ = std::chrono::steady_clock::now(); }
+
+private:
+    std::chrono::steady_clock::time_point t0_;
+};
+
+} // namespace eiko
