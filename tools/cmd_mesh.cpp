@@ -1,12 +1,339 @@
+// `eikomesh mesh`: the whole pipeline — surface -> distance field -> prism layers -> TetGen core ->
+// hybrid mesh -> quality -> writers (+ report). Every stage lives in src/; this file only wires them.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
 
+#include "core/Core.h"
+#include "field/DistanceField.h"
+#include "io/MeshIO.h"
+#include "layers/Layers.h"
+#include "quality/Quality.h"
+#include "quality/Report.h"
+#include "surface/SurfaceCheck.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
 namespace eiko::cli {
+
+namespace {
+
+struct MeshArgs {
+    std::string surface, output, format, report, config, side = "auto", farfield = "auto";
+    std::vector<std::string> noLayers;
+    int layers = 5, threads = 0;
+    double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
+    double padding = 0;
+    bool fixOrientation = false, json = false, noSelfIntersections = false;
+};
+
+std::string fmt(double v, int prec = 4)
+{
+    std::ostringstream s;
+    s.precision(prec);
+    s << v;
+    return s.str();
+}
+
+/// --config case.json: keys are the long option names (e.g. "first-height", "no-layers"); a value given on
+/// the command line wins over the file.
+void applyConfig(CLI::App* cmd, const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw InputError(path, "cannot open the case file");
+    nlohmann::json j;
+    try {
+        in >> j;
+    } catch (const std::exception& e) {
+        throw InputError(path, std::string("not valid JSON: ") + e.what());
+    }
+    if (!j.is_object()) throw InputError(path, "the case file must be a JSON object of option: value");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        CLI::Option* opt = nullptr;
+        try {
+            opt = cmd->get_option(it.key() == "surface" || it.key() == "output" ? it.key() : "--" + it.key());
+        } catch (const CLI::OptionNotFound&) {
+            throw InputError(path, "unknown option '" + it.key() + "' (see eikomesh mesh --help)");
+        }
+        if (opt->count() > 0) continue; // the command line wins
+        std::vector<std::string> vals;
+        auto str = [](const nlohmann::json& v) {
+            return v.is_string() ? v.get<std::string>() : v.dump();
+        };
+        if (it->is_array())
+            for (const auto& v : *it) vals.push_back(str(v));
+        else if (it->is_boolean()) {
+            if (!it->get<bool>()) continue;
+            vals.push_back("true");
+        } else
+            vals.push_back(str(*it));
+        try {
+            opt->add_result(vals);
+            opt->run_callback();
+        } catch (const CLI::Error& e) {
+            throw InputError(path, "bad value for '" + it.key() + "': " + e.what());
+        }
+    }
+}
+
+int runMesh(const MeshArgs& a)
+{
+    Stopwatch total;
+    std::vector<std::pair<std::string, double>> timings;
+    Stopwatch sw;
+
+    // 1. Surface: read, weld, check, optional fixes and feature-angle patches.
+    PrepareOptions prep;
+    prep.fixOrientation = a.fixOrientation;
+    prep.featureAngle = a.featureAngle;
+    prep.checkSelfIntersections = !a.noSelfIntersections;
+    SurfaceReport srep;
+    logInfo("reading " + a.surface);
+    Surface surface = prepareSurface(a.surface, prep, &srep);
+    timings.emplace_back("surface", sw.seconds());
+    logInfo("surface: " + std::to_string(surface.numFaces()) + " faces, " +
+            std::to_string(surface.numPatches()) + " patches (" + fmt(sw.seconds(), 3) + " s)");
+
+    const double diag = surface.diagonal();
+    for (const std::string& p : a.noLayers)
+        if (surface.patchIndex(p) < 0) {
+            std::string names;
+            for (const auto& n : surface.patchNames) names += (names.empty() ? "" : ", ") + n;
+            throw InputError(a.surface, "--no-layers names patch '" + p + "', which the surface does not have (patches: " +
+                                            names + ")");
+        }
+
+    // 2. Side and farfield: an external farfield implies outward layers, and vice versa.
+    FarfieldOptions far;
+    Side side = Side::In;
+    if (a.side != "auto") side = parseSide(a.side);
+    if (side == Side::Both) throw CLI::ValidationError("--side", "the layers grow on one side: in or out");
+    if (a.farfield == "box") far.kind = FarfieldOptions::Kind::Box;
+    else if (a.farfield == "sphere") far.kind = FarfieldOptions::Kind::Sphere;
+    else if (a.farfield == "none") far.kind = FarfieldOptions::Kind::None;
+    if (a.side == "auto" && far.kind != FarfieldOptions::Kind::None && a.farfield != "auto") side = Side::Out;
+    if (a.farfield == "auto") far.kind = side == Side::Out ? FarfieldOptions::Kind::Box : FarfieldOptions::Kind::None;
+    if (side == Side::Out && far.kind == FarfieldOptions::Kind::None)
+        throw CLI::ValidationError("--farfield", "external flow (--side out) needs a farfield: box or sphere");
+    if (side == Side::In && far.kind != FarfieldOptions::Kind::None)
+        throw CLI::ValidationError("--farfield", "a farfield needs external flow (--side out)");
+    if (a.padding > 0) far.padding = a.padding;
+
+    // 3. Layer distances.
+    LayerOptions lo;
+    lo.layers = a.layers;
+    lo.growth = a.growth;
+    lo.thickness = a.thickness;
+    lo.firstHeight = a.firstHeight;
+    if (lo.firstHeight <= 0 && lo.thickness <= 0) lo.firstHeight = 5e-4 * diag;
+    lo.side = side;
+    lo.noLayers = a.noLayers;
+    lo.threads = a.threads;
+    std::vector<double> d;
+    try {
+        d = layerDistances(lo);
+    } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("layers", e.what());
+    }
+    const double T = d.empty() ? 0.0 : d.back();
+
+    // 4. Distance field, only as far out as the layers need.
+    LayerStack stack;
+    FieldStats fstats;
+    double voxel = a.voxel > 0 ? a.voxel : srep.suggestedVoxel;
+    if (!(voxel > 0)) voxel = diag / 256;
+    if (lo.layers > 0) {
+        sw.reset();
+        FieldOptions fo;
+        fo.voxel = voxel;
+        fo.band = T + 3 * voxel;
+        fo.side = side;
+        fo.threads = a.threads;
+        logInfo("distance field: voxel " + fmt(voxel) + ", band " + fmt(fo.band) + " (" + sideName(side) + ")");
+        DistanceField field = computeDistanceField(surface, fo);
+        fstats = field.stats();
+        timings.emplace_back("field", sw.seconds());
+        logInfo("distance field: " + std::to_string(fstats.activeVoxels) + " active voxels, " +
+                std::to_string(fstats.iterations) + " sweep cycles (" + fmt(sw.seconds(), 3) + " s)");
+
+        sw.reset();
+        logInfo("layers: " + std::to_string(lo.layers) + " layers, first height " + fmt(d.front()) +
+                ", total " + fmt(T));
+        stack = growLayers(surface, field, lo);
+        timings.emplace_back("layers", sw.seconds());
+        logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells, coverage " +
+                fmt(100 * stack.wallFacesFullThickness, 4) + "% of wall faces, thickness reached " +
+                fmt(100 * stack.thicknessReached, 4) + "% (" + fmt(sw.seconds(), 3) + " s)");
+    } else {
+        stack = growLayers(surface, FieldSampler{}, lo);
+    }
+
+    // 5. Core.
+    sw.reset();
+    CoreOptions co;
+    co.maxSize = a.maxSize;
+    co.farfield = far;
+    logInfo("core: TetGen");
+    HybridMesh mesh = buildHybridMesh(surface, stack, co);
+    timings.emplace_back("core", sw.seconds());
+    logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
+
+    // 6. Quality.
+    sw.reset();
+    const std::vector<CellQuality> q = cellQuality(mesh);
+    const QualityReport qr = summarizeQuality(mesh, q);
+    timings.emplace_back("quality", sw.seconds());
+
+    std::size_t invalid = 0;
+    for (const CellQuality& c : q) invalid += c.minJacobian <= 0;
+    if (invalid > 0)
+        throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
+
+    // 7. Write.
+    sw.reset();
+    std::vector<double> layer(mesh.numCells()), nes(q.size()), ar(q.size()), vol(q.size());
+    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
+        layer[c] = mesh.cellRegion[c];
+        nes[c] = q[c].nes;
+        ar[c] = q[c].aspectRatio;
+        vol[c] = q[c].volume;
+    }
+    writeMesh(mesh, a.output, a.format, {{"layer", layer}, {"NES", nes}, {"aspect_ratio", ar}, {"volume", vol}});
+    timings.emplace_back("write", sw.seconds());
+    logInfo("wrote " + a.output);
+
+    std::vector<std::pair<std::string, std::string>> rows = {
+        {"surface", a.surface},
+        {"cells", std::to_string(mesh.numCells())},
+        {"prisms", std::to_string(mesh.count(CellType::Wedge))},
+        {"hexahedra", std::to_string(mesh.count(CellType::Hex))},
+        {"tetrahedra", std::to_string(mesh.count(CellType::Tet))},
+        {"points", std::to_string(mesh.numPoints())},
+        {"layers", std::to_string(lo.layers)},
+        {"first height", fmt(d.empty() ? 0.0 : d.front())},
+        {"total thickness requested", fmt(T)},
+        {"wall faces with full thickness", fmt(100 * stack.wallFacesFullThickness, 4) + " %"},
+        {"thickness reached (area-weighted)", fmt(100 * stack.thicknessReached, 4) + " %"},
+        {"side", sideName(side)},
+        {"voxel", fmt(voxel)},
+        {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},
+    };
+
+    if (!a.report.empty()) {
+        sw.reset();
+        ReportInput ri;
+        ri.title = "eikomesh: " + a.surface;
+        ri.mesh = &mesh;
+        ri.nes = nes;
+        ri.aspectRatio = ar;
+        ri.volume = vol;
+        ri.timings = timings;
+        ri.summary = rows;
+        ri.tablesText = qr.tables();
+        Vec3 lo3, hi3;
+        surface.bounds(lo3, hi3);
+        ri.cutPoint = 0.5 * (lo3 + hi3);
+        // Cut across the thinnest extent, so an elongated body (a pipe) shows its length.
+        const Vec3 ext = hi3 - lo3;
+        int axis = 0;
+        for (int k = 1; k < 3; ++k)
+            if (ext[k] < ext[axis]) axis = k;
+        ri.cutNormal = Vec3::Unit(axis);
+        ri.hasCut = true;
+        writeReport(a.report, ri);
+        timings.emplace_back("report", sw.seconds());
+        logInfo("wrote " + a.report);
+    }
+
+    if (a.json) {
+        nlohmann::json j;
+        for (const auto& [k, v] : rows) j["summary"][k] = v;
+        j["cells"] = {{"total", mesh.numCells()},
+                      {"prism", mesh.count(CellType::Wedge)},
+                      {"hex", mesh.count(CellType::Hex)},
+                      {"tet", mesh.count(CellType::Tet)},
+                      {"pyramid", mesh.count(CellType::Pyramid)}};
+        j["points"] = mesh.numPoints();
+        j["layers"] = {{"requested", lo.layers},
+                       {"distances", d},
+                       {"wall_faces_full_thickness", stack.wallFacesFullThickness},
+                       {"thickness_reached", stack.thicknessReached},
+                       {"min_thickness_ratio", stack.minThicknessRatio}};
+        j["field"] = {{"voxel", voxel},
+                      {"active_voxels", fstats.activeVoxels},
+                      {"memory_bytes", fstats.memoryBytes},
+                      {"iterations", fstats.iterations}};
+        for (const auto& [k, v] : timings) j["timings"][k] = v;
+        j["timings"]["total"] = total.seconds();
+        j["peak_rss_bytes"] = peakRssBytes();
+        j["quality"] = qr.toJson();
+        j["invalid_cells"] = invalid;
+        j["output"] = a.output;
+        printJson(j);
+    } else {
+        std::cout << qr.tables() << "\n";
+        std::cout << "Summary\n";
+        for (const auto& [k, v] : rows) std::cout << "  " << k << ": " << v << "\n";
+        std::cout << "Timings (s)\n";
+        for (const auto& [k, v] : timings) std::cout << "  " << k << ": " << fmt(v, 3) << "\n";
+        std::cout << "  total: " << fmt(total.seconds(), 3) << std::endl;
+    }
+    return kExitOk;
+}
+
+} // namespace
 
 void registerMesh(CLI::App& app)
 {
-    addCommand(app, "mesh", "(not built yet)", []() -> int {
-        throw MeshingError("the 'mesh' command is not built yet");
+    auto a = std::make_shared<MeshArgs>();
+    CLI::App* cmd = addCommand(app, "mesh",
+                               "the whole pipeline: prism layers on the walls, TetGen tetrahedra in the core",
+                               [a]() { return runMesh(*a); });
+    cmd->add_option("surface", a->surface, "closed surface: .stl .obj .off .ply");
+    cmd->add_option("-o,--output", a->output,
+                    "output mesh: .vtu .msh (Gmsh 4.1) .msh2 .su2, or a directory for an OpenFOAM polyMesh");
+    cmd->add_option("--format", a->format, "vtu | msh | msh2 | su2 | foam (default: from the extension)");
+    cmd->add_option("--layers", a->layers, "number of prism layers N (0: tetrahedra only)")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
+    cmd->add_option("--first-height", a->firstHeight,
+                    "first layer height h1 (default 5e-4 x bounding-box diagonal)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
+        ->check(CLI::Range(0.5, 10.0))
+        ->capture_default_str();
+    cmd->add_option("--thickness", a->thickness, "total layer thickness T (with two of N, h1, r)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--side", a->side, "in: fluid inside the surface; out: external flow (default: in, or out with --farfield)")
+        ->check(CLI::IsMember({"auto", "in", "out"}));
+    cmd->add_option("--no-layers", a->noLayers, "patches without layers, e.g. inlet,outlet")->delimiter(',');
+    cmd->add_option("--voxel", a->voxel, "distance-field voxel size (default: from the surface)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-size", a->maxSize, "largest tetrahedron edge in the core (default: from the surface)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--farfield", a->farfield, "external flow domain: box | sphere | none")
+        ->check(CLI::IsMember({"auto", "box", "sphere", "none"}));
+    cmd->add_option("--farfield-padding", a->padding, "farfield distance from the body, x bounding-box diagonal")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--feature-angle", a->featureAngle,
+                    "split a surface without patches into patches at edges sharper than DEG")
+        ->check(CLI::Range(0.0, 180.0));
+    cmd->add_flag("--fix-orientation", a->fixOrientation, "fix inconsistent or inside-out orientation");
+    cmd->add_flag("--no-self-intersections", a->noSelfIntersections, "skip the self-intersection check");
+    cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--report", a->report, "write an HTML report: quality histograms, layers, a cut through the mesh");
+    cmd->add_option("--config", a->config, "JSON case file of option: value (the command line wins)");
+    cmd->add_flag("--json", a->json, "machine-readable summary on stdout");
+    cmd->footer("Example:\n  eikomesh mesh data/ball_valve.stl -o valve.vtu --layers 5 --first-height 0.005 "
+                "--growth 1.2 --no-layers inlet,outlet --report valve.html\n"
+                "  eikomesh mesh body.stl -o case/ --side out --farfield box --layers 10");
+    cmd->preparse_callback([](std::size_t) {});
+    cmd->parse_complete_callback([cmd, a]() {
+        if (!a->config.empty()) applyConfig(cmd, a->config);
+        if (a->surface.empty()) throw CLI::RequiredError("surface");
+        if (a->output.empty()) throw CLI::RequiredError("--output");
     });
 }
 

@@ -1,0 +1,65 @@
+// eikomesh — input checks on a boundary surface (watertight, manifold, oriented, outward,
+// self-intersections) with counts and first locations, and the fixes the CLI offers.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "io/SurfaceIO.h" // ReadOptions (header only: prepareSurface lives in eiko_io)
+#include "surface/Surface.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace eiko {
+
+/// One kind of defect found by checkSurface.
+struct SurfaceProblem {
+    std::string kind;        ///< e.g. "open-edges", "non-manifold-edges", "self-intersections"
+    std::size_t count = 0;
+    std::vector<std::string> where; ///< first few locations: "face 12 at (x, y, z)"
+    bool fatal = true;       ///< cannot be meshed as it is
+    std::string hint;        ///< e.g. "rerun with --fix-orientation"
+};
+
+/// Everything checkSurface measured.
+struct SurfaceReport {
+    std::size_t triangles = 0, quads = 0, vertices = 0, shells = 0, featureEdges = 0;
+    bool closed = false, manifold = false, oriented = false, outward = false;
+    std::size_t selfIntersections = 0, degenerateFaces = 0, duplicateFaces = 0;
+    double volume = 0, area = 0, suggestedVoxel = 0;
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    struct Patch { std::string name; std::size_t faces; double area; };
+    std::vector<Patch> patches;
+    std::vector<SurfaceProblem> problems;
+    bool meshable() const; ///< no fatal problem
+    nlohmann::json toJson() const; ///< keys include triangles, vertices, patches, closed, manifold, oriented, outward, self_intersections, volume, problems
+    std::string text() const; ///< human-readable multi-line report
+};
+
+struct CheckOptions { bool selfIntersections = true; double featureAngle = 30.0; };
+
+/// Check a surface: counts, bbox, patches, topology verdicts, self-intersections, volume.
+SurfaceReport checkSurface(const Surface& surface, const CheckOptions& options = {});
+
+/// Make orientation consistent per shell (BFS over edges) and outward (positive volume per shell). Returns
+/// number of faces flipped. Throws InputError if the surface is not an orientable manifold.
+std::size_t fixOrientation(Surface& surface);
+
+/// Split patches along feature edges (dihedral angle > degrees) into connected sub-patches, names
+/// "<patch>_<k>" (or "patch_<k>" when the file had none). Returns the new number of patches.
+std::size_t splitPatchesByFeatureAngle(Surface& surface, double degrees);
+
+struct PrepareOptions {
+    ReadOptions read;
+    bool fixOrientation = false;   ///< --fix-orientation: fix inconsistent or inside-out orientation
+    double featureAngle = -1;      ///< >0: split into patches by feature angle when the file has <= 1 patch
+    bool checkSelfIntersections = true;
+};
+
+/// readSurface + checkSurface (implemented in src/io/SurfacePrepare.cpp, library eiko_io) (+ fixes when asked); throws InputError(path, report summary with counts and
+/// first locations + hints) when the result is not meshable. Logs warnings (several shells) via logWarning.
+Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report = nullptr);
+
+} // namespace eiko
