@@ -9,7 +9,7 @@
 //
 // Run through make_ball_valve.sh (which also welds, orients and names the patches).
 SetFactory("OpenCASCADE");
-DefineConstant[ h = {0.2, Name "mesh size (in)"} ];
+DefineConstant[ h = {0.22, Name "mesh size (in)"} ];
 DefineConstant[ D = {1.6, Name "ball diameter (in)"} ];
 DefineConstant[ angle = {45, Name "bore angle about the stem (deg)"} ];
 

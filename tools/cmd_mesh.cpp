@@ -256,6 +256,10 @@ int runMesh(const MeshArgs& a)
                       {"tet", mesh.count(CellType::Tet)},
                       {"pyramid", mesh.count(CellType::Pyramid)}};
         j["points"] = mesh.numPoints();
+        j["surface"] = {{"file", a.surface},
+                        {"triangles", surface.numTriangles()},
+                        {"quads", surface.numQuads()},
+                        {"patches", surface.patchNames}};
         j["layers"] = {{"requested", lo.layers},
                        {"distances", d},
                        {"wall_faces_full_thickness", stack.wallFacesFullThickness},

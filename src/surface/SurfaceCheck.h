@@ -58,8 +58,9 @@ struct PrepareOptions {
     bool checkSelfIntersections = true;
 };
 
-/// readSurface + checkSurface (implemented in src/io/SurfacePrepare.cpp, library eiko_io) (+ fixes when asked); throws InputError(path, report summary with counts and
+/// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and
 /// first locations + hints) when the result is not meshable. Logs warnings (several shells) via logWarning.
+/// Implemented in src/io/SurfacePrepare.cpp: link eiko_io to use it.
 Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report = nullptr);
 
 } // namespace eiko

@@ -1,0 +1,58 @@
+// eikomesh — the tetrahedral core (TetGen) and the assembly of the one hybrid mesh.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Wang & Murgie (IMR 2006) §3 step 5: the closed surface left by the last prism layer (plus the
+// patches that got no layers, plus an optional far field) bounds the core, which is filled with
+// Delaunay tetrahedra by TetGen (Si, ACM TOMS 41(2), 2015) keeping that surface exactly (-Y), so
+// every prism top triangle is one tetrahedron face and the mesh is conforming.
+#pragma once
+
+#include "layers/LayerStack.h"
+#include "mesh/HybridMesh.h"
+#include "surface/Surface.h"
+
+#include <string>
+
+namespace eiko {
+
+/// The outer boundary closing an external-flow domain.
+struct FarfieldOptions {
+    enum class Kind { None, Box, Sphere } kind = Kind::None; ///< None: internal flow
+    /// Box: the body's bounding box grown by padding × (body bbox diagonal) on every side.
+    /// Sphere: centred on the bbox centre, radius (0.5 + padding) × (body bbox diagonal).
+    double padding = 5.0;
+    /// Edge length of the far-field triangles; 0 = the core's maxSize.
+    double size = 0;
+};
+
+/// "box" | "sphere" | "none"; throws std::invalid_argument otherwise.
+FarfieldOptions::Kind parseFarfieldKind(const std::string& s);
+
+struct CoreOptions {
+    double maxSize = 0;        ///< max tet edge length in the core; 0 = derived from the surface
+    double radiusEdge = 1.5;   ///< TetGen -q radius-edge bound
+    double minDihedral = 10;   ///< TetGen -q dihedral bound (degrees)
+    double growthRate = 1.3;   ///< size grows from the top layer's local edge length to maxSize
+    FarfieldOptions farfield;
+    bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
+};
+
+/// A LayerStack with no layers: the core is `surface` itself (reversed for external flow, so that
+/// its faces point out of the fluid), every core face is a domain boundary. For meshing with
+/// --layers 0 and for tests.
+LayerStack noLayers(const Surface& surface, bool external);
+
+/// Fill the core bounded by layers.core (+ farfield) with TetGen through tetgenio in memory, -p -Y
+/// (no Steiner points on the surface: every prism top triangle is exactly one tet face), quality and
+/// size bounds, and assemble ONE conforming HybridMesh: layer cells + tets, shared node numbering,
+/// boundary faces with patch names (walls, no-layer patches, "farfield"), regions (layer k / core).
+/// Quad faces of the core surface (tops of hex layers) get a pyramid each, whose four triangles
+/// face TetGen. Sizing: TetGen -m metric = local edge length at the surface points and maxSize at
+/// the far field, with a volume bound from maxSize. External flow: the far field is added and
+/// only tets in the fluid region (TetGen -A region point next to the far field) are kept.
+/// TetGen failures are caught and rethrown as MeshingError with where (exit 3).
+/// `tetgenSeconds` (optional) receives the wall time spent inside tetrahedralize().
+HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
+                           double* tetgenSeconds = nullptr);
+
+} // namespace eiko

@@ -1,0 +1,33 @@
+// eikomesh — volume mesh writers and readers: VTK XML (.vtu), Gmsh MSH 4.1 / 2.2, SU2, OpenFOAM polyMesh.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "mesh/HybridMesh.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace eiko {
+
+/// Format name for a path: "vtu", "msh" (4.1), "msh2" (2.2, by format only), "su2", "foam" (no
+/// extension, or ending in /polyMesh). Throws InputError for an unknown extension.
+std::string meshFormatFor(const std::string& path, const std::string& format = "");
+
+/// Format by extension or `format`: "vtu" (VTK XML, ParaView), "msh" (Gmsh 4.1), "msh2" (Gmsh 2.2), "su2",
+/// "foam" (an OpenFOAM case directory: writes <dir>/constant/polyMesh/{points,faces,owner,neighbour,boundary}
+/// and a minimal <dir>/system/controlDict when there is none — a path with no extension or ending in
+/// /polyMesh means foam). Atomic (temp + rename). cellData: named per-cell fields written where the
+/// format supports it (vtu: layer, NES, aspect ratio); the vtu always carries "region" and "patch".
+/// Gmsh: one physical surface per patch, one physical volume per region ("core", "layer1", ...).
+/// OpenFOAM: patch type wall, or patch for inlet/outlet/farfield-like names.
+void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format = "",
+               const std::vector<std::pair<std::string, std::vector<double>>>& cellData = {});
+
+/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2). Throws InputError.
+HybridMesh readMesh(const std::string& path);
+
+/// OpenFOAM patch type for a patch name: "patch" for inlet/outlet/farfield-like names, else "wall".
+std::string foamPatchType(const std::string& name);
+
+} // namespace eiko
