@@ -1,13 +1,51 @@
+// `eikomesh check MESH [--surface SURFACE] [--json]`: conformity, corner Jacobians, closed boundary,
+// boundary == surface and volume balance of a mesh eikomesh wrote. Exit 0 when all pass, 3 otherwise.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
+
+#include "io/MeshIO.h"
+#include "io/SurfaceIO.h"
+#include "mesh/MeshCheck.h"
 
 namespace eiko::cli {
 
 void registerCheck(CLI::App& app)
 {
-    addCommand(app, "check", "(not built yet)", []() -> int {
-        throw MeshingError("the 'check' command is not built yet");
-    });
+    struct Args {
+        std::string mesh, surface;
+        bool json = false;
+        double tolerance = 1e-6;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = addCommand(app, "check",
+                               "validate a volume mesh (.vtu .msh .su2): conformity, positive Jacobians, closed "
+                               "boundary, volume balance; exit 3 if any check fails",
+                               [a]() -> int {
+                                   logInfo("reading " + a->mesh);
+                                   const HybridMesh mesh = readMesh(a->mesh);
+                                   Surface surface;
+                                   MeshCheckOptions o;
+                                   o.volumeTolerance = a->tolerance;
+                                   if (!a->surface.empty()) {
+                                       surface = readSurface(a->surface);
+                                       o.surface = &surface;
+                                   }
+                                   const MeshCheckReport r = checkMesh(mesh, o);
+                                   if (a->json) {
+                                       nlohmann::json j = r.toJson();
+                                       j["mesh"] = a->mesh;
+                                       if (!a->surface.empty()) j["surface"] = a->surface;
+                                       printJson(j);
+                                   } else {
+                                       std::cout << r.text();
+                                   }
+                                   return r.ok() ? kExitOk : kExitMeshingFailed;
+                               });
+    cmd->add_option("mesh", a->mesh, "volume mesh written by eikomesh (.vtu, .msh, .su2)")->required();
+    cmd->add_option("--surface", a->surface, "the input surface: the mesh boundary (without farfield) must equal it");
+    cmd->add_option("--volume-tolerance", a->tolerance, "relative tolerance of the volume balance")
+        ->capture_default_str();
+    cmd->add_flag("--json", a->json, "JSON report on stdout");
 }
 
 } // namespace eiko::cli

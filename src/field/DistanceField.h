@@ -11,6 +11,7 @@
 
 #include "surface/Surface.h"
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,11 @@ struct FieldStats {
     double initSeconds = 0, extendSeconds = 0, solveSeconds = 0;
     int iterations = 0;              ///< full sweep cycles until converged
     double lastChange = 0;           ///< max |Δφ| of the last cycle, in voxels
+    // Added by the field stage:
+    int sweeps = 0;                  ///< single-ordering sweeps (8 per full cycle)
+    std::size_t voxelUpdates = 0;    ///< Godunov updates evaluated by the sweeps
+    std::size_t sweptLeaves = 0;     ///< 8³ leaves holding unknowns during the solve (transient)
+    double cutoff = 0;               ///< |φ| (voxels) beyond which voxels were dropped: band/voxel + margin
 };
 
 /// Thrown when a point is sampled outside the solved band: the caller asked for more distance
@@ -73,9 +79,21 @@ public:
     /// Write as a .vdb file (grid name "phi", class level set) atomically.
     void writeVdb(const std::string& path) const;
 
+    /// Calls f(index coordinates i,j,k; φ in world units) for every active voxel, serially; the
+    /// voxel's world position is (i, j, k)·voxelSize(). For tests and diagnostics.
+    void forEachActiveVoxel(const std::function<void(int, int, int, double)>& f) const;
+
     struct Impl;
     std::shared_ptr<const Impl> impl;
 };
+
+/// Voxels kept beyond the requested band: the gradient stencil at distance D reaches √3 + 1 voxels
+/// further (trilinear cell corner, then the central difference).
+constexpr double kBandMarginVoxels = 3.0;
+
+/// Rough active-voxel count for these options (area·thickness/h³), to refuse absurd requests
+/// before any work (the CLI's argument check).
+double estimateActiveVoxels(const Surface& surface, const FieldOptions& options);
 
 /// Rasterise, extend and solve: the whole field stage. Throws std::invalid_argument on bad
 /// options (with the reason), std::runtime_error on failure.

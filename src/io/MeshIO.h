@@ -27,6 +27,13 @@ void writeMesh(const HybridMesh& mesh, const std::string& path, const std::strin
 /// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2). Throws InputError.
 HybridMesh readMesh(const std::string& path);
 
+/// OpenFOAM polyMesh: `path` is a case directory (writes path/constant/polyMesh and, if missing, a
+/// minimal path/system/controlDict) or a directory named polyMesh (written as it is). Faces: internal
+/// ones first in upper-triangular order (by owner, then neighbour), owner < neighbour, normals from
+/// owner to neighbour; then the boundary patches contiguously, normals out of the domain. Cell faces
+/// on no boundary face of `mesh` go to a patch "defaultFaces" (with a warning). Atomic per directory.
+void writeFoamCase(const HybridMesh& mesh, const std::string& path);
+
 /// OpenFOAM patch type for a patch name: "patch" for inlet/outlet/farfield-like names, else "wall".
 std::string foamPatchType(const std::string& name);
 

@@ -9,7 +9,7 @@
 namespace eiko {
 
 struct ReadOptions {
-    double weldTolerance = 1e-7; ///< weld points closer than this × bbox diagonal
+    double weldTolerance = 1e-7; ///< weld points closer than this × bbox diagonal (0: identical only, < 0: no welding)
 };
 
 /// Read STL (ascii/binary; binary detected by size even when the header starts with "solid"; each ascii

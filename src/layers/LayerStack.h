@@ -42,6 +42,12 @@ struct LayerStack {
     double wallFacesFullThickness = 0; ///< share of wall faces whose nodes all reached 100% of T
     double thicknessReached = 0;       ///< area-weighted mean of reached/requested total thickness
     double minThicknessRatio = 0;      ///< worst node
+
+    // Added by the layers stage:
+    /// Per input point: reached / requested total thickness for nodes that grow layers, -1 else.
+    std::vector<double> nodeThicknessRatio;
+    int limitedNodes = 0;              ///< wall nodes whose thickness was limited (< 100% of T)
+    int iterations = 0;                ///< shrink / re-check rounds the limiter needed
 };
 
 } // namespace eiko

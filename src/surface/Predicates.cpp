@@ -5,12 +5,12 @@
 
 #include <cmath>
 #include <limits>
-#include <vector>
 
 namespace eiko {
 namespace {
 
-using Expansion = std::vector<double>; // nonoverlapping, increasing magnitude, zeros eliminated
+// Expansions live in caller-owned stack buffers: nonoverlapping components in increasing magnitude,
+// zeros eliminated (Shewchuk's *_zeroelim routines), so the exact path never allocates.
 
 constexpr double kEps = std::numeric_limits<double>::epsilon() * 0.5; // Shewchuk's epsilon
 const double kO3Bound = (7.0 + 56.0 * kEps) * kEps;
@@ -30,95 +30,115 @@ inline void twoProd(double a, double b, double& x, double& y)
     y = std::fma(a, b, -x);
 }
 
-/// e + b (Grow-Expansion with zero elimination).
-Expansion grow(const Expansion& e, double b)
+/// h = e + f (Linear-Expansion-Sum via repeated Grow-Expansion); returns the length of h.
+int sumExp(int elen, const double* e, int flen, const double* f, double* h)
 {
-    Expansion h;
-    h.reserve(e.size() + 1);
-    double q = b;
-    for (double ei : e) {
-        double qn, hi;
-        twoSum(q, ei, qn, hi);
-        if (hi != 0.0) h.push_back(hi);
-        q = qn;
+    // Grow e by each component of f in turn; h holds the running sum.
+    int hlen = 0;
+    for (int i = 0; i < elen; ++i) h[hlen++] = e[i];
+    double tmp[256];
+    for (int j = 0; j < flen; ++j) {
+        double q = f[j];
+        int n = 0;
+        for (int i = 0; i < hlen; ++i) {
+            double qn, hi;
+            twoSum(q, h[i], qn, hi);
+            if (hi != 0.0) tmp[n++] = hi;
+            q = qn;
+        }
+        if (q != 0.0) tmp[n++] = q;
+        for (int i = 0; i < n; ++i) h[i] = tmp[i];
+        hlen = n;
     }
-    if (q != 0.0 || h.empty()) h.push_back(q);
-    return h;
+    return hlen;
 }
 
-Expansion add(const Expansion& e, const Expansion& f)
+/// h = e * b (Scale-Expansion); returns the length of h.
+int scaleExp(int elen, const double* e, double b, double* h)
 {
-    Expansion h = e;
-    for (double fi : f) h = grow(h, fi);
-    return h;
-}
-
-/// e * b (Scale-Expansion with zero elimination).
-Expansion scale(const Expansion& e, double b)
-{
-    Expansion h;
-    if (e.empty()) return h;
-    h.reserve(2 * e.size());
+    if (elen == 0 || b == 0.0) return 0;
+    int n = 0;
     double q, hh;
     twoProd(e[0], b, q, hh);
-    if (hh != 0.0) h.push_back(hh);
-    for (std::size_t i = 1; i < e.size(); ++i) {
+    if (hh != 0.0) h[n++] = hh;
+    for (int i = 1; i < elen; ++i) {
         double t1, t0, s, hi;
         twoProd(e[i], b, t1, t0);
         twoSum(q, t0, s, hi);
-        if (hi != 0.0) h.push_back(hi);
-        twoSum(t1, s, q, hi); // t1 and s: |s| <= |t1| not guaranteed, so use twoSum, not fastTwoSum
-        if (hi != 0.0) h.push_back(hi);
+        if (hi != 0.0) h[n++] = hi;
+        twoSum(t1, s, q, hi);
+        if (hi != 0.0) h[n++] = hi;
     }
-    if (q != 0.0 || h.empty()) h.push_back(q);
-    return h;
+    if (q != 0.0) h[n++] = q;
+    return n;
 }
 
-Expansion mul(const Expansion& e, const Expansion& f)
+/// h = e * f; returns the length of h (h needs 2 * elen * flen entries).
+int mulExp(int elen, const double* e, int flen, const double* f, double* h)
 {
-    Expansion h{0.0};
-    for (double fi : f) h = add(h, scale(e, fi));
-    return h;
+    int hlen = 0;
+    double part[64], acc[256];
+    for (int j = 0; j < flen; ++j) {
+        const int plen = scaleExp(elen, e, f[j], part);
+        hlen = sumExp(hlen, h, plen, part, acc);
+        for (int i = 0; i < hlen; ++i) h[i] = acc[i];
+    }
+    return hlen;
 }
 
-Expansion diff(double a, double b)
+/// a - b as an expansion of length <= 2.
+int diffExp(double a, double b, double* h)
 {
     double x, y;
     twoSum(a, -b, x, y);
-    Expansion e;
-    if (y != 0.0) e.push_back(y);
-    e.push_back(x);
-    return e;
+    int n = 0;
+    if (y != 0.0) h[n++] = y;
+    if (x != 0.0) h[n++] = x;
+    return n;
 }
 
-Expansion neg(Expansion e)
+int negExp(int n, double* e)
 {
-    for (double& v : e) v = -v;
-    return e;
+    for (int i = 0; i < n; ++i) e[i] = -e[i];
+    return n;
 }
 
-int sign(const Expansion& e)
+int signExp(int n, const double* e) { return n == 0 ? 0 : (e[n - 1] > 0 ? 1 : -1); }
+
+/// 2x2 minor p*s - q*r of 2-component expansions; returns the length (<= 16).
+int minor2(int pl, const double* p, int sl, const double* s, int ql, const double* q, int rl, const double* r, double* h)
 {
-    for (auto it = e.rbegin(); it != e.rend(); ++it)
-        if (*it != 0.0) return *it > 0 ? 1 : -1;
-    return 0;
+    double a[8], b[8];
+    const int al = mulExp(pl, p, sl, s, a);
+    const int bl = negExp(mulExp(ql, q, rl, r, b), b);
+    return sumExp(al, a, bl, b, h);
 }
 
-int orient3dExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+int orient3dExact(const Vec3& pa, const Vec3& pb, const Vec3& pc, const Vec3& pd)
 {
-    const Expansion adx = diff(a.x(), d.x()), ady = diff(a.y(), d.y()), adz = diff(a.z(), d.z());
-    const Expansion bdx = diff(b.x(), d.x()), bdy = diff(b.y(), d.y()), bdz = diff(b.z(), d.z());
-    const Expansion cdx = diff(c.x(), d.x()), cdy = diff(c.y(), d.y()), cdz = diff(c.z(), d.z());
-    const Expansion m1 = add(mul(bdy, cdz), neg(mul(bdz, cdy)));
-    const Expansion m2 = add(mul(bdz, cdx), neg(mul(bdx, cdz)));
-    const Expansion m3 = add(mul(bdx, cdy), neg(mul(bdy, cdx)));
-    return sign(add(add(mul(adx, m1), mul(ady, m2)), mul(adz, m3)));
+    double d[9][2];
+    int l[9];
+    const Vec3* rows[3] = {&pa, &pb, &pc};
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) l[3 * i + k] = diffExp((*rows[i])[k], pd[k], d[3 * i + k]);
+    // det = a . (b x c) with a, b, c the rows of differences.
+    double m[3][16], t[3][64], s1[128], s2[192];
+    const int ml0 = minor2(l[4], d[4], l[8], d[8], l[5], d[5], l[7], d[7], m[0]); // by*cz - bz*cy
+    const int ml1 = minor2(l[5], d[5], l[6], d[6], l[3], d[3], l[8], d[8], m[1]); // bz*cx - bx*cz
+    const int ml2 = minor2(l[3], d[3], l[7], d[7], l[4], d[4], l[6], d[6], m[2]); // bx*cy - by*cx
+    const int tl0 = mulExp(ml0, m[0], l[0], d[0], t[0]);
+    const int tl1 = mulExp(ml1, m[1], l[1], d[1], t[1]);
+    const int tl2 = mulExp(ml2, m[2], l[2], d[2], t[2]);
+    const int sl1 = sumExp(tl0, t[0], tl1, t[1], s1);
+    const int sl2 = sumExp(sl1, s1, tl2, t[2], s2);
+    return signExp(sl2, s2);
 }
 
 int orient2dExact(double ax, double ay, double bx, double by, double cx, double cy)
 {
-    const Expansion acx = diff(ax, cx), acy = diff(ay, cy), bcx = diff(bx, cx), bcy = diff(by, cy);
-    return sign(add(mul(acx, bcy), neg(mul(acy, bcx))));
+    double acx[2], acy[2], bcx[2], bcy[2], h[16];
+    const int l1 = diffExp(ax, cx, acx), l2 = diffExp(ay, cy, acy), l3 = diffExp(bx, cx, bcx), l4 = diffExp(by, cy, bcy);
+    return signExp(minor2(l1, acx, l4, bcy, l2, acy, l3, bcx, h), h);
 }
 
 int orient2dRaw(double ax, double ay, double bx, double by, double cx, double cy)

@@ -21,6 +21,7 @@ struct SurfaceProblem {
     std::vector<std::string> where; ///< first few locations: "face 12 at (x, y, z)"
     bool fatal = true;       ///< cannot be meshed as it is
     std::string hint;        ///< e.g. "rerun with --fix-orientation"
+    std::string message() const; ///< one sentence with the count, e.g. "12 open (boundary) edges: ..."
 };
 
 /// Everything checkSurface measured.

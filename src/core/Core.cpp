@@ -1,0 +1,470 @@
+// eikomesh — TetGen core fill and hybrid mesh assembly.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Wang & Murgie, "Hybrid Mesh Generation for Viscous Flow Simulation", IMR 2006, §3 step 5: the
+// top surface of the prism layers (plus the patches without layers) closes the core, which is
+// tetrahedralised by TetGen 1.5 (H. Si, "TetGen, a Delaunay-based quality tetrahedral mesh
+// generator", ACM TOMS 41(2), 2015) as a piecewise linear complex with -Y (no Steiner points on the
+// boundary), so that the prisms and the tets share their faces exactly.
+#include "core/Core.h"
+
+#include "common/Error.h"
+#include "common/Log.h"
+
+#include <tetgen.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace eiko {
+
+namespace {
+
+std::string fmt(const Vec3& p)
+{
+    char b[96];
+    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+    return b;
+}
+
+/// Key of a triangle independent of its orientation and rotation.
+struct TriKey {
+    std::array<std::int32_t, 3> v;
+    bool operator==(const TriKey& o) const { return v == o.v; }
+};
+struct TriKeyHash {
+    std::size_t operator()(const TriKey& k) const
+    {
+        std::uint64_t h = 1469598103934665603ull;
+        for (auto x : k.v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+TriKey triKey(std::int32_t a, std::int32_t b, std::int32_t c)
+{
+    TriKey k{{a, b, c}};
+    std::sort(k.v.begin(), k.v.end());
+    return k;
+}
+
+/// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
+std::string tetgenReason(int code)
+{
+    switch (code) {
+    case 1: return "out of memory";
+    case 2: return "internal error";
+    case 3: return "the core surface (layer top + un-layered patches) intersects itself";
+    case 4: return "a very small input feature size was detected (faces closer than TetGen's tolerance)";
+    case 5: return "two nearly coincident input facets";
+    case 10: return "an input error (degenerate or duplicated facets)";
+    default: return "TetGen error code " + std::to_string(code);
+    }
+}
+
+/// The far-field boundary triangles (outward), appended to pts/tris; returns the point where the
+/// fluid region lies for TetGen -A (inside the far field, outside the body).
+Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, double size,
+                 std::vector<Vec3>& pts, std::vector<std::array<std::int32_t, 3>>& tris)
+{
+    const double diag = (hi - lo).norm();
+    const double pad = ff.padding * diag;
+    const Vec3 c = 0.5 * (lo + hi);
+    if (ff.kind == FarfieldOptions::Kind::Box) {
+        const Vec3 blo = lo - Vec3::Constant(pad), bhi = hi + Vec3::Constant(pad);
+        // Each of the 6 faces as an n×m grid of quads split into triangles; the grid points on
+        // shared box edges are merged through a coordinate-keyed map.
+        std::unordered_map<std::string, std::int32_t> index;
+        auto pointId = [&](const Vec3& p) {
+            char k[128];
+            std::snprintf(k, sizeof k, "%.12e %.12e %.12e", p.x(), p.y(), p.z());
+            auto it = index.find(k);
+            if (it != index.end()) return it->second;
+            const auto id = static_cast<std::int32_t>(pts.size());
+            pts.push_back(p);
+            index.emplace(k, id);
+            return id;
+        };
+        for (int axis = 0; axis < 3; ++axis) {
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            const int nu = std::max(1, static_cast<int>(std::ceil((bhi[u] - blo[u]) / size)));
+            const int nv = std::max(1, static_cast<int>(std::ceil((bhi[v] - blo[v]) / size)));
+            for (int side = 0; side < 2; ++side) {
+                std::vector<std::int32_t> g((nu + 1) * (nv + 1));
+                for (int j = 0; j <= nv; ++j)
+                    for (int i = 0; i <= nu; ++i) {
+                        Vec3 p;
+                        p[axis] = side ? bhi[axis] : blo[axis];
+                        // exact end values so that neighbouring faces share their edge points
+                        p[u] = i == nu ? bhi[u] : blo[u] + (bhi[u] - blo[u]) * i / nu;
+                        p[v] = j == nv ? bhi[v] : blo[v] + (bhi[v] - blo[v]) * j / nv;
+                        g[j * (nu + 1) + i] = pointId(p);
+                    }
+                for (int j = 0; j < nv; ++j)
+                    for (int i = 0; i < nu; ++i) {
+                        std::int32_t a = g[j * (nu + 1) + i], b = g[j * (nu + 1) + i + 1];
+                        std::int32_t cc = g[(j + 1) * (nu + 1) + i + 1], d = g[(j + 1) * (nu + 1) + i];
+                        // (u, v, axis) is right-handed: a-b-c-d has normal +axis
+                        if (side) {
+                            tris.push_back({a, b, cc});
+                            tris.push_back({a, cc, d});
+                        } else {
+                            tris.push_back({a, cc, b});
+                            tris.push_back({a, d, cc});
+                        }
+                    }
+            }
+        }
+        return blo + Vec3::Constant(0.5 * pad);
+    }
+    // Sphere: subdivided icosahedron projected onto radius R.
+    const double R = (0.5 + ff.padding) * diag;
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (auto& p : v) p.normalize();
+    auto edgeLen = [&]() { return R * (v[f[0][0]] - v[f[0][1]]).norm(); };
+    while (edgeLen() > size && f.size() < 2000000) {
+        std::unordered_map<std::uint64_t, int> mid;
+        auto midpoint = [&](int a, int b) {
+            const std::uint64_t k = (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
+            auto it = mid.find(k);
+            if (it != mid.end()) return it->second;
+            v.push_back((v[a] + v[b]).normalized());
+            mid.emplace(k, int(v.size()) - 1);
+            return int(v.size()) - 1;
+        };
+        std::vector<std::array<int, 3>> g;
+        g.reserve(f.size() * 4);
+        for (auto& tr : f) {
+            int ab = midpoint(tr[0], tr[1]), bc = midpoint(tr[1], tr[2]), ca = midpoint(tr[2], tr[0]);
+            g.push_back({tr[0], ab, ca});
+            g.push_back({tr[1], bc, ab});
+            g.push_back({tr[2], ca, bc});
+            g.push_back({ab, bc, ca});
+        }
+        f.swap(g);
+    }
+    const auto base = static_cast<std::int32_t>(pts.size());
+    for (auto& p : v) pts.push_back(c + R * p);
+    for (auto& tr : f) tris.push_back({base + tr[0], base + tr[1], base + tr[2]});
+    // midway between the body's bounding sphere and the far field
+    return c + Vec3(0.5 * (0.5 * diag + R * std::cos(std::asin(std::min(1.0, edgeLen() / R)))), 0, 0);
+}
+
+} // namespace
+
+FarfieldOptions::Kind parseFarfieldKind(const std::string& s)
+{
+    if (s == "box") return FarfieldOptions::Kind::Box;
+    if (s == "sphere") return FarfieldOptions::Kind::Sphere;
+    if (s == "none" || s.empty()) return FarfieldOptions::Kind::None;
+    throw std::invalid_argument("unknown far field '" + s + "' (expected box, sphere or none)");
+}
+
+LayerStack noLayers(const Surface& surface, bool external)
+{
+    LayerStack ls;
+    ls.points = surface.points;
+    ls.core = surface;
+    if (external)
+        for (auto& f : ls.core.faces) {
+            if (Surface::isQuad(f)) std::swap(f[1], f[3]);
+            else std::swap(f[1], f[2]);
+        }
+    ls.corePointId.resize(surface.numPoints());
+    for (std::size_t i = 0; i < surface.numPoints(); ++i) ls.corePointId[i] = static_cast<std::int32_t>(i);
+    ls.coreFaceIsBoundary.assign(surface.numFaces(), 1);
+    ls.numLayers = 0;
+    ls.wallFacesFullThickness = 0;
+    return ls;
+}
+
+HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
+                           double* tetgenSeconds)
+{
+    const Surface& core = layers.core;
+    const bool external = options.farfield.kind != FarfieldOptions::Kind::None;
+    const std::string where = core.source.empty() ? surface.source : core.source;
+    if (core.numFaces() == 0) throw MeshingError("core fill: the core surface is empty");
+    if (core.numPoints() != layers.corePointId.size())
+        throw MeshingError("core fill: corePointId has " + std::to_string(layers.corePointId.size()) +
+                           " entries for " + std::to_string(core.numPoints()) + " core points");
+    for (auto id : layers.corePointId)
+        if (id < 0 || static_cast<std::size_t>(id) >= layers.points.size())
+            throw MeshingError("core fill: corePointId " + std::to_string(id) + " out of range");
+
+    HybridMesh mesh;
+    mesh.points = layers.points;
+    mesh.cellType = layers.cells.cellType;
+    mesh.cellOffset = layers.cells.cellOffset;
+    mesh.cellNodes = layers.cells.cellNodes;
+    mesh.cellRegion = layers.cells.cellRegion;
+    mesh.cellPatch = layers.cells.cellPatch;
+    if (mesh.cellOffset.empty()) mesh.cellOffset.push_back(0);
+    mesh.patchNames = surface.patchNames;
+
+    auto patchOf = [&](const std::string& name) {
+        for (std::size_t i = 0; i < mesh.patchNames.size(); ++i)
+            if (mesh.patchNames[i] == name) return static_cast<std::int32_t>(i);
+        mesh.patchNames.push_back(name);
+        return static_cast<std::int32_t>(mesh.patchNames.size() - 1);
+    };
+    auto checkedPatch = [&](std::int32_t p) {
+        return (p >= 0 && static_cast<std::size_t>(p) < mesh.patchNames.size()) ? p : patchOf("wall");
+    };
+    for (std::size_t i = 0; i < layers.boundaryFaces.size(); ++i) {
+        mesh.boundaryFaces.push_back(layers.boundaryFaces[i]);
+        mesh.boundaryPatch.push_back(checkedPatch(i < layers.boundaryPatch.size() ? layers.boundaryPatch[i] : -1));
+    }
+
+    // --- the PLC: core points (TetGen ids 0..n-1 = core ids), pyramid apexes, far field --------------
+    std::vector<Vec3> pts = core.points;
+    std::vector<double> size(pts.size(), 0.0);
+    std::vector<int> sizeCount(pts.size(), 0);
+    std::vector<std::array<std::int32_t, 3>> tris;
+    tris.reserve(core.numFaces() * 2);
+    std::vector<std::int32_t> tetgenToMesh(core.points.size());
+    for (std::size_t i = 0; i < core.points.size(); ++i) tetgenToMesh[i] = layers.corePointId[i];
+
+    const bool boundaryFlags = !layers.coreFaceIsBoundary.empty();
+    double maxEdge = 0;
+    for (std::size_t f = 0; f < core.numFaces(); ++f) {
+        const auto& F = core.faces[f];
+        const int n = Surface::arity(F);
+        for (int k = 0; k < n; ++k) {
+            const auto a = F[k], b = F[(k + 1) % n];
+            if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= pts.size() || static_cast<std::size_t>(b) >= pts.size())
+                throw MeshingError("core fill: core face " + std::to_string(f) + " has an invalid point index");
+            const double l = (pts[a] - pts[b]).norm();
+            size[a] += l, size[b] += l;
+            ++sizeCount[a], ++sizeCount[b];
+            maxEdge = std::max(maxEdge, l);
+        }
+    }
+    for (std::size_t i = 0; i < size.size(); ++i) size[i] = sizeCount[i] ? size[i] / sizeCount[i] : 0;
+
+    for (std::size_t f = 0; f < core.numFaces(); ++f) {
+        const auto& F = core.faces[f];
+        const bool bnd = boundaryFlags ? layers.coreFaceIsBoundary[f] != 0 : layers.numLayers == 0;
+        const std::int32_t patch = bnd ? (f < core.facePatch.size() && core.facePatch[f] >= 0 &&
+                                                  static_cast<std::size_t>(core.facePatch[f]) < core.patchNames.size()
+                                              ? patchOf(core.patchNames[core.facePatch[f]])
+                                              : patchOf("wall"))
+                                       : -1;
+        if (!Surface::isQuad(F)) {
+            tris.push_back({F[0], F[1], F[2]});
+            if (bnd) {
+                mesh.boundaryFaces.push_back({tetgenToMesh[F[0]], tetgenToMesh[F[1]], tetgenToMesh[F[2]], -1});
+                mesh.boundaryPatch.push_back(patch);
+            }
+            continue;
+        }
+        // A quad (top of a hex column, or an un-layered quad): a pyramid into the core, whose four
+        // triangles face TetGen. Its base normal points into the pyramid, i.e. against the core
+        // face's normal (which points out of the fluid core).
+        Vec3 c = Vec3::Zero(), nrm = Vec3::Zero();
+        double h = 0;
+        for (int k = 0; k < 4; ++k) {
+            c += 0.25 * pts[F[k]];
+            h += 0.25 * (pts[F[k]] - pts[F[(k + 1) % 4]]).norm();
+        }
+        nrm = 0.5 * (pts[F[2]] - pts[F[0]]).cross(pts[F[3]] - pts[F[1]]);
+        if (nrm.norm() <= 0) throw MeshingError("core fill: degenerate quad on the core surface at " + fmt(c));
+        const auto apex = static_cast<std::int32_t>(pts.size());
+        pts.push_back(c - 0.5 * h * nrm.normalized());
+        size.push_back(h);
+        for (int k = 0; k < 4; ++k) tris.push_back({F[k], F[(k + 1) % 4], apex});
+        const auto apexMesh = static_cast<std::int32_t>(mesh.points.size());
+        mesh.points.push_back(pts.back());
+        tetgenToMesh.push_back(apexMesh);
+        const std::int32_t pyr[5] = {tetgenToMesh[F[0]], tetgenToMesh[F[3]], tetgenToMesh[F[2]], tetgenToMesh[F[1]],
+                                     apexMesh};
+        mesh.addCell(CellType::Pyramid, pyr, kCoreRegion, -1);
+        if (bnd) {
+            mesh.boundaryFaces.push_back({tetgenToMesh[F[0]], tetgenToMesh[F[1]], tetgenToMesh[F[2]], tetgenToMesh[F[3]]});
+            mesh.boundaryPatch.push_back(patch);
+        }
+    }
+    const std::size_t numBodyPoints = pts.size();
+    const std::size_t numBodyTris = tris.size();
+
+    Vec3 lo, hi;
+    core.bounds(lo, hi);
+    const double coreDiag = (hi - lo).norm();
+    double maxSize = options.maxSize;
+    if (!(maxSize > 0)) {
+        // Derived: a twentieth of the domain's extent, never finer than the surface itself.
+        const double extent = external ? (1.0 + 2.0 * options.farfield.padding) * coreDiag : coreDiag;
+        maxSize = std::max(maxEdge, extent / (external ? 10.0 : 20.0));
+    }
+    Vec3 regionPoint = Vec3::Zero();
+    std::int32_t farfieldPatch = -1;
+    if (external) {
+        const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
+        regionPoint = addFarfield(options.farfield, lo, hi, ffSize, pts, tris);
+        farfieldPatch = patchOf("farfield");
+        // Far-field size limited by the growth rate from the nearest body sizes (h + (g-1)·d),
+        // so that the size field grows smoothly rather than jumping.
+        const double g = std::max(1.0, options.growthRate);
+        for (std::size_t i = numBodyPoints; i < pts.size(); ++i) {
+            double h = ffSize;
+            for (std::size_t j = 0; j < numBodyPoints; j += std::max<std::size_t>(1, numBodyPoints / 4096))
+                h = std::min(h, size[j] + (g - 1.0) * (pts[i] - pts[j]).norm());
+            size.push_back(std::max(h, 1e-12));
+        }
+    }
+    for (auto& s : size) s = std::min(std::max(s, 1e-300), maxSize);
+
+    tetgenio in, out;
+    in.firstnumber = 0;
+    in.numberofpoints = static_cast<int>(pts.size());
+    in.pointlist = new REAL[pts.size() * 3];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
+    in.numberofpointmtrs = 1;
+    in.pointmtrlist = new REAL[pts.size()];
+    for (std::size_t i = 0; i < pts.size(); ++i) in.pointmtrlist[i] = size[i];
+    in.numberoffacets = static_cast<int>(tris.size());
+    in.facetlist = new tetgenio::facet[tris.size()];
+    in.facetmarkerlist = new int[tris.size()];
+    for (std::size_t f = 0; f < tris.size(); ++f) {
+        tetgenio::facet& F = in.facetlist[f];
+        tetgenio::init(&F);
+        F.numberofpolygons = 1;
+        F.polygonlist = new tetgenio::polygon[1];
+        tetgenio::init(&F.polygonlist[0]);
+        F.polygonlist[0].numberofvertices = 3;
+        F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
+        in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
+    }
+    if (external) {
+        in.numberofregions = 1;
+        in.regionlist = new REAL[5]{regionPoint.x(), regionPoint.y(), regionPoint.z(), 1.0, -1.0};
+    }
+
+    const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
+    std::ostringstream sw;
+    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << "ma" << maxVolume << (external ? "A" : "")
+       << (options.verbose ? "V" : "Q");
+    std::string switches = sw.str();
+    if (options.verbose) logInfo("core fill: tetgen -" + switches);
+
+    Stopwatch watch;
+    try {
+        tetrahedralize(&switches[0], &in, &out);
+    } catch (int code) {
+        std::string msg = "core fill (TetGen) failed: " + tetgenReason(code);
+        if (code == 3 || code == 4 || code == 5 || code == 10) {
+            // Locate the offending faces with TetGen's -d (detect intersections) on the same PLC.
+            tetgenio diag;
+            std::string dsw = "pdQ";
+            try {
+                tetrahedralize(&dsw[0], &in, &diag);
+            } catch (int) {
+            }
+            if (diag.numberoftrifaces > 0 && diag.trifacelist) {
+                msg += "; intersecting faces near";
+                for (int t = 0; t < std::min(diag.numberoftrifaces, 3); ++t) {
+                    Vec3 c = Vec3::Zero();
+                    for (int k = 0; k < 3; ++k) {
+                        const int v = diag.trifacelist[3 * t + k];
+                        if (v >= 0 && v < diag.numberofpoints)
+                            c += Vec3(diag.pointlist[3 * v], diag.pointlist[3 * v + 1], diag.pointlist[3 * v + 2]) / 3.0;
+                    }
+                    msg += " " + fmt(c);
+                }
+            }
+        }
+        if (!where.empty()) msg += " [" + where + "]";
+        if (tetgenSeconds) *tetgenSeconds = watch.seconds();
+        throw MeshingError(msg);
+    }
+    if (tetgenSeconds) *tetgenSeconds = watch.seconds();
+
+    // --- map TetGen's points: the input ones must come back unchanged, in order -------------------
+    if (out.numberofpoints < static_cast<int>(pts.size()))
+        throw MeshingError("core fill: TetGen dropped input points (duplicated core points?)");
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+            if (out.pointlist[3 * i + k] != pts[i][k])
+                throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + fmt(pts[i]));
+    for (std::size_t i = numBodyPoints; i < pts.size(); ++i) {
+        tetgenToMesh.push_back(static_cast<std::int32_t>(mesh.points.size()));
+        mesh.points.push_back(pts[i]);
+    }
+    std::vector<std::int32_t> steinerId(out.numberofpoints, -1);
+    auto meshId = [&](int v) -> std::int32_t {
+        if (v < static_cast<int>(pts.size())) return tetgenToMesh[v];
+        if (steinerId[v] < 0) {
+            steinerId[v] = static_cast<std::int32_t>(mesh.points.size());
+            mesh.points.emplace_back(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]);
+        }
+        return steinerId[v];
+    };
+
+    // --- tets: keep the fluid region, orient positively, and check -Y held ------------------------
+    std::unordered_set<TriKey, TriKeyHash> boundaryOfTets;
+    std::unordered_map<TriKey, int, TriKeyHash> faceUse;
+    faceUse.reserve(static_cast<std::size_t>(out.numberoftetrahedra) * 3);
+    std::size_t kept = 0;
+    for (int t = 0; t < out.numberoftetrahedra; ++t) {
+        if (external && out.tetrahedronattributelist &&
+            out.tetrahedronattributelist[t * out.numberoftetrahedronattributes] != 1.0)
+            continue;
+        const int* v = out.tetrahedronlist + 4 * t;
+        std::int32_t n[4];
+        Vec3 p[4];
+        for (int k = 0; k < 4; ++k) {
+            if (v[k] < 0 || v[k] >= out.numberofpoints) throw MeshingError("core fill: TetGen returned a bad tet");
+            p[k] = Vec3(out.pointlist[3 * v[k]], out.pointlist[3 * v[k] + 1], out.pointlist[3 * v[k] + 2]);
+        }
+        const double det = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]));
+        int order[4] = {0, 1, 2, 3};
+        if (det < 0) std::swap(order[2], order[3]);
+        if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + fmt(0.25 * (p[0] + p[1] + p[2] + p[3])));
+        for (int k = 0; k < 4; ++k) n[k] = v[order[k]];
+        const int fv[4][3] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
+        for (auto& f : fv) ++faceUse[triKey(v[f[0]], v[f[1]], v[f[2]])];
+        std::int32_t m[4];
+        for (int k = 0; k < 4; ++k) m[k] = meshId(n[k]);
+        mesh.addCell(CellType::Tet, m, kCoreRegion, -1);
+        ++kept;
+    }
+    if (kept == 0) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
+    std::size_t missing = 0;
+    std::string firstMissing;
+    for (const auto& tr : tris) {
+        auto it = faceUse.find(triKey(tr[0], tr[1], tr[2]));
+        if (it == faceUse.end() || it->second != 1) {
+            if (!missing) firstMissing = fmt((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
+            ++missing;
+        }
+    }
+    if (missing)
+        throw MeshingError("core fill: " + std::to_string(missing) +
+                           " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
+                           firstMissing + (where.empty() ? "" : " [" + where + "]"));
+
+    if (external) {
+        for (std::size_t f = numBodyTris; f < tris.size(); ++f) {
+            mesh.boundaryFaces.push_back({tetgenToMesh[tris[f][0]], tetgenToMesh[tris[f][1]], tetgenToMesh[tris[f][2]], -1});
+            mesh.boundaryPatch.push_back(farfieldPatch);
+        }
+    }
+    if (options.verbose)
+        logInfo("core fill: " + std::to_string(kept) + " tets, " + std::to_string(out.numberofpoints - pts.size()) +
+                " Steiner points, max size " + std::to_string(maxSize));
+    return mesh;
+}
+
+} // namespace eiko

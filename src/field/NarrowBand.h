@@ -1,0 +1,55 @@
+// eikomesh — building the sparse narrow band: exact thin band, Euclidean leaf activation, pruning
+// (internal to src/field; includes OpenVDB).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Everything here works in voxel units: the surface is mapped to index space (x / h) before
+// rasterising, so a model in millimetres or metres, or scaled by 10³, gives the same numbers.
+#pragma once
+
+#include "field/DistanceField.h"
+
+#include <openvdb/openvdb.h>
+
+#include <vector>
+
+namespace eiko::field {
+
+using FloatTree = openvdb::FloatTree;
+using FloatLeaf = FloatTree::LeafNodeType;
+using LeafMask = FloatLeaf::NodeMaskType;
+
+/// Initialises OpenVDB once (grid type registry for file I/O); thread-safe.
+void initOpenVdb();
+
+/// Exact signed distance in a thin band: openvdb::tools::meshToVolume on the surface mapped to
+/// index space (points / voxel), quads passed as quads. Values in voxels (φ/h), negative inside;
+/// active voxels have |φ| ≤ halfWidth, inactive values are ±halfWidth (sign flood-filled).
+/// The grid's transform is the identity (index = world / voxel).
+/// Throws std::invalid_argument if the surface is empty or the grid would overflow int coordinates.
+openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float halfWidth);
+
+/// The unknowns of the sweep after extendBand.
+struct BandLayout {
+    std::vector<FloatLeaf*> leaves;  ///< leaves with at least one unknown
+    std::vector<LeafMask> update;    ///< per leaf: voxels to solve (not in the thin band, on the side)
+    std::size_t leavesAdded = 0;     ///< leaves allocated beyond the thin band
+};
+
+/// Extend: allocates every leaf whose box lies within `cut` voxels (Euclidean) of the surface on
+/// the requested side(s). The surface is bounded by the voxels with |φ| < 0.9 of the thin band (any
+/// surface point is within √3/2 of a voxel centre), so a leaf is kept when its box is within
+/// cut + √3/2 of the box of those voxels in some band leaf; a dense bit per leaf over the leaf
+/// bounding box marks candidates (1 bit per 512 voxels). Unknown voxels get ±kFarValue with the
+/// sign of the flood-filled thin band; the thin band's active voxels are frozen.
+BandLayout extendBand(openvdb::FloatGrid& grid, float cut, Side side);
+
+/// After the solve: keeps active the thin band and the solved voxels with |φ| ≤ cut on the
+/// requested side(s), clamps every inactive value to ±cut, sets the background to cut and prunes
+/// leaves left without active voxels into tiles of the right sign.
+void pruneBand(openvdb::FloatGrid& grid, float cut, Side side);
+
+/// Rough count of active voxels for a band of `band` world units at `voxel`: area·(2·band/h + 6)/h²
+/// (one side: band/h + 6). Used to refuse absurd requests before any work.
+double estimateBandVoxels(const Surface& surface, double voxel, double band, Side side);
+
+} // namespace eiko::field

@@ -1,0 +1,261 @@
+// eikomesh — OpenFOAM polyMesh writer (points, faces, owner, neighbour, boundary; ascii).
+// Format: OpenFOAM user guide §5.1 "Mesh description" (v1912): faces are ordered internal first in
+// upper-triangular order, then boundary faces grouped by patch; a face's normal (right-hand rule)
+// points from owner to neighbour, out of the domain on the boundary; owner < neighbour.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "io/MeshIO.h"
+
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/Log.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace eiko {
+
+namespace {
+
+/// Outward faces per cell kind, HybridMesh node order (same tables as mesh/MeshCheck.cpp).
+struct Faces {
+    int n;
+    int size[6];
+    int node[6][4];
+};
+const Faces& outwardFaces(CellType t)
+{
+    static const Faces tet = {4, {3, 3, 3, 3}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+    static const Faces pyr = {5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+    static const Faces wedge = {5, {3, 3, 4, 4, 4}, {{0, 2, 1}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}}};
+    static const Faces hex = {6, {4, 4, 4, 4, 4, 4},
+                              {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+    switch (t) {
+    case CellType::Tet: return tet;
+    case CellType::Pyramid: return pyr;
+    case CellType::Wedge: return wedge;
+    case CellType::Hex: return hex;
+    }
+    return tet;
+}
+
+using Key = std::array<std::int32_t, 4>;
+struct KeyHash {
+    std::size_t operator()(const Key& k) const
+    {
+        std::uint64_t h = 1469598103934665603ull;
+        for (auto x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+Key keyOf(const std::int32_t* v, int n)
+{
+    Key k{-1, -1, -1, -1};
+    std::copy(v, v + n, k.begin());
+    std::sort(k.begin(), k.begin() + n);
+    return k;
+}
+
+struct Face {
+    std::array<std::int32_t, 4> v; ///< oriented out of the owner
+    std::int32_t owner = -1, neighbour = -1;
+    std::int32_t patch = -1;
+};
+
+void header(std::ostream& o, const char* cls, const char* object, const std::string& note = {})
+{
+    o << "/*--------------------------------*- C++ -*----------------------------------*\\\n"
+         "  written by eikomesh\n"
+         "\\*---------------------------------------------------------------------------*/\n"
+         "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       "
+      << cls << ";\n";
+    if (!note.empty()) o << "    note        \"" << note << "\";\n";
+    o << "    location    \"constant/polyMesh\";\n    object      " << object << ";\n}\n\n";
+}
+
+void writeLabels(std::ostream& o, const std::vector<std::int32_t>& v)
+{
+    o << v.size() << "\n(\n";
+    char buf[32];
+    for (auto x : v) {
+        char* p = std::to_chars(buf, buf + sizeof buf, x).ptr;
+        *p++ = '\n';
+        o.write(buf, p - buf);
+    }
+    o << ")\n";
+}
+
+void writeControlDict(const std::string& path)
+{
+    writeFileAtomically(path, [](std::ofstream& o) {
+        o << "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       dictionary;\n"
+             "    object      controlDict;\n}\n\n"
+             "application     simpleFoam;\nstartFrom       startTime;\nstartTime       0;\nstopAt          endTime;\n"
+             "endTime         1;\ndeltaT          1;\nwriteControl    timeStep;\nwriteInterval   1;\n"
+             "purgeWrite      0;\nwriteFormat     ascii;\nwritePrecision  12;\nwriteCompression off;\n"
+             "timeFormat      general;\ntimePrecision   6;\nrunTimeModifiable false;\n";
+    });
+}
+
+} // namespace
+
+std::string foamPatchType(const std::string& name)
+{
+    std::string n = name;
+    for (auto& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* w : {"inlet", "outlet", "farfield", "far_field", "freestream", "inflow", "outflow",
+                          "atmosphere", "open", "ambient"})
+        if (n.find(w) != std::string::npos) return "patch";
+    return "wall";
+}
+
+void writeFoamCase(const HybridMesh& mesh, const std::string& path)
+{
+    std::string p = path;
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    const bool polyMeshOnly = fs::path(p).filename() == "polyMesh";
+    const std::string polyDir = polyMeshOnly ? p : p + "/constant/polyMesh";
+
+    // --- faces: the first cell to see a face owns it (cells are visited in order, so owner < neighbour)
+    std::unordered_map<Key, std::int64_t, KeyHash> seen;
+    seen.reserve(mesh.numCells() * 3);
+    std::vector<Face> faces;
+    faces.reserve(mesh.numCells() * 3);
+    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
+        const auto& T = outwardFaces(mesh.cellType[c]);
+        const auto* cv = mesh.cell(c);
+        for (int f = 0; f < T.n; ++f) {
+            std::int32_t v[4] = {-1, -1, -1, -1};
+            for (int k = 0; k < T.size[f]; ++k) v[k] = cv[T.node[f][k]];
+            const Key key = keyOf(v, T.size[f]);
+            auto [it, fresh] = seen.emplace(key, static_cast<std::int64_t>(faces.size()));
+            if (fresh) {
+                faces.push_back({{v[0], v[1], v[2], v[3]}, static_cast<std::int32_t>(c), -1, -1});
+            } else {
+                Face& F = faces[it->second];
+                if (F.neighbour >= 0)
+                    throw MeshingError("OpenFOAM writer: a face is shared by 3+ cells (cell " + std::to_string(c) +
+                                       "); run `eikomesh check`");
+                if (F.owner == static_cast<std::int32_t>(c))
+                    throw MeshingError("OpenFOAM writer: cell " + std::to_string(c) + " has two equal faces");
+                F.neighbour = static_cast<std::int32_t>(c);
+            }
+        }
+    }
+    std::unordered_map<Key, std::int32_t, KeyHash> bpatch;
+    bpatch.reserve(mesh.boundaryFaces.size());
+    for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b)
+        bpatch[keyOf(mesh.boundaryFaces[b].data(), Surface::arity(mesh.boundaryFaces[b]))] = mesh.boundaryPatch[b];
+
+    std::vector<std::string> patchNames = mesh.patchNames;
+    std::int32_t defaultPatch = -1;
+    std::size_t numDefault = 0, numInternal = 0;
+    for (auto& F : faces) {
+        if (F.neighbour >= 0) {
+            ++numInternal;
+            continue;
+        }
+        auto it = bpatch.find(keyOf(F.v.data(), F.v[3] >= 0 ? 4 : 3));
+        if (it != bpatch.end()) {
+            F.patch = it->second;
+        } else {
+            if (defaultPatch < 0) {
+                patchNames.push_back("defaultFaces");
+                defaultPatch = static_cast<std::int32_t>(patchNames.size() - 1);
+            }
+            F.patch = defaultPatch;
+            ++numDefault;
+        }
+    }
+    if (numDefault)
+        logWarning("OpenFOAM writer: " + std::to_string(numDefault) +
+                   " cell faces are on no boundary patch; written to patch 'defaultFaces'");
+
+    // Internal faces by (owner, neighbour), then boundary faces by patch (stable: keeps cell order).
+    std::stable_sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) {
+        const bool ai = a.neighbour >= 0, bi = b.neighbour >= 0;
+        if (ai != bi) return ai;
+        if (ai) return a.owner != b.owner ? a.owner < b.owner : a.neighbour < b.neighbour;
+        return a.patch < b.patch;
+    });
+    std::vector<std::size_t> patchStart(patchNames.size(), 0), patchSize(patchNames.size(), 0);
+    for (std::size_t f = numInternal; f < faces.size(); ++f) ++patchSize[faces[f].patch];
+    std::size_t start = numInternal;
+    for (std::size_t p = 0; p < patchNames.size(); ++p) patchStart[p] = start, start += patchSize[p];
+
+    const std::string note = "nPoints:" + std::to_string(mesh.numPoints()) + "  nCells:" + std::to_string(mesh.numCells()) +
+                             "  nFaces:" + std::to_string(faces.size()) + "  nInternalFaces:" + std::to_string(numInternal);
+
+    writeDirectoryAtomically(polyDir, [&](const std::string& dir) {
+        writeFileAtomically(dir + "/points", [&](std::ofstream& o) {
+            header(o, "vectorField", "points");
+            o << mesh.numPoints() << "\n(\n";
+            char buf[128];
+            for (const auto& q : mesh.points) {
+                char* e = buf;
+                *e++ = '(';
+                for (int k = 0; k < 3; ++k) {
+                    e = std::to_chars(e, buf + sizeof buf, q[k]).ptr;
+                    *e++ = k < 2 ? ' ' : ')';
+                }
+                *e++ = '\n';
+                o.write(buf, e - buf);
+            }
+            o << ")\n";
+        });
+        writeFileAtomically(dir + "/faces", [&](std::ofstream& o) {
+            header(o, "faceList", "faces");
+            o << faces.size() << "\n(\n";
+            char buf[128];
+            for (const auto& F : faces) {
+                const int n = F.v[3] >= 0 ? 4 : 3;
+                char* e = buf;
+                *e++ = static_cast<char>('0' + n);
+                *e++ = '(';
+                for (int k = 0; k < n; ++k) {
+                    e = std::to_chars(e, buf + sizeof buf, F.v[k]).ptr;
+                    *e++ = k + 1 < n ? ' ' : ')';
+                }
+                *e++ = '\n';
+                o.write(buf, e - buf);
+            }
+            o << ")\n";
+        });
+        writeFileAtomically(dir + "/owner", [&](std::ofstream& o) {
+            header(o, "labelList", "owner", note);
+            std::vector<std::int32_t> v(faces.size());
+            for (std::size_t f = 0; f < faces.size(); ++f) v[f] = faces[f].owner;
+            writeLabels(o, v);
+        });
+        writeFileAtomically(dir + "/neighbour", [&](std::ofstream& o) {
+            header(o, "labelList", "neighbour", note);
+            std::vector<std::int32_t> v(numInternal);
+            for (std::size_t f = 0; f < numInternal; ++f) v[f] = faces[f].neighbour;
+            writeLabels(o, v);
+        });
+        writeFileAtomically(dir + "/boundary", [&](std::ofstream& o) {
+            header(o, "polyBoundaryMesh", "boundary");
+            o << patchNames.size() << "\n(\n";
+            for (std::size_t q = 0; q < patchNames.size(); ++q) {
+                const std::string type = foamPatchType(patchNames[q]);
+                o << "    " << patchNames[q] << "\n    {\n        type            " << type << ";\n";
+                if (type == "wall") o << "        inGroups        List<word> 1(wall);\n";
+                o << "        nFaces          " << patchSize[q] << ";\n        startFace       " << patchStart[q]
+                  << ";\n    }\n";
+            }
+            o << ")\n";
+        });
+    });
+    if (!polyMeshOnly) {
+        fs::create_directories(p + "/system");
+        if (!fs::exists(p + "/system/controlDict")) writeControlDict(p + "/system/controlDict");
+    }
+}
+
+} // namespace eiko

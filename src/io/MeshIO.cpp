@@ -1,0 +1,803 @@
+// eikomesh — volume mesh writers and readers: VTK XML UnstructuredGrid (ascii), Gmsh MSH 4.1 and 2.2,
+// SU2 native. Formats: VTK file formats (kitware.com, "VTK File Formats", XML UnstructuredGrid);
+// Gmsh reference manual §10 "File formats" (MSH 4.1 and legacy 2.2); SU2 mesh file documentation
+// (su2code.github.io, "Mesh File"). SU2 and VTK number wedge nodes with the base triangle's normal
+// pointing away from the top; HybridMesh (and Gmsh) towards it, hence the wedge permutation.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "io/MeshIO.h"
+
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace eiko {
+
+namespace {
+
+// --- streaming helpers --------------------------------------------------------------------------
+
+/// Appends numbers to a line buffer with std::to_chars (shortest round-trip form for doubles).
+struct Line {
+    char buf[512];
+    char* p = buf;
+    Line& num(double x)
+    {
+        p = std::to_chars(p, buf + sizeof buf, x).ptr;
+        *p++ = ' ';
+        return *this;
+    }
+    Line& num(long long x)
+    {
+        p = std::to_chars(p, buf + sizeof buf, x).ptr;
+        *p++ = ' ';
+        return *this;
+    }
+    Line& num(int x) { return num(static_cast<long long>(x)); }
+    Line& str(const char* s)
+    {
+        const std::size_t n = std::strlen(s);
+        std::memcpy(p, s, n);
+        p += n;
+        return *this;
+    }
+    void flush(std::ostream& o)
+    {
+        if (p > buf && p[-1] == ' ') --p;
+        *p++ = '\n';
+        o.write(buf, p - buf);
+        p = buf;
+    }
+};
+
+/// HybridMesh -> VTK/SU2 local node order (an involution: the same map goes back).
+const int* toVtkOrder(CellType t)
+{
+    static const int wedge[6] = {0, 2, 1, 3, 5, 4};
+    static const int identity[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    return t == CellType::Wedge ? wedge : identity;
+}
+
+int vtkType(CellType t)
+{
+    switch (t) {
+    case CellType::Tet: return 10;
+    case CellType::Pyramid: return 14;
+    case CellType::Wedge: return 13;
+    case CellType::Hex: return 12;
+    }
+    return 0;
+}
+bool fromVtkType(int code, CellType& t)
+{
+    switch (code) {
+    case 10: t = CellType::Tet; return true;
+    case 14: t = CellType::Pyramid; return true;
+    case 13: t = CellType::Wedge; return true;
+    case 12: t = CellType::Hex; return true;
+    }
+    return false;
+}
+int gmshType(CellType t)
+{
+    switch (t) {
+    case CellType::Tet: return 4;
+    case CellType::Pyramid: return 7;
+    case CellType::Wedge: return 6;
+    case CellType::Hex: return 5;
+    }
+    return 0;
+}
+
+std::string regionName(Region r) { return r == kCoreRegion ? "core" : "layer" + std::to_string(r); }
+bool parseRegionName(const std::string& s, Region& r)
+{
+    if (s == "core") return r = kCoreRegion, true;
+    if (s.rfind("layer", 0) == 0 && s.size() > 5) {
+        try {
+            r = static_cast<Region>(std::stoi(s.substr(5)));
+            return true;
+        } catch (...) {
+        }
+    }
+    return false;
+}
+
+std::string lower(std::string s)
+{
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+std::vector<Region> regionsOf(const HybridMesh& m)
+{
+    std::vector<Region> r(m.cellRegion.begin(), m.cellRegion.end());
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    if (r.empty()) r.push_back(kCoreRegion);
+    return r;
+}
+
+Region regionOfCell(const HybridMesh& m, std::size_t c) { return c < m.cellRegion.size() ? m.cellRegion[c] : kCoreRegion; }
+
+std::string gmshName(const std::string& s)
+{
+    std::string o;
+    for (char c : s) o += (c == '"' ? '_' : c);
+    return o;
+}
+
+// --- VTU ----------------------------------------------------------------------------------------
+
+void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<std::string, std::vector<double>>>& cellData)
+{
+    Line L;
+    o << "<?xml version=\"1.0\"?>\n"
+         "<!-- eikomesh hybrid mesh; FieldData carries the boundary patches -->\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+         "<UnstructuredGrid>\n<FieldData>\n";
+    std::string names;
+    for (const auto& n : m.patchNames) names += n + "\n";
+    o << "<DataArray type=\"UInt8\" Name=\"PatchNames\" NumberOfTuples=\"" << names.size() << "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        L.num(static_cast<int>(static_cast<unsigned char>(names[i])));
+        if (i % 32 == 31 || i + 1 == names.size()) L.flush(o);
+    }
+    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"BoundaryFaces\" NumberOfComponents=\"4\" NumberOfTuples=\""
+      << m.boundaryFaces.size() << "\" format=\"ascii\">\n";
+    for (const auto& f : m.boundaryFaces) {
+        for (int k = 0; k < 4; ++k) L.num(f[k]);
+        L.flush(o);
+    }
+    o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"BoundaryPatch\" NumberOfTuples=\"" << m.boundaryPatch.size()
+      << "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < m.boundaryPatch.size(); ++i) {
+        L.num(m.boundaryPatch[i]);
+        if (i % 16 == 15 || i + 1 == m.boundaryPatch.size()) L.flush(o);
+    }
+    o << "</DataArray>\n</FieldData>\n<Piece NumberOfPoints=\"" << m.numPoints() << "\" NumberOfCells=\"" << m.numCells()
+      << "\">\n<Points>\n<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const auto& p : m.points) L.num(p.x()).num(p.y()).num(p.z()).flush(o);
+    o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        const int* ord = toVtkOrder(m.cellType[c]);
+        for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[ord[k]]);
+        L.flush(o);
+    }
+    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        L.num(static_cast<long long>(m.cellOffset[c + 1]));
+        if (c % 16 == 15 || c + 1 == m.numCells()) L.flush(o);
+    }
+    o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        L.num(vtkType(m.cellType[c]));
+        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
+    }
+    o << "</DataArray>\n</Cells>\n<CellData Scalars=\"region\">\n<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        L.num(static_cast<int>(regionOfCell(m, c)));
+        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
+    }
+    o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"patch\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        L.num(c < m.cellPatch.size() ? m.cellPatch[c] : -1);
+        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
+    }
+    o << "</DataArray>\n";
+    for (const auto& [name, values] : cellData) {
+        o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+        for (std::size_t c = 0; c < values.size(); ++c) {
+            L.num(values[c]);
+            if (c % 8 == 7 || c + 1 == values.size()) L.flush(o);
+        }
+        o << "</DataArray>\n";
+    }
+    o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+}
+
+/// Minimal reader for the ascii VTU files writeVtu produces (and ascii VTU in general).
+HybridMesh readVtu(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot open");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string s = ss.str();
+    auto attr = [&](std::size_t tagStart, std::size_t tagEnd, const std::string& name) -> std::string {
+        const std::string key = " " + name + "=\"";
+        const std::size_t a = s.find(key, tagStart);
+        if (a == std::string::npos || a > tagEnd) return {};
+        const std::size_t b = s.find('"', a + key.size());
+        return s.substr(a + key.size(), b - a - key.size());
+    };
+    std::map<std::string, std::vector<double>> arrays;
+    for (std::size_t pos = s.find("<DataArray"); pos != std::string::npos; pos = s.find("<DataArray", pos + 1)) {
+        const std::size_t tagEnd = s.find('>', pos);
+        if (tagEnd == std::string::npos) throw InputError(path, "truncated DataArray tag");
+        const std::string name = attr(pos, tagEnd, "Name");
+        const std::string format = attr(pos, tagEnd, "format");
+        if (format != "ascii") throw InputError(path, "DataArray '" + name + "' is not ascii (only ascii VTU is read)");
+        const std::size_t end = s.find("</DataArray>", tagEnd);
+        if (end == std::string::npos) throw InputError(path, "truncated DataArray '" + name + "'");
+        std::vector<double> v;
+        const char* p = s.data() + tagEnd + 1;
+        const char* e = s.data() + end;
+        while (p < e) {
+            while (p < e && std::isspace(static_cast<unsigned char>(*p))) ++p;
+            if (p >= e) break;
+            double x;
+            auto r = std::from_chars(p, e, x);
+            if (r.ec != std::errc()) throw InputError(path, "bad number in DataArray '" + name + "'");
+            v.push_back(x);
+            p = r.ptr;
+        }
+        arrays[name] = std::move(v);
+    }
+    for (const char* need : {"Points", "connectivity", "offsets", "types"})
+        if (!arrays.count(need)) throw InputError(path, std::string("no '") + need + "' array (not a VTK unstructured grid?)");
+    HybridMesh m;
+    const auto& P = arrays["Points"];
+    if (P.size() % 3) throw InputError(path, "point array length is not a multiple of 3");
+    for (std::size_t i = 0; i + 2 < P.size(); i += 3) m.points.emplace_back(P[i], P[i + 1], P[i + 2]);
+    const auto &conn = arrays["connectivity"], &off = arrays["offsets"], &types = arrays["types"];
+    if (off.size() != types.size()) throw InputError(path, "offsets and types differ in length");
+    const std::vector<double>* region = arrays.count("region") ? &arrays["region"] : nullptr;
+    const std::vector<double>* patch = arrays.count("patch") ? &arrays["patch"] : nullptr;
+    std::size_t start = 0;
+    for (std::size_t c = 0; c < types.size(); ++c) {
+        CellType t;
+        if (!fromVtkType(static_cast<int>(types[c]), t))
+            throw InputError(path, "cell " + std::to_string(c) + ": VTK type " + std::to_string(int(types[c])) + " is not a tet/pyramid/wedge/hex");
+        const auto end = static_cast<std::size_t>(off[c]);
+        if (end != start + static_cast<std::size_t>(cellNodeCount(t)) || end > conn.size())
+            throw InputError(path, "cell " + std::to_string(c) + ": offsets do not match its type");
+        std::int32_t n[8];
+        const int* ord = toVtkOrder(t);
+        for (int k = 0; k < cellNodeCount(t); ++k) n[ord[k]] = static_cast<std::int32_t>(conn[start + k]);
+        m.addCell(t, n, region && c < region->size() ? static_cast<Region>((*region)[c]) : kCoreRegion,
+                  patch && c < patch->size() ? static_cast<std::int32_t>((*patch)[c]) : -1);
+        start = end;
+    }
+    if (arrays.count("PatchNames")) {
+        std::string names;
+        for (double c : arrays["PatchNames"]) names += static_cast<char>(static_cast<int>(c));
+        std::istringstream ns(names);
+        for (std::string line; std::getline(ns, line);) m.patchNames.push_back(line);
+    }
+    if (arrays.count("BoundaryFaces")) {
+        const auto& bf = arrays["BoundaryFaces"];
+        for (std::size_t i = 0; i + 3 < bf.size(); i += 4)
+            m.boundaryFaces.push_back({static_cast<std::int32_t>(bf[i]), static_cast<std::int32_t>(bf[i + 1]),
+                                       static_cast<std::int32_t>(bf[i + 2]), static_cast<std::int32_t>(bf[i + 3])});
+    }
+    if (arrays.count("BoundaryPatch"))
+        for (double p : arrays["BoundaryPatch"]) m.boundaryPatch.push_back(static_cast<std::int32_t>(p));
+    m.boundaryPatch.resize(m.boundaryFaces.size(), 0);
+    return m;
+}
+
+// --- Gmsh ---------------------------------------------------------------------------------------
+
+void writeMsh4(const HybridMesh& m, std::ostream& o)
+{
+    Line L;
+    const auto regions = regionsOf(m);
+    const std::size_t np = m.patchNames.size();
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    if (!m.points.empty()) {
+        lo = hi = m.points[0];
+        for (const auto& p : m.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+    o << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n" << np + regions.size() << "\n";
+    for (std::size_t p = 0; p < np; ++p) o << "2 " << p + 1 << " \"" << gmshName(m.patchNames[p]) << "\"\n";
+    for (std::size_t r = 0; r < regions.size(); ++r) o << "3 " << np + 1 + r << " \"" << regionName(regions[r]) << "\"\n";
+    o << "$EndPhysicalNames\n$Entities\n0 0 " << np << " " << regions.size() << "\n";
+    for (std::size_t p = 0; p < np; ++p)
+        L.num(static_cast<long long>(p + 1)).num(lo.x()).num(lo.y()).num(lo.z()).num(hi.x()).num(hi.y()).num(hi.z())
+            .num(1).num(static_cast<long long>(p + 1)).num(0).flush(o);
+    for (std::size_t r = 0; r < regions.size(); ++r)
+        L.num(static_cast<long long>(r + 1)).num(lo.x()).num(lo.y()).num(lo.z()).num(hi.x()).num(hi.y()).num(hi.z())
+            .num(1).num(static_cast<long long>(np + 1 + r)).num(0).flush(o);
+    o << "$EndEntities\n$Nodes\n1 " << m.numPoints() << " 1 " << m.numPoints() << "\n3 1 0 " << m.numPoints() << "\n";
+    for (std::size_t i = 0; i < m.numPoints(); ++i) L.num(static_cast<long long>(i + 1)).flush(o);
+    for (const auto& p : m.points) L.num(p.x()).num(p.y()).num(p.z()).flush(o);
+    o << "$EndNodes\n";
+
+    // Element blocks: (volume entity, cell type), then (surface entity, tri/quad).
+    std::map<std::pair<int, int>, std::vector<std::size_t>> cellBlocks, faceBlocks;
+    std::map<Region, int> regionIndex;
+    for (std::size_t r = 0; r < regions.size(); ++r) regionIndex[regions[r]] = static_cast<int>(r + 1);
+    for (std::size_t c = 0; c < m.numCells(); ++c)
+        cellBlocks[{regionIndex[regionOfCell(m, c)], gmshType(m.cellType[c])}].push_back(c);
+    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f)
+        faceBlocks[{m.boundaryPatch[f] + 1, Surface::isQuad(m.boundaryFaces[f]) ? 3 : 2}].push_back(f);
+    const std::size_t ne = m.numCells() + m.boundaryFaces.size();
+    o << "$Elements\n" << cellBlocks.size() + faceBlocks.size() << " " << ne << " 1 " << ne << "\n";
+    long long tag = 1;
+    for (const auto& [key, cells] : cellBlocks) {
+        o << "3 " << key.first << " " << key.second << " " << cells.size() << "\n";
+        for (auto c : cells) {
+            L.num(tag++);
+            for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[k] + 1);
+            L.flush(o);
+        }
+    }
+    for (const auto& [key, fs] : faceBlocks) {
+        o << "2 " << key.first << " " << key.second << " " << fs.size() << "\n";
+        for (auto f : fs) {
+            L.num(tag++);
+            for (int k = 0; k < Surface::arity(m.boundaryFaces[f]); ++k) L.num(m.boundaryFaces[f][k] + 1);
+            L.flush(o);
+        }
+    }
+    o << "$EndElements\n";
+}
+
+void writeMsh2(const HybridMesh& m, std::ostream& o)
+{
+    Line L;
+    const auto regions = regionsOf(m);
+    const std::size_t np = m.patchNames.size();
+    std::map<Region, int> regionIndex;
+    for (std::size_t r = 0; r < regions.size(); ++r) regionIndex[regions[r]] = static_cast<int>(r);
+    o << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n" << np + regions.size() << "\n";
+    for (std::size_t p = 0; p < np; ++p) o << "2 " << p + 1 << " \"" << gmshName(m.patchNames[p]) << "\"\n";
+    for (std::size_t r = 0; r < regions.size(); ++r) o << "3 " << np + 1 + r << " \"" << regionName(regions[r]) << "\"\n";
+    o << "$EndPhysicalNames\n$Nodes\n" << m.numPoints() << "\n";
+    for (std::size_t i = 0; i < m.numPoints(); ++i)
+        L.num(static_cast<long long>(i + 1)).num(m.points[i].x()).num(m.points[i].y()).num(m.points[i].z()).flush(o);
+    o << "$EndNodes\n$Elements\n" << m.numCells() + m.boundaryFaces.size() << "\n";
+    long long tag = 1;
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        const long long phys = static_cast<long long>(np + 1) + regionIndex[regionOfCell(m, c)];
+        L.num(tag++).num(gmshType(m.cellType[c])).num(2).num(phys).num(phys);
+        for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[k] + 1);
+        L.flush(o);
+    }
+    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f) {
+        const auto& F = m.boundaryFaces[f];
+        const int phys = m.boundaryPatch[f] + 1;
+        L.num(tag++).num(Surface::isQuad(F) ? 3 : 2).num(2).num(phys).num(phys);
+        for (int k = 0; k < Surface::arity(F); ++k) L.num(F[k] + 1);
+        L.flush(o);
+    }
+    o << "$EndElements\n";
+}
+
+/// Token reader over a whole file, for the Gmsh and SU2 readers.
+struct Tokens {
+    std::string path, data;
+    std::size_t pos = 0;
+    explicit Tokens(const std::string& p) : path(p)
+    {
+        std::ifstream in(p, std::ios::binary);
+        if (!in) throw InputError(p, "cannot open");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        data = ss.str();
+    }
+    bool eof()
+    {
+        skip();
+        return pos >= data.size();
+    }
+    void skip()
+    {
+        while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+    }
+    std::string word()
+    {
+        skip();
+        if (pos >= data.size()) throw InputError(path, "unexpected end of file");
+        const std::size_t a = pos;
+        if (data[pos] == '"') {
+            const std::size_t b = data.find('"', pos + 1);
+            if (b == std::string::npos) throw InputError(path, "unterminated string");
+            pos = b + 1;
+            return data.substr(a + 1, b - a - 1);
+        }
+        while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+        return data.substr(a, pos - a);
+    }
+    std::string line()
+    {
+        const std::size_t b = data.find('\n', pos);
+        std::string l = data.substr(pos, b == std::string::npos ? std::string::npos : b - pos);
+        pos = b == std::string::npos ? data.size() : b + 1;
+        return l;
+    }
+    long long integer()
+    {
+        skip();
+        long long x = 0;
+        auto r = std::from_chars(data.data() + pos, data.data() + data.size(), x);
+        if (r.ec != std::errc()) throw InputError(path, "expected an integer near byte " + std::to_string(pos));
+        pos = r.ptr - data.data();
+        return x;
+    }
+    double real()
+    {
+        skip();
+        double x = 0;
+        auto r = std::from_chars(data.data() + pos, data.data() + data.size(), x);
+        if (r.ec != std::errc()) throw InputError(path, "expected a number near byte " + std::to_string(pos));
+        pos = r.ptr - data.data();
+        return x;
+    }
+    void expect(const std::string& w)
+    {
+        const std::string got = word();
+        if (got != w) throw InputError(path, "expected '" + w + "', found '" + got + "'");
+    }
+};
+
+int gmshNodes(int type, CellType& t, bool& volume)
+{
+    volume = true;
+    switch (type) {
+    case 4: t = CellType::Tet; return 4;
+    case 5: t = CellType::Hex; return 8;
+    case 6: t = CellType::Wedge; return 6;
+    case 7: t = CellType::Pyramid; return 5;
+    case 2: volume = false; return 3;
+    case 3: volume = false; return 4;
+    case 15: volume = false; return 1;
+    case 1: volume = false; return 2;
+    }
+    return -1;
+}
+
+HybridMesh readMsh(const std::string& path)
+{
+    Tokens T(path);
+    T.expect("$MeshFormat");
+    const std::string version = T.word();
+    const long long fileType = T.integer();
+    T.integer();
+    T.expect("$EndMeshFormat");
+    if (fileType != 0) throw InputError(path, "binary MSH is not supported (write ascii)");
+    const bool v4 = version.rfind("4", 0) == 0;
+    if (!v4 && version.rfind("2", 0) != 0) throw InputError(path, "MSH version " + version + " is not supported");
+
+    std::map<std::pair<int, long long>, std::string> physNames; // (dim, tag) -> name
+    std::map<long long, long long> surfacePhys, volumePhys;     // v4 entity tag -> physical tag
+    std::unordered_map<long long, std::int32_t> nodeIndex;
+    HybridMesh m;
+    std::map<long long, std::int32_t> patchOfPhys;
+    auto patchFor = [&](long long phys) {
+        auto it = patchOfPhys.find(phys);
+        if (it != patchOfPhys.end()) return it->second;
+        auto nm = physNames.find({2, phys});
+        const std::string name = nm != physNames.end() ? nm->second : "patch" + std::to_string(phys);
+        m.patchNames.push_back(name);
+        const auto id = static_cast<std::int32_t>(m.patchNames.size() - 1);
+        patchOfPhys.emplace(phys, id);
+        return id;
+    };
+    auto regionFor = [&](long long phys) {
+        auto nm = physNames.find({3, phys});
+        Region r = kCoreRegion;
+        if (nm != physNames.end()) parseRegionName(nm->second, r);
+        return r;
+    };
+    auto node = [&](long long tag) {
+        auto it = nodeIndex.find(tag);
+        if (it == nodeIndex.end()) throw InputError(T.path, "element refers to unknown node " + std::to_string(tag));
+        return it->second;
+    };
+    auto addElement = [&](int type, long long phys, const std::vector<long long>& tags) {
+        CellType t;
+        bool volume;
+        const int n = gmshNodes(type, t, volume);
+        std::int32_t v[8];
+        for (int k = 0; k < n; ++k) v[k] = node(tags[k]);
+        if (volume) m.addCell(t, v, regionFor(phys), -1);
+        else if (n == 3 || n == 4) {
+            m.boundaryFaces.push_back({v[0], v[1], v[2], n == 4 ? v[3] : -1});
+            m.boundaryPatch.push_back(patchFor(phys));
+        }
+    };
+
+    while (!T.eof()) {
+        const std::string section = T.word();
+        if (section == "$PhysicalNames") {
+            const long long n = T.integer();
+            for (long long i = 0; i < n; ++i) {
+                const int dim = static_cast<int>(T.integer());
+                const long long tag = T.integer();
+                physNames[{dim, tag}] = T.word();
+            }
+            T.expect("$EndPhysicalNames");
+        } else if (section == "$Entities" && v4) {
+            long long cnt[4];
+            for (auto& c : cnt) c = T.integer();
+            for (int dim = 0; dim < 4; ++dim)
+                for (long long e = 0; e < cnt[dim]; ++e) {
+                    const long long tag = T.integer();
+                    for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) T.real();
+                    const long long nphys = T.integer();
+                    long long phys = 0;
+                    for (long long k = 0; k < nphys; ++k) {
+                        const long long p = T.integer();
+                        if (k == 0) phys = p;
+                    }
+                    if (dim == 2) surfacePhys[tag] = phys;
+                    if (dim == 3) volumePhys[tag] = phys;
+                    if (dim > 0) {
+                        const long long nb = T.integer();
+                        for (long long k = 0; k < nb; ++k) T.integer();
+                    }
+                }
+            T.expect("$EndEntities");
+        } else if (section == "$Nodes") {
+            if (v4) {
+                const long long blocks = T.integer(), total = T.integer();
+                T.integer(), T.integer();
+                m.points.reserve(static_cast<std::size_t>(std::max(0LL, total)));
+                for (long long b = 0; b < blocks; ++b) {
+                    T.integer(), T.integer();
+                    if (T.integer() != 0) throw InputError(path, "parametric nodes are not supported");
+                    const long long n = T.integer();
+                    std::vector<long long> tags(static_cast<std::size_t>(n));
+                    for (auto& t : tags) t = T.integer();
+                    for (auto t : tags) {
+                        const double x = T.real(), y = T.real(), z = T.real();
+                        nodeIndex[t] = static_cast<std::int32_t>(m.points.size());
+                        m.points.emplace_back(x, y, z);
+                    }
+                }
+            } else {
+                const long long n = T.integer();
+                for (long long i = 0; i < n; ++i) {
+                    const long long t = T.integer();
+                    const double x = T.real(), y = T.real(), z = T.real();
+                    nodeIndex[t] = static_cast<std::int32_t>(m.points.size());
+                    m.points.emplace_back(x, y, z);
+                }
+            }
+            T.expect("$EndNodes");
+        } else if (section == "$Elements") {
+            std::vector<long long> tags(8);
+            if (v4) {
+                const long long blocks = T.integer();
+                T.integer(), T.integer(), T.integer();
+                for (long long b = 0; b < blocks; ++b) {
+                    const int dim = static_cast<int>(T.integer());
+                    const long long entity = T.integer();
+                    const int type = static_cast<int>(T.integer());
+                    const long long n = T.integer();
+                    CellType ct;
+                    bool vol;
+                    const int nn = gmshNodes(type, ct, vol);
+                    if (nn < 0) throw InputError(path, "element type " + std::to_string(type) + " is not supported");
+                    const long long phys = dim == 3 ? volumePhys[entity] : dim == 2 ? surfacePhys[entity] : 0;
+                    for (long long e = 0; e < n; ++e) {
+                        T.integer();
+                        for (int k = 0; k < nn; ++k) tags[k] = T.integer();
+                        if (dim >= 2) addElement(type, phys, tags);
+                    }
+                }
+            } else {
+                const long long n = T.integer();
+                for (long long e = 0; e < n; ++e) {
+                    T.integer();
+                    const int type = static_cast<int>(T.integer());
+                    const long long ntags = T.integer();
+                    long long phys = 0;
+                    for (long long k = 0; k < ntags; ++k) {
+                        const long long t = T.integer();
+                        if (k == 0) phys = t;
+                    }
+                    CellType ct;
+                    bool vol;
+                    const int nn = gmshNodes(type, ct, vol);
+                    if (nn < 0) throw InputError(path, "element type " + std::to_string(type) + " is not supported");
+                    for (int k = 0; k < nn; ++k) tags[k] = T.integer();
+                    if (vol || nn >= 3) addElement(type, phys, tags);
+                }
+            }
+            T.expect("$EndElements");
+        } else if (!section.empty() && section[0] == '$') {
+            const std::string end = "$End" + section.substr(1);
+            const std::size_t e = T.data.find(end, T.pos);
+            if (e == std::string::npos) throw InputError(path, "section " + section + " is not closed");
+            T.pos = e + end.size();
+        } else {
+            throw InputError(path, "unexpected '" + section + "'");
+        }
+    }
+    return m;
+}
+
+// --- SU2 ----------------------------------------------------------------------------------------
+
+void writeSu2(const HybridMesh& m, std::ostream& o)
+{
+    Line L;
+    o << "% eikomesh hybrid mesh\nNDIME= 3\nNELEM= " << m.numCells() << "\n";
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        const int* ord = toVtkOrder(m.cellType[c]);
+        L.num(vtkType(m.cellType[c]));
+        for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[ord[k]]);
+        L.num(static_cast<long long>(c)).flush(o);
+    }
+    o << "NPOIN= " << m.numPoints() << "\n";
+    for (std::size_t i = 0; i < m.numPoints(); ++i)
+        L.num(m.points[i].x()).num(m.points[i].y()).num(m.points[i].z()).num(static_cast<long long>(i)).flush(o);
+    std::vector<std::vector<std::size_t>> byPatch(m.patchNames.size());
+    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f) byPatch.at(m.boundaryPatch[f]).push_back(f);
+    std::size_t nonEmpty = 0;
+    for (const auto& b : byPatch) nonEmpty += !b.empty();
+    o << "NMARK= " << nonEmpty << "\n";
+    for (std::size_t p = 0; p < byPatch.size(); ++p) {
+        if (byPatch[p].empty()) continue;
+        o << "MARKER_TAG= " << m.patchNames[p] << "\nMARKER_ELEMS= " << byPatch[p].size() << "\n";
+        for (auto f : byPatch[p]) {
+            const auto& F = m.boundaryFaces[f];
+            L.num(Surface::isQuad(F) ? 9 : 5);
+            for (int k = 0; k < Surface::arity(F); ++k) L.num(F[k]);
+            L.flush(o);
+        }
+    }
+}
+
+HybridMesh readSu2(const std::string& path)
+{
+    Tokens T(path);
+    HybridMesh m;
+    auto key = [&](const std::string& w, const std::string& k) { return w.rfind(k, 0) == 0; };
+    // "KEY= value" may come with or without a space after '='.
+    auto valueAfter = [&](const std::string& w, const std::string& k) -> long long {
+        const std::string rest = w.substr(k.size());
+        if (!rest.empty()) return std::stoll(rest);
+        return T.integer();
+    };
+    std::vector<std::pair<CellType, std::array<std::int32_t, 8>>> cells;
+    while (!T.eof()) {
+        T.skip();
+        if (T.data[T.pos] == '%') {
+            T.line();
+            continue;
+        }
+        const std::string w = T.word();
+        if (key(w, "NDIME=")) {
+            if (valueAfter(w, "NDIME=") != 3) throw InputError(path, "only 3-D SU2 meshes are read");
+        } else if (key(w, "NELEM=")) {
+            const long long n = valueAfter(w, "NELEM=");
+            for (long long e = 0; e < n; ++e) {
+                CellType t;
+                const int code = static_cast<int>(T.integer());
+                if (!fromVtkType(code, t)) throw InputError(path, "element type " + std::to_string(code) + " is not supported");
+                std::int32_t v[8];
+                const int* ord = toVtkOrder(t);
+                for (int k = 0; k < cellNodeCount(t); ++k) v[ord[k]] = static_cast<std::int32_t>(T.integer());
+                T.line(); // the optional element index
+                m.addCell(t, v, kCoreRegion, -1);
+            }
+        } else if (key(w, "NPOIN=")) {
+            const long long n = valueAfter(w, "NPOIN=");
+            T.line(); // may carry a second count (halo points)
+            for (long long i = 0; i < n; ++i) {
+                const double x = T.real(), y = T.real(), z = T.real();
+                T.line();
+                m.points.emplace_back(x, y, z);
+            }
+        } else if (key(w, "NMARK=")) {
+            valueAfter(w, "NMARK=");
+        } else if (key(w, "MARKER_TAG=")) {
+            std::string name = w.substr(11);
+            if (name.empty()) name = T.word();
+            m.patchNames.push_back(name);
+            const std::string e = T.word();
+            if (!key(e, "MARKER_ELEMS=")) throw InputError(path, "expected MARKER_ELEMS= after MARKER_TAG= " + name);
+            const long long n = valueAfter(e, "MARKER_ELEMS=");
+            for (long long i = 0; i < n; ++i) {
+                const long long code = T.integer();
+                const int nn = code == 5 ? 3 : code == 9 ? 4 : -1;
+                if (nn < 0) throw InputError(path, "marker element type " + std::to_string(code) + " is not supported");
+                Surface::Face F{-1, -1, -1, -1};
+                for (int k = 0; k < nn; ++k) F[k] = static_cast<std::int32_t>(T.integer());
+                m.boundaryFaces.push_back(F);
+                m.boundaryPatch.push_back(static_cast<std::int32_t>(m.patchNames.size() - 1));
+            }
+        } else {
+            throw InputError(path, "unexpected '" + w + "'");
+        }
+    }
+    return m;
+}
+
+void validateForWrite(const HybridMesh& m)
+{
+    if (m.cellOffset.size() != m.numCells() + 1 || m.cellRegion.size() != m.numCells())
+        throw std::invalid_argument("writeMesh: inconsistent HybridMesh cell arrays");
+    if (m.boundaryPatch.size() != m.boundaryFaces.size())
+        throw std::invalid_argument("writeMesh: boundaryPatch and boundaryFaces differ in length");
+    for (auto p : m.boundaryPatch)
+        if (p < 0 || static_cast<std::size_t>(p) >= m.patchNames.size())
+            throw std::invalid_argument("writeMesh: boundary face patch " + std::to_string(p) + " has no name");
+}
+
+} // namespace
+
+std::string meshFormatFor(const std::string& path, const std::string& format)
+{
+    if (!format.empty()) {
+        const std::string f = lower(format);
+        if (f == "vtu" || f == "msh2" || f == "su2" || f == "foam") return f;
+        if (f == "msh" || f == "msh4" || f == "msh41") return "msh";
+        if (f == "openfoam" || f == "polymesh") return "foam";
+        throw InputError(path, "unknown mesh format '" + format + "' (vtu, msh, msh2, su2, foam)");
+    }
+    std::string p = path;
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    const fs::path fp(p);
+    const std::string ext = lower(fp.extension().string());
+    if (fp.filename() == "polyMesh" || ext.empty()) return "foam";
+    if (ext == ".vtu") return "vtu";
+    if (ext == ".msh") return "msh";
+    if (ext == ".su2") return "su2";
+    throw InputError(path, "unknown mesh file extension '" + ext + "' (.vtu, .msh, .su2, or a directory for OpenFOAM)");
+}
+
+void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format,
+               const std::vector<std::pair<std::string, std::vector<double>>>& cellData)
+{
+    const std::string f = meshFormatFor(path, format);
+    validateForWrite(mesh);
+    for (const auto& [name, v] : cellData)
+        if (v.size() != mesh.numCells())
+            throw std::invalid_argument("writeMesh: cell field '" + name + "' has " + std::to_string(v.size()) +
+                                        " values for " + std::to_string(mesh.numCells()) + " cells");
+    if (f == "foam") {
+        writeFoamCase(mesh, path);
+        return;
+    }
+    writeFileAtomically(path, [&](std::ofstream& o) {
+        if (f == "vtu") writeVtu(mesh, o, cellData);
+        else if (f == "msh") writeMsh4(mesh, o);
+        else if (f == "msh2") writeMsh2(mesh, o);
+        else writeSu2(mesh, o);
+    });
+}
+
+HybridMesh readMesh(const std::string& path)
+{
+    if (!fs::exists(path)) throw InputError(path, "no such file");
+    const std::string f = meshFormatFor(path);
+    HybridMesh m;
+    try {
+        if (f == "vtu") m = readVtu(path);
+        else if (f == "msh") m = readMsh(path);
+        else if (f == "su2") m = readSu2(path);
+        else throw InputError(path, "reading OpenFOAM polyMesh is not supported (check it with checkMesh)");
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw InputError(path, e.what());
+    }
+    // Indices must be usable by every consumer.
+    const auto np = static_cast<std::int64_t>(m.points.size());
+    for (auto v : m.cellNodes)
+        if (v < 0 || v >= np) throw InputError(path, "a cell refers to point " + std::to_string(v) + " of " + std::to_string(np));
+    for (const auto& F : m.boundaryFaces)
+        for (int k = 0; k < Surface::arity(F); ++k)
+            if (F[k] < 0 || F[k] >= np) throw InputError(path, "a boundary face refers to a missing point");
+    for (auto p : m.boundaryPatch)
+        if (p < 0 || static_cast<std::size_t>(p) >= m.patchNames.size()) throw InputError(path, "a boundary face has no patch");
+    return m;
+}
+
+} // namespace eiko

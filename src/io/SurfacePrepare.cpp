@@ -1,0 +1,55 @@
+// eikomesh — prepareSurface: the one call the CLI commands use to get a meshable surface.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/SurfaceCheck.h"
+
+#include "common/Error.h"
+#include "common/Log.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace eiko {
+
+Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report)
+{
+    Surface s = readSurface(path, options.read);
+    CheckOptions check;
+    check.selfIntersections = options.checkSelfIntersections;
+    if (options.featureAngle > 0) check.featureAngle = options.featureAngle;
+    {
+        // Orientation can only be fixed on an orientable manifold; other problems are reported below.
+        const SurfaceReport before = checkSurface(s, CheckOptions{false, check.featureAngle});
+        auto has = [&](const char* kind) {
+            return std::any_of(before.problems.begin(), before.problems.end(), [&](const SurfaceProblem& p) { return p.kind == kind; });
+        };
+        const bool wanted = options.fixOrientation && (!before.oriented || !before.outward) && !has("non-manifold-edges");
+        if (wanted || has("inward-shells")) {
+            const std::size_t flipped = fixOrientation(s);
+            if (wanted) logInfo(path + ": --fix-orientation flipped " + std::to_string(flipped) + " faces");
+            else logWarning(path + ": flipped " + std::to_string(flipped) + " faces of inward-oriented shells");
+        }
+    }
+    if (options.featureAngle > 0 && s.numPatches() <= 1) {
+        const std::size_t n = splitPatchesByFeatureAngle(s, options.featureAngle);
+        logInfo(path + ": split into " + std::to_string(n) + " patches at feature angle " + std::to_string(options.featureAngle));
+    }
+    SurfaceReport r = checkSurface(s, check);
+    for (const SurfaceProblem& p : r.problems)
+        if (!p.fatal) logWarning(path + ": " + p.message());
+    if (report) *report = r;
+    if (!r.meshable()) {
+        std::ostringstream msg;
+        msg << "cannot be meshed as it is:";
+        for (const SurfaceProblem& p : r.problems) {
+            if (!p.fatal) continue;
+            msg << "\n  " << p.message();
+            for (const std::string& w : p.where) msg << "\n      " << w;
+            if (p.count > p.where.size() && !p.where.empty()) msg << "\n      ...";
+            if (!p.hint.empty()) msg << "\n    hint: " << p.hint;
+        }
+        throw InputError(path, msg.str());
+    }
+    return s;
+}
+
+} // namespace eiko

@@ -1,0 +1,904 @@
+// eikomesh — the layers stage: eikonal normals, RK4 marching, thickness limiting, stitching.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Wang & Murgie, IMR 2006, §3 steps 2–4 (normals n = ∇φ/|∇φ| from the trilinear gradient, marching
+// x_t = F n with F = 1, prisms stitched layer by layer). Beyond the paper (which stops at 3 layers
+// to avoid the zero-volume prisms of its Fig. 11): paths that meet a medial axis are detected
+// (the path turns, or |∇φ| drops below 1 after having been 1), the local total thickness is
+// limited, smoothed over the surface (neighbour ratio ≤ maxThicknessRatio), and the stack is
+// shrunk where a prism corner is invalid or the core surface self-intersects, until it is valid.
+#include "layers/Layers.h"
+
+#include "common/Error.h"
+#include "common/Log.h"
+#include "quality/CellGeometry.h"
+#include "surface/SelfIntersection.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <queue>
+#include <set>
+#include <sstream>
+
+namespace eiko {
+
+namespace {
+
+using Face = Surface::Face;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fmtPoint(const Vec3& p)
+{
+    std::ostringstream o;
+    o.precision(6);
+    o << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    return o.str();
+}
+
+/// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, §5.1.5).
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    const double den = 1.0 / (va + vb + vc);
+    return a + ab * (vb * den) + ac * (vc * den);
+}
+
+/// The surface's adjacency as the layers need it.
+struct Topology {
+    std::vector<std::vector<std::int32_t>> nodeFaces; ///< faces around each point
+    std::vector<char> faceLayered;                    ///< face grows layers
+    std::vector<std::int32_t> wallId;                 ///< point -> wall index, -1 when no layers
+    std::vector<std::int32_t> wallNodes;              ///< wall index -> point
+    std::vector<char> rim;                            ///< point on a layered and a no-layer face
+    std::vector<std::vector<std::int32_t>> wallNbr;   ///< wall index -> neighbouring wall indices
+    std::vector<std::array<std::int32_t, 4>> faceAcross; ///< per face and edge (i, i+1): other face
+};
+
+Topology buildTopology(const Surface& s, const std::vector<char>& patchNoLayers)
+{
+    Topology t;
+    const std::size_t np = s.numPoints(), nf = s.numFaces();
+    t.nodeFaces.resize(np);
+    t.faceLayered.resize(nf);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Face& q = s.faces[f];
+        const int p = s.facePatch.size() > f ? s.facePatch[f] : 0;
+        t.faceLayered[f] = !(p >= 0 && std::size_t(p) < patchNoLayers.size() && patchNoLayers[p]);
+        for (int i = 0; i < Surface::arity(q); ++i) t.nodeFaces[q[i]].push_back(std::int32_t(f));
+    }
+    t.wallId.assign(np, -1);
+    t.rim.assign(np, 0);
+    for (std::size_t i = 0; i < np; ++i) {
+        bool lay = false, no = false;
+        for (auto f : t.nodeFaces[i]) (t.faceLayered[f] ? lay : no) = true;
+        if (lay) {
+            t.wallId[i] = std::int32_t(t.wallNodes.size());
+            t.wallNodes.push_back(std::int32_t(i));
+        }
+        t.rim[i] = lay && no;
+    }
+    // edges -> faces
+    std::map<std::pair<std::int32_t, std::int32_t>, std::vector<std::int32_t>> edges;
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        for (int i = 0; i < m; ++i) {
+            std::int32_t a = q[i], b = q[(i + 1) % m];
+            edges[{std::min(a, b), std::max(a, b)}].push_back(std::int32_t(f));
+        }
+    }
+    t.faceAcross.assign(nf, {-1, -1, -1, -1});
+    t.wallNbr.resize(t.wallNodes.size());
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        for (int i = 0; i < m; ++i) {
+            std::int32_t a = q[i], b = q[(i + 1) % m];
+            const auto& fs = edges[{std::min(a, b), std::max(a, b)}];
+            for (auto g : fs)
+                if (g != std::int32_t(f)) t.faceAcross[f][i] = g;
+        }
+    }
+    for (const auto& [e, fs] : edges) {
+        bool lay = false;
+        for (auto f : fs) lay = lay || t.faceLayered[f];
+        if (!lay) continue;
+        const auto wa = t.wallId[e.first], wb = t.wallId[e.second];
+        if (wa >= 0 && wb >= 0) {
+            t.wallNbr[wa].push_back(wb);
+            t.wallNbr[wb].push_back(wa);
+        }
+    }
+    return t;
+}
+
+/// How one wall node moves.
+struct Guide {
+    Vec3 x0 = Vec3::Zero();
+    Vec3 dir = Vec3::Zero();  ///< initial direction (and the whole path when straight)
+    bool straight = false;    ///< field unusable at the node: a straight path along dir
+    int slide = 0;            ///< rim node: 1 = stay in the plane ⟂ slideN, 2 = along the line slideN
+    Vec3 slideN = Vec3::Zero();
+    std::vector<std::int32_t> slidePatches; ///< no-layer patches the node must stay on
+};
+
+/// Marching velocity at x: ±∇φ/|∇φ| (sign = +1 outward / Out, −1 inward / In), restricted to the
+/// no-layer patch's tangent plane (or line) for rim nodes. `prev` is used where ∇φ vanishes.
+bool velocity(const FieldSampler& field, double sign, const Guide& g, const Vec3& x, const Vec3& prev,
+              Vec3& v, double& gn)
+{
+    if (g.straight) {
+        v = g.dir;
+        gn = 1;
+        return true;
+    }
+    double phi = 0;
+    Vec3 grad;
+    if (!field(x, phi, grad) || !grad.allFinite()) return false;
+    gn = grad.norm();
+    v = gn > 1e-12 ? Vec3(sign * grad / gn) : prev;
+    if (g.slide == 1) v -= v.dot(g.slideN) * g.slideN;
+    else if (g.slide == 2) v = v.dot(g.slideN) * g.slideN;
+    const double l = v.norm();
+    if (l < 1e-6) v = prev;
+    else v /= l;
+    return true;
+}
+
+/// RK4 march of one node along the velocity field, recording x at arc lengths targets[0..n) exactly
+/// (each gap split into ≥ 2 equal steps no longer than hmax). With `detect`, stops where the path
+/// meets a medial axis: it turns by more than 35° from its start direction, or |∇φ| falls below 0.6
+/// after having reached 0.9. Returns the number of targets reached; sStop = arc length of the stop
+/// (kInf when all were reached), bandExit = stopped because the field was not available.
+int marchNode(const FieldSampler& field, double sign, const Guide& g, const double* targets, int n,
+              double hmax, Vec3* out, bool detect, double& sStop, bool& bandExit)
+{
+    static const double kTurn = std::cos(35.0 * 3.14159265358979323846 / 180.0);
+    sStop = kInf;
+    bandExit = false;
+    Vec3 x = g.x0, v;
+    double gn = 0, s = 0;
+    if (!velocity(field, sign, g, x, g.dir, v, gn)) {
+        sStop = 0;
+        bandExit = true;
+        return 0;
+    }
+    if (g.straight || v.dot(g.dir) < 0.5) v = g.dir; // start along the validated node direction
+    const Vec3 v0 = v;
+    double gnMax = gn;
+    for (int k = 0; k < n; ++k) {
+        const double gap = targets[k] - s;
+        const int m = std::max(2, static_cast<int>(std::ceil(gap / hmax)));
+        const double h = gap / m;
+        for (int i = 0; i < m; ++i) {
+            Vec3 k2, k3, k4, vn;
+            double g2, g3, g4, gnn;
+            const Vec3& k1 = v;
+            if (!velocity(field, sign, g, x + 0.5 * h * k1, k1, k2, g2) ||
+                !velocity(field, sign, g, x + 0.5 * h * k2, k2, k3, g3) ||
+                !velocity(field, sign, g, x + h * k3, k3, k4, g4)) {
+                sStop = s;
+                bandExit = true;
+                return k;
+            }
+            const Vec3 xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            if (!velocity(field, sign, g, xn, k4, vn, gnn)) {
+                sStop = s;
+                bandExit = true;
+                return k;
+            }
+            x = xn;
+            v = vn;
+            s = i + 1 == m ? targets[k] : s + h;
+            if (detect) {
+                gnMax = std::max(gnMax, gnn);
+                if (v.dot(v0) < kTurn || (gnMax >= 0.9 && gnn < 0.6)) {
+                    sStop = s;
+                    return k;
+                }
+            }
+        }
+        out[k] = x;
+    }
+    return n;
+}
+
+/// A direction seen from every face around a node: starts from the angle-weighted mean of the unit
+/// fluid-side face normals and tilts towards the worst face until min dot ≥ 0.2 (or 60 rounds).
+Vec3 visibilityNormal(const std::vector<Vec3>& normals, const std::vector<double>& weights)
+{
+    Vec3 n = Vec3::Zero();
+    for (std::size_t i = 0; i < normals.size(); ++i) n += weights[i] * normals[i];
+    if (n.norm() < 1e-12) n = normals.front();
+    n.normalize();
+    for (int it = 0; it < 60; ++it) {
+        std::size_t worst = 0;
+        double md = kInf;
+        for (std::size_t i = 0; i < normals.size(); ++i)
+            if (normals[i].dot(n) < md) md = normals[i].dot(n), worst = i;
+        if (md >= 0.2) break;
+        n = (n + 0.25 * normals[worst]).normalized();
+    }
+    return n;
+}
+
+/// Everything the limiter loop works on.
+struct Work {
+    const Surface& s;
+    const FieldSampler& field;
+    const LayerOptions& opt;
+    Topology topo;
+    std::vector<double> d; ///< requested distances
+    double T = 0, sign = 1, hmax = 0;
+    int N = 0, nW = 0, nP = 0;
+    std::vector<Guide> guide;
+    std::vector<double> alpha;     ///< per wall node: share of T
+    std::vector<Vec3> pos;         ///< [k * nW + w], layer k+1
+    std::vector<std::array<std::int32_t, 4>> cellOrder; ///< per face: nodes in cell order (base normal into fluid)
+    std::vector<std::array<double, 4>> cornerSin;       ///< sin of the face angle at each cell-order corner
+    std::vector<Vec3> points;      ///< input points, no-layer interior ones slid
+    std::vector<Vec3> disp;        ///< per point: displacement of no-layer interior nodes
+    std::vector<char> fixedNoLayer; ///< no-layer node on ≥ 2 no-layer patches (kept in place)
+    std::vector<std::vector<std::int32_t>> noLayerNbr; ///< per point: neighbours along no-layer faces
+    std::vector<std::int32_t> patchOfNode; ///< no-layer interior node -> its patch
+    int bandExits = 0, straightNodes = 0;
+
+    Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
+
+    std::int32_t layerId(int k, int w) const { return nP + k * nW + w; } ///< k = 0..N-1 -> layer k+1
+    const Vec3& at(int k, std::int32_t p) const ///< position of point p's node on layer k (0 = wall)
+    {
+        if (k == 0 || topo.wallId[p] < 0) return points[p];
+        return pos[std::size_t(k - 1) * nW + topo.wallId[p]];
+    }
+};
+
+/// Projects q onto the faces of `patch` near point `start` (local search over faces sharing nodes,
+/// expanding while the faces are about as close as the best one).
+Vec3 projectOntoPatch(const Work& W, const Vec3& q, std::int32_t start, std::int32_t patch)
+{
+    const Surface& s = W.s;
+    std::vector<std::int32_t> stack, seen;
+    for (auto f : W.topo.nodeFaces[start])
+        if (s.facePatch[f] == patch) stack.push_back(f);
+    double best = kInf;
+    Vec3 bp = q;
+    while (!stack.empty() && seen.size() < 4000) {
+        const std::int32_t f = stack.back();
+        stack.pop_back();
+        if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
+        seen.push_back(f);
+        const Face& fa = s.faces[f];
+        const Vec3 &a = s.points[fa[0]], &b = s.points[fa[1]], &c = s.points[fa[2]];
+        Vec3 cp = closestOnTriangle(q, a, b, c);
+        if (Surface::isQuad(fa)) {
+            const Vec3 c2 = closestOnTriangle(q, a, c, s.points[fa[3]]);
+            if ((c2 - q).squaredNorm() < (cp - q).squaredNorm()) cp = c2;
+        }
+        const double dd = (cp - q).norm();
+        if (dd < best) best = dd, bp = cp;
+        if (dd <= 1.5 * best + 1e-300)
+            for (int i = 0; i < Surface::arity(fa); ++i)
+                for (auto g : W.topo.nodeFaces[fa[i]])
+                    if (s.facePatch[g] == patch && std::find(seen.begin(), seen.end(), g) == seen.end())
+                        stack.push_back(g);
+    }
+    return bp;
+}
+
+/// Sets up every wall node's guide: the eikonal direction at the node (one per node, also where
+/// patches meet), validated against the fluid-side normals of its faces; a straight path along a
+/// visibility normal where the field is unusable; the sliding constraint on no-layer rims.
+void setupGuides(Work& W)
+{
+    const Surface& s = W.s;
+    W.guide.resize(W.nW);
+    std::atomic<int> straight{0};
+    tbb::parallel_for(0, W.nW, [&](int w) {
+        const std::int32_t p = W.topo.wallNodes[w];
+        Guide& g = W.guide[w];
+        g.x0 = s.points[p];
+        std::vector<Vec3> nrm, wts;
+        std::vector<double> ang;
+        std::map<std::int32_t, Vec3> patchN;
+        for (auto f : W.topo.nodeFaces[p]) {
+            const Vec3 a = s.faceAreaVector(f);
+            if (!W.topo.faceLayered[f]) {
+                auto it = patchN.emplace(s.facePatch[f], Vec3::Zero()).first;
+                it->second += a;
+                continue;
+            }
+            nrm.push_back(W.sign * a.normalized());
+            // corner angle at p
+            const Face& q = s.faces[f];
+            const int m = Surface::arity(q);
+            int i = 0;
+            while (q[i] != p) ++i;
+            const Vec3 e1 = s.points[q[(i + 1) % m]] - g.x0, e2 = s.points[q[(i + m - 1) % m]] - g.x0;
+            ang.push_back(std::atan2(e1.cross(e2).norm(), e1.dot(e2)));
+        }
+        if (!patchN.empty()) {
+            for (auto& [pp, v] : patchN) g.slidePatches.push_back(pp), v.normalize();
+            if (patchN.size() == 1) {
+                g.slide = 1;
+                g.slideN = patchN.begin()->second;
+            } else {
+                auto it = patchN.begin();
+                const Vec3 n1 = it->second, n2 = (++it)->second;
+                const Vec3 l = n1.cross(n2);
+                if (l.norm() > 1e-6) {
+                    g.slide = 2;
+                    g.slideN = l.normalized();
+                } else {
+                    g.slide = 1;
+                    g.slideN = n1;
+                }
+            }
+        }
+        Vec3 vis = visibilityNormal(nrm, ang);
+        auto constrain = [&](Vec3 v) {
+            if (g.slide == 1) v -= v.dot(g.slideN) * g.slideN;
+            else if (g.slide == 2) v = (v.dot(g.slideN) >= 0 ? 1.0 : -1.0) * g.slideN;
+            return v.norm() > 1e-9 ? Vec3(v.normalized()) : v;
+        };
+        vis = constrain(vis);
+        double phi = 0;
+        Vec3 grad;
+        bool ok = W.field(g.x0, phi, grad) && grad.allFinite() && grad.norm() > 1e-12;
+        Vec3 n = ok ? constrain(W.sign * grad.normalized()) : Vec3::Zero();
+        double md = kInf;
+        for (const Vec3& fn : nrm) md = std::min(md, fn.dot(n));
+        if (!ok || n.norm() < 0.5 || md < 0.03) {
+            g.straight = true;
+            g.dir = vis.norm() > 0.5 ? vis : Vec3(nrm.front());
+            ++straight;
+        } else {
+            g.dir = n;
+        }
+    });
+    W.straightNodes = straight;
+}
+
+/// Marches the wall nodes in `which` (all when empty) to their scaled targets α_w d_k. With detect,
+/// lowers α where a path meets a medial axis (gapFraction · s) or leaves the band (0.95 · s).
+/// Returns nodes that could not reach their targets (without detect).
+std::vector<int> marchAll(Work& W, const std::vector<int>& which, bool detect)
+{
+    const int cnt = which.empty() ? W.nW : int(which.size());
+    std::vector<char> failed(cnt, 0);
+    std::atomic<int> exits{0};
+    tbb::parallel_for(0, cnt, [&](int i) {
+        const int w = which.empty() ? i : which[i];
+        std::vector<double> tg(W.N);
+        std::vector<Vec3> out(W.N);
+        for (int k = 0; k < W.N; ++k) tg[k] = W.alpha[w] * W.d[k];
+        double sStop;
+        bool bandExit;
+        const int got = marchNode(W.field, W.sign, W.guide[w], tg.data(), W.N, W.hmax, out.data(), detect,
+                                  sStop, bandExit);
+        if (got < W.N) {
+            if (detect) {
+                const double lim = (bandExit ? 0.95 : W.opt.gapFraction) * sStop / W.T;
+                W.alpha[w] = std::max(std::min(W.alpha[w], lim), W.opt.minThicknessRatio);
+                if (bandExit) ++exits;
+            }
+            failed[i] = 1;
+            return;
+        }
+        for (int k = 0; k < W.N; ++k) W.pos[std::size_t(k) * W.nW + w] = out[k];
+    });
+    W.bandExits += exits;
+    std::vector<int> f;
+    for (int i = 0; i < cnt; ++i)
+        if (failed[i]) f.push_back(which.empty() ? i : which[i]);
+    return f;
+}
+
+/// Limits α so that neighbouring wall nodes differ by at most maxThicknessRatio (Dijkstra on the
+/// multiplicative metric: α_j ≤ ratio · α_i over every edge). Returns the nodes it lowered.
+std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
+{
+    const double r = std::max(1.0 + 1e-9, W.opt.maxThicknessRatio);
+    using QE = std::pair<double, int>;
+    std::priority_queue<QE, std::vector<QE>, std::greater<QE>> q;
+    for (int w = 0; w < W.nW; ++w)
+        if (W.alpha[w] < 1.0) q.push({W.alpha[w], w});
+    while (!q.empty()) {
+        auto [a, w] = q.top();
+        q.pop();
+        if (a > W.alpha[w]) continue;
+        for (int nb : W.topo.wallNbr[w]) {
+            if (W.alpha[nb] > a * r * (1 + 1e-12)) {
+                W.alpha[nb] = a * r;
+                changed[nb] = 1;
+                q.push({W.alpha[nb], nb});
+            }
+        }
+    }
+    std::vector<int> out;
+    for (int w = 0; w < W.nW; ++w)
+        if (changed[w]) out.push_back(w);
+    return out;
+}
+
+/// Rim nodes: every layer position projected back onto its no-layer patch(es) (alternating
+/// projections where two meet). No-layer interior nodes: harmonic (Gauss–Seidel, uniform weights)
+/// interpolation of the rim's top-layer displacement, projected back onto their patch.
+void slideNoLayerPatches(Work& W)
+{
+    if (W.N == 0) return;
+    tbb::parallel_for(0, W.nW, [&](int w) {
+        const Guide& g = W.guide[w];
+        if (g.slidePatches.empty()) return;
+        const std::int32_t p = W.topo.wallNodes[w];
+        for (int k = 0; k < W.N; ++k) {
+            Vec3& x = W.pos[std::size_t(k) * W.nW + w];
+            const int rounds = g.slidePatches.size() > 1 ? 8 : 1;
+            for (int r = 0; r < rounds; ++r)
+                for (auto pp : g.slidePatches) x = projectOntoPatch(W, x, p, pp);
+        }
+    });
+    // harmonic displacement of the no-layer interior
+    const std::size_t np = W.s.numPoints();
+    bool any = false;
+    for (std::size_t i = 0; i < np; ++i) any = any || !W.noLayerNbr[i].empty();
+    if (!any) return;
+    auto dispOf = [&](std::int32_t i) -> Vec3 {
+        const int w = W.topo.wallId[i];
+        if (w >= 0) return W.pos[std::size_t(W.N - 1) * W.nW + w] - W.s.points[i];
+        return W.disp[i];
+    };
+    const double tol = 1e-4 * W.T;
+    for (int sweep = 0; sweep < 400; ++sweep) {
+        double change = 0;
+        for (std::size_t i = 0; i < np; ++i) {
+            if (W.noLayerNbr[i].empty() || W.topo.wallId[i] >= 0 || W.fixedNoLayer[i]) continue;
+            Vec3 acc = Vec3::Zero();
+            for (auto j : W.noLayerNbr[i]) acc += dispOf(j);
+            acc /= double(W.noLayerNbr[i].size());
+            change = std::max(change, (acc - W.disp[i]).norm());
+            W.disp[i] = acc;
+        }
+        if (change < tol) break;
+    }
+    tbb::parallel_for(std::size_t(0), np, [&](std::size_t i) {
+        if (W.noLayerNbr[i].empty() || W.topo.wallId[i] >= 0 || W.fixedNoLayer[i]) return;
+        W.points[i] = projectOntoPatch(W, W.s.points[i] + W.disp[i], std::int32_t(i), W.patchOfNode[i]);
+    });
+}
+
+/// The core surface: top faces of the last layer (out of the fluid core) and the no-layer faces with
+/// their rim nodes on the top layer. coreSrc[i] = source face of core face i.
+struct CoreBuild {
+    Surface core;
+    std::vector<std::int32_t> pointId;
+    std::vector<std::int32_t> src;
+    std::vector<std::uint8_t> isBoundary;
+};
+
+CoreBuild buildCore(const Work& W)
+{
+    CoreBuild cb;
+    const Surface& s = W.s;
+    std::vector<std::int32_t> map(std::size_t(W.nP) + std::size_t(W.N) * W.nW, -1);
+    auto use = [&](std::int32_t gid, const Vec3& x) {
+        if (map[gid] < 0) {
+            map[gid] = std::int32_t(cb.core.points.size());
+            cb.core.points.push_back(x);
+            cb.pointId.push_back(gid);
+        }
+        return map[gid];
+    };
+    auto nodeOf = [&](std::int32_t p) -> std::int32_t {
+        const int w = W.topo.wallId[p];
+        if (W.N == 0 || w < 0) return use(p, W.points[p]);
+        return use(W.layerId(W.N - 1, w), W.pos[std::size_t(W.N - 1) * W.nW + w]);
+    };
+    cb.core.patchNames = s.patchNames;
+    cb.core.source = s.source;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        Face out{-1, -1, -1, -1};
+        // out of the fluid core: the input orientation for In, reversed for Out (for layered faces:
+        // the reverse of the cell order, whose normal points away from the wall)
+        for (int i = 0; i < m; ++i) {
+            const int j = W.sign < 0 ? i : (m - i) % m;
+            out[i] = nodeOf(q[j]);
+        }
+        cb.core.faces.push_back(out);
+        cb.core.facePatch.push_back(s.facePatch[f]);
+        cb.src.push_back(std::int32_t(f));
+        cb.isBoundary.push_back(W.N == 0 || !W.topo.faceLayered[f] ? 1 : 0);
+    }
+    return cb;
+}
+
+/// Validity of the current stack. Marks in `bad` the wall nodes to shrink: those of cells with a
+/// corner below the corner-quality bound (or a non-positive Jacobian), of no-layer faces that flip
+/// or collapse, of core faces that intersect, and (midLayers) of intersecting faces within a layer.
+/// Returns the number of offending items and the first one's location.
+std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Vec3& where, int& wherePatch)
+{
+    const Surface& s = W.s;
+    bad.assign(W.nW, 0);
+    std::atomic<std::size_t> nBad{0};
+    std::atomic<long long> firstFace{-1};
+    const double kq = W.opt.minCornerQuality;
+    auto markFace = [&](std::size_t f) {
+        const Face& q = s.faces[f];
+        bool marked = false;
+        for (int i = 0; i < Surface::arity(q); ++i) {
+            const int w = W.topo.wallId[q[i]];
+            if (w >= 0) bad[w] = 1, marked = true;
+        }
+        if (!marked) { // a no-layer face away from the rim: shrink that patch's rim
+            for (int w = 0; w < W.nW; ++w)
+                for (auto pp : W.guide[w].slidePatches)
+                    if (pp == s.facePatch[f]) bad[w] = 1;
+        }
+        long long expected = -1;
+        firstFace.compare_exchange_strong(expected, (long long)f);
+        ++nBad;
+    };
+    // cells
+    tbb::parallel_for(std::size_t(0), s.numFaces(), [&](std::size_t f) {
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        if (!W.topo.faceLayered[f]) {
+            // no-layer face in its moved state must keep its orientation and most of its area
+            const Vec3 a0 = s.faceAreaVector(f);
+            Vec3 a1;
+            const Vec3 &p0 = W.at(W.N, q[0]), &p1 = W.at(W.N, q[1]), &p2 = W.at(W.N, q[2]);
+            if (m == 3) a1 = 0.5 * (p1 - p0).cross(p2 - p0);
+            else a1 = 0.5 * (p2 - p0).cross(W.at(W.N, q[3]) - p1);
+            bool okf = a1.dot(a0) >= 0.02 * a0.squaredNorm();
+            // and every corner keeps turning the same way
+            for (int i = 0; i < m && okf; ++i) {
+                const Vec3 &x = W.at(W.N, q[i]), &xn = W.at(W.N, q[(i + 1) % m]), &xp = W.at(W.N, q[(i + m - 1) % m]);
+                okf = (xn - x).cross(xp - x).dot(a0) > 0;
+            }
+            if (!okf) markFace(f);
+            return;
+        }
+        const auto& co = W.cellOrder[f];
+        const CellType t = m == 3 ? CellType::Wedge : CellType::Hex;
+        for (int k = 1; k <= W.N; ++k) {
+            auto pt = [&](int i) -> const Vec3& { return i < m ? W.at(k - 1, co[i]) : W.at(k, co[i - m]); };
+            double det[8], sc[8];
+            const int nc = cornerJacobians(t, pt, det, sc);
+            bool ok = true;
+            for (int c = 0; c < nc && ok; ++c) {
+                const double sb = W.cornerSin[f][c % m];
+                ok = det[c] > 0 && sc[c] >= kq * sb;
+            }
+            if (!ok) {
+                markFace(f);
+                return;
+            }
+        }
+    });
+    // core surface self-intersections
+    auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src) {
+        const SelfIntersections si = findSelfIntersections(surf);
+        for (const auto& [a, b] : si.pairs) {
+            markFace(std::size_t(src[a]));
+            markFace(std::size_t(src[b]));
+        }
+    };
+    if (W.N > 0) {
+        const CoreBuild cb = buildCore(W);
+        checkSurface(cb.core, cb.src);
+    }
+    if (midLayers && nBad == 0) {
+        for (int k = 1; k < W.N; ++k) {
+            Surface ls;
+            std::vector<std::int32_t> src;
+            ls.points.reserve(s.numPoints());
+            for (std::size_t p = 0; p < s.numPoints(); ++p) ls.points.push_back(W.at(k, std::int32_t(p)));
+            for (std::size_t f = 0; f < s.numFaces(); ++f)
+                if (W.topo.faceLayered[f]) {
+                    ls.faces.push_back(s.faces[f]);
+                    ls.facePatch.push_back(s.facePatch[f]);
+                    src.push_back(std::int32_t(f));
+                }
+            checkSurface(ls, src);
+            if (nBad) break;
+        }
+    }
+    if (firstFace >= 0) {
+        where = s.faceCentroid(std::size_t(firstFace.load()));
+        wherePatch = s.facePatch[std::size_t(firstFace.load())];
+    }
+    return nBad;
+}
+
+/// Final assembly of the LayerStack from a valid state.
+LayerStack assemble(const Work& W)
+{
+    const Surface& s = W.s;
+    LayerStack st;
+    st.numLayers = W.N;
+    st.layerDistance = W.d;
+    st.points = W.points;
+    st.points.reserve(std::size_t(W.nP) + std::size_t(W.N) * W.nW);
+    for (const Vec3& x : W.pos) st.points.push_back(x);
+    st.cells.patchNames = s.patchNames;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!W.topo.faceLayered[f] || W.N == 0) continue;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        const auto& co = W.cellOrder[f];
+        auto id = [&](int k, std::int32_t p) { return k == 0 ? p : W.layerId(k - 1, W.topo.wallId[p]); };
+        for (int k = 1; k <= W.N; ++k) {
+            std::int32_t nodes[8];
+            for (int i = 0; i < m; ++i) {
+                nodes[i] = id(k - 1, co[i]);
+                nodes[m + i] = id(k, co[i]);
+            }
+            st.cells.addCell(m == 3 ? CellType::Wedge : CellType::Hex, nodes, Region(k), s.facePatch[f]);
+        }
+        // wall base face, out of the fluid = reverse of the cell order
+        Face b{-1, -1, -1, -1};
+        for (int i = 0; i < m; ++i) b[i] = co[(m - i) % m];
+        st.boundaryFaces.push_back(b);
+        st.boundaryPatch.push_back(s.facePatch[f]);
+        // side quads on no-layer patches: cell-order edge (ci, cj) -> (ci_k-1, cj_k-1, cj_k, ci_k)
+        for (int i = 0; i < m; ++i) {
+            const std::int32_t a = co[i], c = co[(i + 1) % m];
+            // which input edge is (a, c)?
+            std::int32_t g = -1;
+            for (int e = 0; e < m; ++e) {
+                const std::int32_t u = q[e], v = q[(e + 1) % m];
+                if ((u == a && v == c) || (u == c && v == a)) g = W.topo.faceAcross[f][e];
+            }
+            if (g < 0 || W.topo.faceLayered[g]) continue;
+            for (int k = 1; k <= W.N; ++k) {
+                st.boundaryFaces.push_back({id(k - 1, a), id(k - 1, c), id(k, c), id(k, a)});
+                st.boundaryPatch.push_back(s.facePatch[g]);
+            }
+        }
+    }
+    CoreBuild cb = buildCore(W);
+    st.core = std::move(cb.core);
+    st.corePointId = std::move(cb.pointId);
+    st.coreFaceIsBoundary = std::move(cb.isBoundary);
+    // coverage
+    st.nodeThicknessRatio.assign(s.numPoints(), -1.0);
+    double minA = W.nW ? 1.0 : 0.0;
+    int limited = 0;
+    for (int w = 0; w < W.nW; ++w) {
+        st.nodeThicknessRatio[W.topo.wallNodes[w]] = W.alpha[w];
+        minA = std::min(minA, W.alpha[w]);
+        limited += W.alpha[w] < 1.0 - 1e-12;
+    }
+    st.limitedNodes = limited;
+    st.minThicknessRatio = minA;
+    double area = 0, reached = 0;
+    std::size_t wallFaces = 0, full = 0;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!W.topo.faceLayered[f]) continue;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        double a = 0;
+        bool all = true;
+        for (int i = 0; i < m; ++i) {
+            const double al = W.N ? W.alpha[W.topo.wallId[q[i]]] : 0.0;
+            a += al / m;
+            all = all && al >= 1.0 - 1e-12;
+        }
+        const double ar = s.faceArea(f);
+        area += ar;
+        reached += ar * a;
+        ++wallFaces;
+        full += all && W.N > 0;
+    }
+    st.wallFacesFullThickness = wallFaces ? double(full) / double(wallFaces) : 0.0;
+    st.thicknessReached = area > 0 ? reached / area : 0.0;
+    return st;
+}
+
+LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep)
+{
+    Work W(s, field, opt);
+    W.d = layerDistances(opt);
+    W.N = int(W.d.size());
+    W.T = W.N ? W.d.back() : 0.0;
+    W.sign = opt.side == Side::Out ? 1.0 : -1.0;
+    if (opt.side == Side::Both) throw std::invalid_argument("layers: side must be 'in' or 'out'");
+    if (!(opt.maxThicknessRatio >= 1.0)) throw std::invalid_argument("layers: maxThicknessRatio must be >= 1");
+    if (s.facePatch.size() != s.numFaces()) throw InputError(s.source, "facePatch does not match the faces");
+    std::vector<char> noLay(s.numPatches(), 0);
+    for (const std::string& name : opt.noLayers) {
+        const int p = s.patchIndex(name);
+        if (p < 0) {
+            std::string all;
+            for (const auto& n : s.patchNames) all += (all.empty() ? "" : ", ") + n;
+            throw InputError(s.source, "no-layer patch '" + name + "' does not exist (patches: " + all + ")");
+        }
+        noLay[p] = 1;
+    }
+    W.nP = int(s.numPoints());
+    W.points = s.points;
+    W.topo = buildTopology(s, noLay);
+    W.nW = W.N ? int(W.topo.wallNodes.size()) : 0;
+    W.hmax = opt.stepLength > 0 ? opt.stepLength : (autoStep > 0 ? autoStep : W.T / 20.0);
+    if (W.N == 0) return assemble(W);
+
+    // cell order (base normal into the fluid) and the base corner sines; degenerate faces are input errors
+    W.cellOrder.resize(s.numFaces());
+    W.cornerSin.resize(s.numFaces());
+    const double diag = s.diagonal();
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        auto& co = W.cellOrder[f];
+        co = {-1, -1, -1, -1};
+        for (int i = 0; i < m; ++i) co[i] = W.sign > 0 ? q[i] : q[(m - i) % m];
+        if (!W.topo.faceLayered[f]) continue;
+        for (int i = 0; i < m; ++i) {
+            const Vec3& x = s.points[co[i]];
+            const Vec3 e1 = s.points[co[(i + 1) % m]] - x, e2 = s.points[co[(i + m - 1) % m]] - x;
+            const double l = e1.norm() * e2.norm();
+            W.cornerSin[f][i] = l > 0 ? e1.cross(e2).norm() / l : 0.0;
+            if (!(W.cornerSin[f][i] > 1e-12) || !(e1.norm() > 1e-14 * diag))
+                throw InputError(s.source, "degenerate wall face " + std::to_string(f) + " at " +
+                                               fmtPoint(s.faceCentroid(f)) + " on patch '" +
+                                               s.patchNames[s.facePatch[f]] + "': no prism can grow on it");
+        }
+    }
+    // no-layer interior nodes
+    W.disp.assign(s.numPoints(), Vec3::Zero());
+    W.fixedNoLayer.assign(s.numPoints(), 0);
+    W.noLayerNbr.resize(s.numPoints());
+    W.patchOfNode.assign(s.numPoints(), -1);
+    for (std::size_t i = 0; i < s.numPoints(); ++i) {
+        if (W.topo.wallId[i] >= 0) continue;
+        std::set<std::int32_t> pats, nb;
+        for (auto f : W.topo.nodeFaces[i]) {
+            pats.insert(s.facePatch[f]);
+            const Face& q = s.faces[f];
+            const int m = Surface::arity(q);
+            for (int j = 0; j < m; ++j)
+                if (q[j] == std::int32_t(i)) nb.insert(q[(j + 1) % m]), nb.insert(q[(j + m - 1) % m]);
+        }
+        if (pats.empty()) continue;
+        W.patchOfNode[i] = *pats.begin();
+        W.fixedNoLayer[i] = pats.size() > 1;
+        W.noLayerNbr[i].assign(nb.begin(), nb.end());
+    }
+
+    W.alpha.assign(W.nW, 1.0);
+    W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
+    setupGuides(W);
+    // first march at full thickness with collision detection; re-march the limited ones
+    std::vector<int> lim = marchAll(W, {}, true);
+    std::vector<char> changed(W.nW, 0);
+    for (int w : lim) changed[w] = 1;
+    std::vector<int> redo = smoothRatio(W, changed);
+    int it = 0;
+    Vec3 where = Vec3::Zero();
+    int wherePatch = 0;
+    std::vector<char> bad;
+    for (;; ++it) {
+        // re-march changed nodes; a node that still cannot reach its targets is shrunk
+        for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
+            std::vector<int> fail = marchAll(W, redo, false);
+            if (fail.empty()) break;
+            std::fill(changed.begin(), changed.end(), 0);
+            for (int w : fail) {
+                if (W.alpha[w] <= opt.minThicknessRatio)
+                    throw MeshingError("layers: the field does not cover the marching path at " +
+                                       fmtPoint(W.guide[w].x0) + " even at " + std::to_string(W.alpha[w] * W.T) +
+                                       " thickness (is the band large enough?)");
+                W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
+                changed[w] = 1;
+            }
+            redo = smoothRatio(W, changed);
+        }
+        slideNoLayerPatches(W);
+        const std::size_t nb = checkStack(W, bad, true, where, wherePatch);
+        if (nb == 0) break;
+        if (it >= opt.maxIterations)
+            throw MeshingError("layers: no valid prism layer after " + std::to_string(it) +
+                               " thickness reductions; still invalid near " + fmtPoint(where) + " on patch '" +
+                               s.patchNames[wherePatch] + "'");
+        std::fill(changed.begin(), changed.end(), 0);
+        for (int w = 0; w < W.nW; ++w) {
+            if (!bad[w]) continue;
+            if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))
+                throw MeshingError("layers: prisms stay invalid near " + fmtPoint(W.guide[w].x0) + " on patch '" +
+                                   s.patchNames[wherePatch] + "' even with the thickness reduced to " +
+                                   std::to_string(W.alpha[w] * W.T) +
+                                   " (folded or self-intersecting surface there?)");
+            W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
+            changed[w] = 1;
+        }
+        redo = smoothRatio(W, changed);
+    }
+    if (W.bandExits > 0)
+        logWarning("layers: " + std::to_string(W.bandExits) +
+                   " marching paths left the distance band; their thickness was limited (enlarge the band)");
+    LayerStack st = assemble(W);
+    st.iterations = it;
+    logInfo("layers: " + std::to_string(W.N) + " layers on " + std::to_string(W.nW) + " nodes, " +
+            std::to_string(st.limitedNodes) + " limited, " + std::to_string(W.straightNodes) +
+            " straight, " + std::to_string(it) + " rounds; thickness reached " +
+            std::to_string(100.0 * st.thicknessReached) + "%");
+    return st;
+}
+
+} // namespace
+
+LayerStack growLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options)
+{
+    if (options.threads > 0) {
+        tbb::task_arena arena(options.threads);
+        return arena.execute([&] { return growImpl(surface, field, options, 0.0); });
+    }
+    return growImpl(surface, field, options, 0.0);
+}
+
+LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options)
+{
+    const double T = layerDistances(options).empty() ? 0.0 : layerDistances(options).back();
+    if (T > 0 && field.band() < T)
+        logWarning("layers: the distance band (" + std::to_string(field.band()) +
+                   ") is thinner than the layers (" + std::to_string(T) + "); paths will be limited");
+    FieldSampler f = [&field](const Vec3& p, double& phi, Vec3& g) { return field.trySample(p, phi, g); };
+    auto run = [&] { return growImpl(surface, f, options, 0.25 * field.voxelSize()); };
+    if (options.threads > 0) {
+        tbb::task_arena arena(options.threads);
+        return arena.execute(run);
+    }
+    return run();
+}
+
+HybridMesh layerMesh(const LayerStack& st, const std::vector<std::string>& patchNames)
+{
+    HybridMesh m = st.cells;
+    m.points = st.points;
+    m.patchNames = patchNames;
+    m.boundaryFaces = st.boundaryFaces;
+    m.boundaryPatch = st.boundaryPatch;
+    if (st.numLayers > 0) {
+        const std::int32_t cp = std::int32_t(m.patchNames.size());
+        m.patchNames.push_back("core");
+        // the core's top faces bound the layer cells; reversed: out of the layer region
+        for (std::size_t f = 0; f < st.core.numFaces(); ++f) {
+            if (st.coreFaceIsBoundary[f]) continue;
+            const Face& q = st.core.faces[f];
+            const int n = Surface::arity(q);
+            Face o{-1, -1, -1, -1};
+            for (int i = 0; i < n; ++i) o[i] = st.corePointId[q[(n - i) % n]];
+            m.boundaryFaces.push_back(o);
+            m.boundaryPatch.push_back(cp);
+        }
+    }
+    return m;
+}
+
+} // namespace eiko

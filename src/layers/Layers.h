@@ -1,0 +1,69 @@
+// eikomesh — the layers stage: eikonal normals, RK4 marching, collision-safe thickness, stitching.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Wang & Murgie, "Hybrid Mesh Generation for Viscous Flow Simulation", IMR 2006, §3 steps 2–4:
+// every surface node is advected along n = ∇φ/|∇φ| (x_t = F n, F = 1) by classical RK4 and its
+// position recorded at each layer distance d_k; prisms are stitched layer by layer. The paper stops
+// at 3 layers to avoid the zero-volume prisms of converging paths (its Fig. 11); here converging
+// paths are detected and the local total thickness is limited (all layers scaled, count kept)
+// until every prism is valid at all six corners and the core surface does not self-intersect.
+#pragma once
+
+#include "field/DistanceField.h"
+#include "layers/LayerStack.h"
+#include "surface/Surface.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace eiko {
+
+struct LayerOptions {
+    int layers = 0;            ///< N (0 = no layers: the stack is just the surface, core = surface)
+    double firstHeight = 0;    ///< h1
+    double growth = 1.2;       ///< r (geometric: d_k = h1 (r^k - 1)/(r - 1))
+    /// T; with two of (N, h1, r) derives the third (see layerDistances): T, N, h1 -> r;
+    /// T, N (h1 = 0) -> h1 from r; T, h1 (N = 0) -> N rounded, then r re-solved so d_N = T.
+    double thickness = 0;
+    Side side = Side::In;      ///< In: fluid inside the surface (march along -∇φ); Out: outside (+∇φ)
+    std::vector<std::string> noLayers; ///< patch names that get no layers (e.g. inlet, outlet)
+    double maxThicknessRatio = 1.3;    ///< neighbouring nodes' total thickness within this ratio
+    int threads = 0;
+
+    // Additions (not in the first interface draft):
+    /// Longest RK4 step (world units). 0 = auto: voxel/4 for a DistanceField, T/20 for a sampler.
+    /// The step is also at most half of each layer gap, so h1 ≪ voxel is resolved.
+    double stepLength = 0;
+    /// Collision margin: where a path meets the medial axis at arc length s (|∇φ| drops or the
+    /// path turns), the local total thickness is limited to gapFraction · s.
+    double gapFraction = 0.5;
+    /// A prism corner is accepted when its lateral edge is at least this far from tangent to the
+    /// base (cos of the tilt, relative to the base face's own corner angle): 0 < minCornerQuality.
+    double minCornerQuality = 0.01;
+    int maxIterations = 80;    ///< shrink–re-stitch–re-check rounds before giving up
+    double minThicknessRatio = 1e-6; ///< below this share of T a node that is still invalid fails
+};
+
+/// Requested layer distances d_1..d_N from the options; throws std::invalid_argument when inconsistent.
+std::vector<double> layerDistances(const LayerOptions& options);
+
+/// Samples φ and ∇φ at a point; false when outside the solved band. Must be thread-safe.
+using FieldSampler = std::function<bool(const Vec3& p, double& phi, Vec3& grad)>;
+
+/// The layers stage: normals, RK4 marching, thickness limiting, stitching. Throws MeshingError (with
+/// coordinates and patch) when a valid stack cannot be made; never returns invalid cells. Throws
+/// InputError for an unknown no-layer patch name or a degenerate wall face, std::invalid_argument
+/// for inconsistent options.
+LayerStack growLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options);
+
+/// Convenience: samples a solved DistanceField (src/field/DistanceField.h, trySample); the default
+/// RK4 step is a quarter voxel.
+LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options);
+
+/// A HybridMesh of the layer cells alone (points, cells, wall + no-layer side boundary faces, and the
+/// core surface as a boundary patch "core" appended to the patch names), for writing or checking the
+/// layers before the core is filled.
+HybridMesh layerMesh(const LayerStack& stack, const std::vector<std::string>& patchNames);
+
+} // namespace eiko

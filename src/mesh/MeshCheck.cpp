@@ -1,0 +1,441 @@
+// eikomesh — validity checks of a hybrid volume mesh: conformity, corner Jacobians, closed boundary,
+// boundary == input surface, volume balance (divergence theorem).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "mesh/MeshCheck.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <unordered_map>
+
+namespace eiko {
+
+namespace {
+
+constexpr std::size_t kMaxWhere = 5;
+
+const CellFaceTable kTet = {4, {3, 3, 3, 3}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+const CellFaceTable kPyramid = {5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+const CellFaceTable kWedge = {5, {3, 3, 4, 4, 4}, {{0, 2, 1}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}}};
+const CellFaceTable kHex = {6,
+                            {4, 4, 4, 4, 4, 4},
+                            {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+
+/// Corner Jacobians: for corner i, the three neighbours (a, b, c) with det(a-i, b-i, c-i) > 0 on a
+/// valid cell. The pyramid apex (4 edges) is covered by the base corners' tets.
+struct CornerTable {
+    int n;
+    int nb[8][4];
+};
+const CornerTable kTetCorners = {4, {{0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 0, 2, 1}}};
+const CornerTable kPyramidCorners = {4, {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}}};
+const CornerTable kWedgeCorners = {6, {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5}, {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}}};
+const CornerTable kHexCorners = {8,
+                                 {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}}};
+
+const CornerTable& cellCorners(CellType t)
+{
+    switch (t) {
+    case CellType::Tet: return kTetCorners;
+    case CellType::Pyramid: return kPyramidCorners;
+    case CellType::Wedge: return kWedgeCorners;
+    case CellType::Hex: return kHexCorners;
+    }
+    return kTetCorners;
+}
+
+using FaceKey = std::array<std::int32_t, 4>;
+struct FaceKeyHash {
+    std::size_t operator()(const FaceKey& k) const
+    {
+        std::uint64_t h = 1469598103934665603ull;
+        for (auto x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+
+FaceKey sortedKey(const std::int32_t* v, int n)
+{
+    FaceKey k{-1, -1, -1, -1};
+    std::copy(v, v + n, k.begin());
+    std::sort(k.begin(), k.begin() + n);
+    return k;
+}
+
+/// The face rotated so that its smallest node comes first (keeps orientation).
+FaceKey canonical(const std::int32_t* v, int n)
+{
+    int m = 0;
+    for (int i = 1; i < n; ++i)
+        if (v[i] < v[m]) m = i;
+    FaceKey k{-1, -1, -1, -1};
+    for (int i = 0; i < n; ++i) k[i] = v[(m + i) % n];
+    return k;
+}
+FaceKey canonicalReversed(const std::int32_t* v, int n)
+{
+    std::int32_t r[4];
+    for (int i = 0; i < n; ++i) r[i] = v[n - 1 - i];
+    return canonical(r, n);
+}
+
+std::string fmtPoint(const Vec3& p)
+{
+    char b[96];
+    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+    return b;
+}
+
+void record(MeshCheckItem& item, const std::string& where)
+{
+    if (item.where.size() < kMaxWhere) item.where.push_back(where);
+    ++item.count;
+}
+
+Vec3 cellCentroid(const HybridMesh& m, std::size_t c)
+{
+    const int n = cellNodeCount(m.cellType[c]);
+    Vec3 s = Vec3::Zero();
+    for (int i = 0; i < n; ++i) s += m.points[m.cell(c)[i]];
+    return s / n;
+}
+
+std::string cellWhere(const HybridMesh& m, std::size_t c)
+{
+    return "cell " + std::to_string(c) + " (" + cellTypeName(m.cellType[c]) + ") at " + fmtPoint(cellCentroid(m, c));
+}
+
+std::string faceWhere(const HybridMesh& m, const std::int32_t* v, int n)
+{
+    Vec3 s = Vec3::Zero();
+    for (int i = 0; i < n; ++i) s += m.points[v[i]];
+    return fmtPoint(s / n);
+}
+
+/// Signed volume contribution of a face (fan from its centroid for quads), relative to `o`.
+double faceVolume(const std::vector<Vec3>& P, const std::int32_t* v, int n, const Vec3& o)
+{
+    if (n == 3) return (P[v[0]] - o).dot((P[v[1]] - o).cross(P[v[2]] - o)) / 6.0;
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < n; ++i) c += P[v[i]];
+    c = c / n - o;
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += c.dot((P[v[i]] - o).cross(P[v[(i + 1) % n]] - o));
+    return s / 6.0;
+}
+
+struct Use {
+    std::int64_t cell[2] = {-1, -1};
+    std::uint8_t face[2] = {0, 0};
+    std::int32_t count = 0;
+};
+
+} // namespace
+
+const CellFaceTable& cellFaces(CellType t)
+{
+    switch (t) {
+    case CellType::Tet: return kTet;
+    case CellType::Pyramid: return kPyramid;
+    case CellType::Wedge: return kWedge;
+    case CellType::Hex: return kHex;
+    }
+    return kTet;
+}
+
+double cellVolume(const HybridMesh& mesh, std::size_t c)
+{
+    const auto* v = mesh.cell(c);
+    const auto& T = cellFaces(mesh.cellType[c]);
+    const Vec3 o = mesh.points[v[0]];
+    double vol = 0;
+    for (int f = 0; f < T.numFaces; ++f) {
+        std::int32_t fv[4];
+        for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = v[T.node[f][k]];
+        vol += faceVolume(mesh.points, fv, T.faceSize[f], o);
+    }
+    return vol;
+}
+
+bool MeshCheckReport::ok() const
+{
+    for (const auto* it : items())
+        if (it->count) return false;
+    if (volumeChecked && !(volumeError <= volumeTolerance)) return false;
+    return cells > 0;
+}
+
+std::vector<const MeshCheckItem*> MeshCheckReport::items() const
+{
+    return {&badCells,           &negativeJacobian, &misorientedFaces, &overSharedFaces,
+            &unmatchedCellFaces, &badBoundaryFaces, &openBoundaryEdges, &surfaceMismatch};
+}
+
+nlohmann::json MeshCheckReport::toJson() const
+{
+    nlohmann::json j;
+    j["ok"] = ok();
+    j["points"] = points;
+    j["cells"] = cells;
+    j["boundary_faces"] = boundaryFaces;
+    j["cells_by_type"] = {{"tetrahedron", tets}, {"pyramid", pyramids}, {"prism", prisms}, {"hexahedron", hexes}};
+    j["external"] = external;
+    nlohmann::json checks = nlohmann::json::object();
+    for (const auto* it : items()) checks[it->name] = {{"count", it->count}, {"where", it->where}};
+    j["checks"] = checks;
+    j["volume"] = {{"cells", cellVolume},   {"expected", expectedVolume},   {"relative_error", volumeError},
+                   {"tolerance", volumeTolerance}, {"checked", volumeChecked}, {"min_cell", minCellVolume}};
+    return j;
+}
+
+std::string MeshCheckReport::text() const
+{
+    std::ostringstream o;
+    o << "mesh: " << points << " points, " << cells << " cells (" << tets << " tetrahedra, " << pyramids
+      << " pyramids, " << prisms << " prisms, " << hexes << " hexahedra), " << boundaryFaces << " boundary faces, "
+      << (external ? "external" : "internal") << " flow\n";
+    for (const auto* it : items()) {
+        o << (it->count ? "  FAIL " : "  ok   ") << it->name << ": " << it->count;
+        for (std::size_t i = 0; i < it->where.size(); ++i) o << (i ? "; " : "  first: ") << it->where[i];
+        o << "\n";
+    }
+    char b[256];
+    std::snprintf(b, sizeof b, "%s volume: cells %.12g, expected %.12g, relative error %.3g (tolerance %.3g)%s\n",
+                  (!volumeChecked || volumeError <= volumeTolerance) ? "  ok  " : "  FAIL", cellVolume, expectedVolume,
+                  volumeError, volumeTolerance, volumeChecked ? "" : " [not checked]");
+    o << b << "  min cell volume " << minCellVolume << "\n";
+    o << (ok() ? "Mesh OK" : "Mesh has errors") << "\n";
+    return o.str();
+}
+
+MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& options)
+{
+    MeshCheckReport r;
+    const auto& P = mesh.points;
+    const auto np = static_cast<std::int64_t>(P.size());
+    r.points = P.size();
+    r.cells = mesh.numCells();
+    r.boundaryFaces = mesh.boundaryFaces.size();
+    r.volumeTolerance = options.volumeTolerance;
+    std::int32_t farfield = -1;
+    for (std::size_t i = 0; i < mesh.patchNames.size(); ++i)
+        if (mesh.patchNames[i] == "farfield") farfield = static_cast<std::int32_t>(i);
+    r.external = options.external || farfield >= 0;
+
+    // --- cells: validity, corner Jacobians, volumes, face incidences ------------------------------
+    std::unordered_map<FaceKey, Use, FaceKeyHash> faces;
+    faces.reserve(mesh.numCells() * 3);
+    std::vector<std::uint8_t> valid(mesh.numCells(), 1);
+    double volume = 0;
+    r.minCellVolume = mesh.numCells() ? INFINITY : 0;
+    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
+        const CellType t = mesh.cellType[c];
+        const int n = cellNodeCount(t);
+        if (!(t == CellType::Tet || t == CellType::Pyramid || t == CellType::Wedge || t == CellType::Hex) ||
+            mesh.cellOffset.size() != mesh.numCells() + 1 || mesh.cellOffset[c + 1] - mesh.cellOffset[c] != n) {
+            record(r.badCells, "cell " + std::to_string(c) + ": bad type or node count");
+            valid[c] = 0;
+            continue;
+        }
+        const auto* v = mesh.cell(c);
+        bool inRange = true;
+        for (int i = 0; i < n; ++i) inRange = inRange && v[i] >= 0 && v[i] < np;
+        for (int i = 0; i < n && inRange; ++i)
+            for (int j = i + 1; j < n; ++j) inRange = inRange && v[i] != v[j];
+        if (!inRange) {
+            record(r.badCells, "cell " + std::to_string(c) + ": node index out of range or repeated");
+            valid[c] = 0;
+            continue;
+        }
+        switch (t) {
+        case CellType::Tet: ++r.tets; break;
+        case CellType::Pyramid: ++r.pyramids; break;
+        case CellType::Wedge: ++r.prisms; break;
+        case CellType::Hex: ++r.hexes; break;
+        }
+        const auto& C = cellCorners(t);
+        bool positive = true;
+        for (int k = 0; k < C.n && positive; ++k) {
+            const Vec3& o = P[v[C.nb[k][0]]];
+            const double det = (P[v[C.nb[k][1]]] - o).dot((P[v[C.nb[k][2]]] - o).cross(P[v[C.nb[k][3]]] - o));
+            positive = det > 0;
+        }
+        if (!positive) record(r.negativeJacobian, cellWhere(mesh, c));
+        const double cv = cellVolume(mesh, c);
+        volume += cv;
+        r.minCellVolume = std::min(r.minCellVolume, cv);
+        const auto& T = cellFaces(t);
+        for (int f = 0; f < T.numFaces; ++f) {
+            std::int32_t fv[4];
+            for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = v[T.node[f][k]];
+            Use& u = faces[sortedKey(fv, T.faceSize[f])];
+            if (u.count < 2) {
+                u.cell[u.count] = static_cast<std::int64_t>(c);
+                u.face[u.count] = static_cast<std::uint8_t>(f);
+            }
+            ++u.count;
+        }
+    }
+    r.cellVolume = volume;
+
+    auto faceNodes = [&](std::int64_t c, int f, std::int32_t* fv) {
+        const auto& T = cellFaces(mesh.cellType[c]);
+        for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = mesh.cell(c)[T.node[f][k]];
+        return T.faceSize[f];
+    };
+
+    // --- boundary faces: on exactly one cell, pointing out of it --------------------------------
+    std::unordered_map<FaceKey, std::size_t, FaceKeyHash> bfaces;
+    bfaces.reserve(mesh.boundaryFaces.size());
+    for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b) {
+        const auto& F = mesh.boundaryFaces[b];
+        const int n = Surface::arity(F);
+        bool inRange = true;
+        for (int i = 0; i < n; ++i) inRange = inRange && F[i] >= 0 && F[i] < np;
+        if (!inRange) {
+            record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + ": node index out of range");
+            continue;
+        }
+        const FaceKey key = sortedKey(F.data(), n);
+        if (!bfaces.emplace(key, b).second) {
+            record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " duplicated at " + faceWhere(mesh, F.data(), n));
+            continue;
+        }
+        auto it = faces.find(key);
+        if (it == faces.end()) {
+            record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " is no cell's face, at " + faceWhere(mesh, F.data(), n));
+            continue;
+        }
+        if (it->second.count != 1) {
+            record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " lies between cells, at " + faceWhere(mesh, F.data(), n));
+            continue;
+        }
+        std::int32_t fv[4];
+        faceNodes(it->second.cell[0], it->second.face[0], fv);
+        if (canonical(fv, n) != canonical(F.data(), n))
+            record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " points into the domain, at " + faceWhere(mesh, F.data(), n));
+    }
+
+    // --- interior faces: two cells, opposite orientation; none shared by 3+ ------------------------
+    for (const auto& [key, u] : faces) {
+        std::int32_t a[4], b[4];
+        const int n = faceNodes(u.cell[0], u.face[0], a);
+        if (u.count >= 3) {
+            record(r.overSharedFaces, "face at " + faceWhere(mesh, a, n) + " shared by " + std::to_string(u.count) + " cells, e.g. " +
+                                          cellWhere(mesh, u.cell[0]) + " and cell " + std::to_string(u.cell[1]));
+        } else if (u.count == 2) {
+            faceNodes(u.cell[1], u.face[1], b);
+            if (canonical(a, n) != canonicalReversed(b, n))
+                record(r.misorientedFaces, "face at " + faceWhere(mesh, a, n) + " between cells " + std::to_string(u.cell[0]) +
+                                               " and " + std::to_string(u.cell[1]));
+        } else if (!bfaces.count(key)) {
+            record(r.unmatchedCellFaces, "face " + std::to_string(u.face[0]) + " of " + cellWhere(mesh, u.cell[0]) +
+                                             ", face centre " + faceWhere(mesh, a, n));
+        }
+    }
+
+    // --- the boundary is closed: each edge used twice, in opposite directions --------------------
+    {
+        std::unordered_map<std::uint64_t, std::array<int, 2>> edges; // (forward uses, backward uses)
+        edges.reserve(mesh.boundaryFaces.size() * 2);
+        for (const auto& F : mesh.boundaryFaces) {
+            const int n = Surface::arity(F);
+            bool inRange = true;
+            for (int i = 0; i < n; ++i) inRange = inRange && F[i] >= 0 && F[i] < np;
+            if (!inRange) continue;
+            for (int i = 0; i < n; ++i) {
+                const auto a = F[i], b = F[(i + 1) % n];
+                const std::uint64_t k = (std::uint64_t(std::uint32_t(std::min(a, b))) << 32) | std::uint32_t(std::max(a, b));
+                ++edges[k][a < b ? 0 : 1];
+            }
+        }
+        for (const auto& [k, use] : edges)
+            if (use[0] != use[1] || use[0] == 0) {
+                const std::int32_t ab[2] = {std::int32_t(k >> 32), std::int32_t(k & 0xffffffffu)};
+                record(r.openBoundaryEdges, "edge " + std::to_string(ab[0]) + "-" + std::to_string(ab[1]) + " at " +
+                                                faceWhere(mesh, ab, 2) + " used " + std::to_string(use[0]) + "+" +
+                                                std::to_string(use[1]) + " times");
+            }
+    }
+
+    // --- volume balance ---------------------------------------------------------------------------
+    Vec3 o = Vec3::Zero();
+    if (!P.empty()) {
+        Vec3 lo = P[0], hi = P[0];
+        for (const auto& p : P) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+        o = 0.5 * (lo + hi);
+    }
+    double enclosed = 0, farVolume = 0;
+    for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b) {
+        const auto& F = mesh.boundaryFaces[b];
+        const int n = Surface::arity(F);
+        bool inRange = true;
+        for (int i = 0; i < n; ++i) inRange = inRange && F[i] >= 0 && F[i] < np;
+        if (!inRange) continue;
+        const double fv = faceVolume(P, F.data(), n, o);
+        enclosed += fv;
+        if (b < mesh.boundaryPatch.size() && mesh.boundaryPatch[b] == farfield && farfield >= 0) farVolume += fv;
+    }
+    r.expectedVolume = enclosed;
+    if (options.surface) {
+        const double sv = std::abs(options.surface->signedVolume());
+        r.expectedVolume = r.external ? farVolume - sv : sv;
+    }
+    r.volumeChecked = r.cells > 0;
+    r.volumeError = r.expectedVolume != 0 ? std::abs(r.cellVolume - r.expectedVolume) / std::abs(r.expectedVolume)
+                                          : (r.cellVolume == 0 ? 0.0 : INFINITY);
+
+    // --- boundary (without the far field) == input surface, vertex for vertex ----------------------
+    if (options.surface) {
+        const Surface& S = *options.surface;
+        struct VecHash {
+            std::size_t operator()(const Vec3& p) const
+            {
+                std::uint64_t h = 1469598103934665603ull, x[3];
+                std::memcpy(x, p.data(), sizeof x);
+                for (auto w : x) h = (h ^ w) * 1099511628211ull;
+                return static_cast<std::size_t>(h);
+            }
+        };
+        std::unordered_map<Vec3, std::int32_t, VecHash> sid;
+        for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
+        std::unordered_map<FaceKey, int, FaceKeyHash> sfaces;
+        for (const auto& F : S.faces) ++sfaces[sortedKey(F.data(), Surface::arity(F))];
+        for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b) {
+            if (b < mesh.boundaryPatch.size() && mesh.boundaryPatch[b] == farfield && farfield >= 0) continue;
+            const auto& F = mesh.boundaryFaces[b];
+            const int n = Surface::arity(F);
+            std::int32_t s[4];
+            bool found = true;
+            for (int i = 0; i < n && found; ++i) {
+                if (F[i] < 0 || F[i] >= np) { found = false; break; }
+                auto it = sid.find(P[F[i]]);
+                found = it != sid.end();
+                if (found) s[i] = it->second;
+            }
+            auto it = found ? sfaces.find(sortedKey(s, n)) : sfaces.end();
+            if (it == sfaces.end() || it->second <= 0) {
+                const bool okIdx = std::all_of(F.begin(), F.begin() + n, [&](std::int32_t x) { return x >= 0 && x < np; });
+                record(r.surfaceMismatch, "boundary face " + std::to_string(b) + " not on the surface" +
+                                              (okIdx ? ", at " + faceWhere(mesh, F.data(), n) : std::string()));
+            } else {
+                --it->second;
+            }
+        }
+        for (std::size_t f = 0; f < S.numFaces(); ++f) {
+            auto it = sfaces.find(sortedKey(S.faces[f].data(), Surface::arity(S.faces[f])));
+            if (it != sfaces.end() && it->second > 0) {
+                --it->second;
+                record(r.surfaceMismatch, "surface face " + std::to_string(f) + " missing from the boundary, at " +
+                                              fmtPoint(S.faceCentroid(f)));
+            }
+        }
+    }
+    return r;
+}
+
+} // namespace eiko

@@ -1,0 +1,31 @@
+// eikomesh — self-intersecting face pairs of a surface: an AABB tree over the triangles and exact
+// triangle-triangle tests built from orient3d/orient2d only, so faces that merely share a vertex or
+// an edge (mesh neighbours) are never reported.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "surface/Surface.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace eiko {
+
+struct SelfIntersections {
+    /// Face pairs (f < g) whose closed faces intersect other than in their shared vertices/edge,
+    /// sorted. Quads are tested as their two triangles (0,1,2) and (0,2,3).
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+};
+
+/// Finds all intersecting face pairs. Faces flagged in `skip` (e.g. degenerate ones, which are
+/// reported separately) are ignored; `skip` may be empty. Runs the pair tests in parallel (TBB).
+SelfIntersections findSelfIntersections(const Surface& surface, const std::vector<char>& skip = {});
+
+/// Exact test: do closed triangles (a,b,c) and (d,e,f) of point indices into `p` intersect other
+/// than in the vertices they share by index? Both triangles must be non-degenerate.
+bool trianglesIntersect(const std::vector<Vec3>& p, const std::array<std::int32_t, 3>& t,
+                        const std::array<std::int32_t, 3>& u);
+
+} // namespace eiko

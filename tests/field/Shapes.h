@@ -1,0 +1,128 @@
+// Test surfaces with an analytic signed distance: icosphere, torus, box (triangles or quads).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "surface/Surface.h"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace eiko::test {
+
+/// Sphere of radius r about c: a subdivided icosahedron (20·4^level triangles), outward.
+inline Surface icosphere(double r, int level, const Vec3& c = Vec3::Zero())
+{
+    Surface s;
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Vec3> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    for (auto& p : P) p.normalize();
+    std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (int l = 0; l < level; ++l) {
+        std::map<std::pair<int, int>, int> mid;
+        auto m = [&](int a, int b) {
+            auto key = std::minmax(a, b);
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            P.push_back((P[std::size_t(a)] + P[std::size_t(b)]).normalized());
+            return mid[key] = int(P.size()) - 1;
+        };
+        std::vector<std::array<int, 3>> G;
+        for (const auto& f : F) {
+            const int a = m(f[0], f[1]), b = m(f[1], f[2]), cc = m(f[2], f[0]);
+            G.push_back({f[0], a, cc});
+            G.push_back({f[1], b, a});
+            G.push_back({f[2], cc, b});
+            G.push_back({a, b, cc});
+        }
+        F.swap(G);
+    }
+    for (const auto& p : P) s.points.push_back(c + r * p);
+    for (const auto& f : F) s.faces.push_back({f[0], f[1], f[2], -1});
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"sphere"};
+    s.source = "icosphere";
+    return s;
+}
+
+inline double sphereDistance(const Vec3& p, double r, const Vec3& c = Vec3::Zero()) { return (p - c).norm() - r; }
+
+/// Torus about the z axis, major radius R, minor r, nu × nv quads split into triangles (or kept as
+/// quads), outward.
+inline Surface torus(double R, double r, int nu, int nv, bool quads = false)
+{
+    Surface s;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+            s.points.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                                  r * std::sin(v));
+        }
+    auto id = [&](int i, int j) { return std::int32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const auto a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+            if (quads) s.faces.push_back({a, b, c, d});
+            else {
+                s.faces.push_back({a, b, c, -1});
+                s.faces.push_back({a, c, d, -1});
+            }
+        }
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"torus"};
+    s.source = "torus";
+    return s;
+}
+
+inline double torusDistance(const Vec3& p, double R, double r)
+{
+    const double q = std::hypot(p.x(), p.y()) - R;
+    return std::hypot(q, p.z()) - r;
+}
+
+/// Axis-aligned box [-a, a] × [-b, b] × [-c, c] translated by t: 6 faces, each an n × n grid of
+/// quads (or two triangles per quad), outward.
+inline Surface box(const Vec3& half, int n, bool quads = false, const Vec3& t = Vec3::Zero())
+{
+    Surface s;
+    for (int axis = 0; axis < 3; ++axis)
+        for (int sign = -1; sign <= 1; sign += 2) {
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            const std::int32_t base = std::int32_t(s.points.size());
+            for (int i = 0; i <= n; ++i)
+                for (int j = 0; j <= n; ++j) {
+                    Vec3 p;
+                    p[axis] = sign * half[axis];
+                    p[u] = half[u] * (2.0 * i / n - 1);
+                    p[v] = half[v] * (2.0 * j / n - 1);
+                    s.points.push_back(p + t);
+                }
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    std::int32_t a = base + i * (n + 1) + j, b = a + (n + 1), c = b + 1, d = a + 1;
+                    // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+                    if (sign < 0) std::swap(b, d);
+                    if (quads) s.faces.push_back({a, b, c, d});
+                    else {
+                        s.faces.push_back({a, b, c, -1});
+                        s.faces.push_back({a, c, d, -1});
+                    }
+                }
+        }
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"box"};
+    s.source = "box";
+    return s;
+}
+
+inline double boxDistance(const Vec3& p, const Vec3& half, const Vec3& t = Vec3::Zero())
+{
+    const Vec3 q = (p - t).cwiseAbs() - half;
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+} // namespace eiko::test

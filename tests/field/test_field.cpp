@@ -1,0 +1,347 @@
+// Tests of the distance-field stage: accuracy against analytic distances (sphere, torus, box),
+// band coverage, scale invariance, sparse = dense, thread-count independence, errors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Observed (Release, this suite's own printout; the bounds asserted below leave headroom):
+// see tests/field/README.md for the table and the observed convergence order.
+#include "field/DenseFastSweeping.h"
+#include "field/DistanceField.h"
+#include "field/Shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+using namespace eiko;
+using eiko::test::box;
+using eiko::test::icosphere;
+using eiko::test::torus;
+
+namespace {
+
+using Exact = std::function<double(const Vec3&)>;
+using ExactNormal = std::function<Vec3(const Vec3&)>;
+
+struct Errors {
+    double maxVox = 0, meanVox = 0;  ///< |φ − exact| / h over active voxels
+    std::size_t voxels = 0;
+};
+
+/// |φ − exact| over the active voxels with |exact| ≤ band + margin (in voxels).
+Errors voxelErrors(const DistanceField& f, const Exact& exact)
+{
+    Errors e;
+    const double h = f.voxelSize();
+    double sum = 0;
+    f.forEachActiveVoxel([&](int i, int j, int k, double phi) {
+        const double d = std::fabs(phi - exact(Vec3(i, j, k) * h)) / h;
+        e.maxVox = std::max(e.maxVox, d);
+        sum += d;
+        ++e.voxels;
+    });
+    e.meanVox = e.voxels ? sum / double(e.voxels) : 0;
+    return e;
+}
+
+/// Random points with exact distance in [lo, hi] found by rejection in the box [bmin, bmax].
+std::vector<Vec3> pointsInShell(const Exact& exact, double lo, double hi, const Vec3& bmin, const Vec3& bmax,
+                                std::size_t count, unsigned seed = 7)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(0, 1);
+    std::vector<Vec3> pts;
+    while (pts.size() < count) {
+        const Vec3 p(bmin.x() + U(rng) * (bmax.x() - bmin.x()), bmin.y() + U(rng) * (bmax.y() - bmin.y()),
+                     bmin.z() + U(rng) * (bmax.z() - bmin.z()));
+        const double d = exact(p);
+        if (d >= lo && d <= hi) pts.push_back(p);
+    }
+    return pts;
+}
+
+struct AngleStats { double maxDeg = 0, meanDeg = 0; std::size_t outside = 0; };
+
+AngleStats normalAngles(const DistanceField& f, const std::vector<Vec3>& pts, const ExactNormal& n)
+{
+    AngleStats a;
+    double sum = 0;
+    for (const Vec3& p : pts) {
+        double phi;
+        Vec3 g;
+        if (!f.trySample(p, phi, g)) { ++a.outside; continue; }
+        const double c = std::clamp(g.normalized().dot(n(p)), -1.0, 1.0);
+        const double deg = std::acos(c) * 180.0 / M_PI;
+        a.maxDeg = std::max(a.maxDeg, deg);
+        sum += deg;
+    }
+    a.meanDeg = sum / double(pts.size());
+    return a;
+}
+
+FieldOptions opts(double h, double band, Side side, int threads = 0)
+{
+    FieldOptions o;
+    o.voxel = h;
+    o.band = band;
+    o.side = side;
+    o.threads = threads;
+    return o;
+}
+
+} // namespace
+
+TEST(FieldShapes, OrientedOutward)
+{
+    EXPECT_GT(icosphere(1.0, 2).signedVolume(), 0);
+    EXPECT_GT(torus(1.0, 0.4, 32, 16).signedVolume(), 0);
+    EXPECT_GT(box(Vec3(1, 0.5, 0.25), 2).signedVolume(), 0);
+    EXPECT_GT(box(Vec3(1, 0.5, 0.25), 2, true).signedVolume(), 0);
+}
+
+// Sphere R = 1 (icosphere, 20 480 triangles: chord error 1.5e-4 R), band D = 0.5 both sides,
+// h = 0.1, 0.05, 0.025 (5, 10, 20 voxels of band). First-order sweeping over-estimates the distance
+// by ~0.2·Σ ln((R_i + d)/(R_i + 3h)) voxels; the world-unit error must fall with h (order ≥ 0.7).
+TEST(FieldAccuracy, SphereConvergence)
+{
+    const Surface s = icosphere(1.0, 5);
+    const Exact exact = [](const Vec3& p) { return p.norm() - 1.0; };
+    const ExactNormal normal = [](const Vec3& p) { return Vec3(p.normalized()); };
+    const double D = 0.5;
+    double prevWorld = 0;
+    for (double h : {0.1, 0.05, 0.025}) {
+        const DistanceField f = computeDistanceField(s, opts(h, D, Side::Both));
+        const Errors e = voxelErrors(f, exact);
+        const auto pts = pointsInShell(exact, -D, D, Vec3::Constant(-1.6), Vec3::Constant(1.6), 4000);
+        // Normals: away from the centre (the medial point) where the gradient is undefined.
+        std::vector<Vec3> far;
+        for (const auto& p : pts)
+            if (p.norm() > 0.6) far.push_back(p);
+        const AngleStats a = normalAngles(f, far, normal);
+        std::printf("sphere h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg; iterations %d\n",
+                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg, f.stats().iterations);
+        EXPECT_LT(e.maxVox, 0.35) << "h=" << h;
+        EXPECT_LT(e.meanVox, 0.08) << "h=" << h;
+        EXPECT_EQ(a.outside, 0u);
+        EXPECT_LT(a.maxDeg, 3.0) << "h=" << h;
+        EXPECT_LT(a.meanDeg, 0.6) << "h=" << h;
+        EXPECT_LE(f.stats().lastChange, 1e-4);
+        const double world = e.meanVox * h;
+        if (prevWorld > 0) {
+            const double order = std::log2(prevWorld / world);
+            std::printf("  observed order (mean world error) %.2f\n", order);
+            EXPECT_GT(order, 0.7);
+        }
+        prevWorld = world;
+    }
+}
+
+// Torus R = 1, r = 0.4 (256 × 96, 49 152 triangles): a saddle-shaped inner region (negative
+// Gaussian curvature) and the concave hole; band 0.3 outside, 0.2 inside (cannot exceed r).
+TEST(FieldAccuracy, Torus)
+{
+    const Surface s = torus(1.0, 0.4, 256, 96);
+    const Exact exact = [](const Vec3& p) { return eiko::test::torusDistance(p, 1.0, 0.4); };
+    const ExactNormal normal = [](const Vec3& p) {
+        const double rho = std::hypot(p.x(), p.y());
+        const Vec3 c(p.x() / rho, p.y() / rho, 0.0);
+        return Vec3((p - c).normalized());
+    };
+    for (double h : {0.04, 0.02}) {
+        const DistanceField f = computeDistanceField(s, opts(h, 0.3, Side::Both));
+        const Errors e = voxelErrors(f, exact);
+        const auto pts = pointsInShell(exact, -0.25, 0.3, Vec3(-1.8, -1.8, -0.8), Vec3(1.8, 1.8, 0.8), 4000);
+        const AngleStats a = normalAngles(f, pts, normal);
+        std::printf("torus h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
+                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg);
+        EXPECT_LT(e.maxVox, 0.35);
+        EXPECT_LT(e.meanVox, 0.08);
+        EXPECT_EQ(a.outside, 0u);
+        EXPECT_LT(a.maxDeg, 4.0);
+        EXPECT_LT(a.meanDeg, 0.6);
+    }
+}
+
+// Box 2 × 1 × 0.5 with sharp convex edges and corners, outside band 0.4: the exact distance is
+// cylindrical/spherical around edges and corners, where first-order sweeping errs most.
+TEST(FieldAccuracy, BoxEdgesAndCorners)
+{
+    const Vec3 half(1.0, 0.5, 0.25), t(0.013, -0.021, 0.007); // off-lattice
+    const Surface s = box(half, 8, false, t);
+    const Exact exact = [&](const Vec3& p) { return eiko::test::boxDistance(p, half, t); };
+    const ExactNormal normal = [&](const Vec3& p) {
+        const Vec3 q = p - t, a = q.cwiseAbs() - half;
+        Vec3 n = a.cwiseMax(0.0);
+        for (int k = 0; k < 3; ++k) n[k] = std::copysign(n[k], q[k]);
+        return Vec3(n.normalized());
+    };
+    for (double h : {0.05, 0.025}) {
+        const DistanceField f = computeDistanceField(s, opts(h, 0.4, Side::Out));
+        const Errors e = voxelErrors(f, exact);
+        const auto pts = pointsInShell(exact, 2 * h, 0.4, -half - Vec3::Constant(0.5) + t, half + Vec3::Constant(0.5) + t, 4000);
+        const AngleStats a = normalAngles(f, pts, normal);
+        std::printf("box h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
+                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg);
+        EXPECT_LT(e.maxVox, 0.5);
+        EXPECT_LT(e.meanVox, 0.08);
+        EXPECT_EQ(a.outside, 0u);
+        EXPECT_LT(a.maxDeg, 10.0);
+        EXPECT_LT(a.meanDeg, 1.0);
+    }
+}
+
+// Every point within D on the requested side can be sampled (φ and ∇φ), and the band holds not
+// more than 1.2× the voxels the stencils need (lattice points with −(√3+1)h ≤ φ ≤ D + (√3+1)h on
+// the side, and the thin band): the Euclidean extension, not a diamond.
+TEST(FieldBand, CoversRequestedDistanceEverywhere)
+{
+    struct Case { const char* name; Surface s; Exact exact; Side side; double D; Vec3 lo, hi; };
+    const Vec3 half(0.7, 0.45, 0.3);
+    std::vector<Case> cases;
+    cases.push_back({"sphere-out", icosphere(1.0, 4), [](const Vec3& p) { return p.norm() - 1.0; }, Side::Out, 1.0,
+                     Vec3::Constant(-2.2), Vec3::Constant(2.2)});
+    cases.push_back({"torus-in", torus(1.0, 0.4, 128, 48), [](const Vec3& p) { return eiko::test::torusDistance(p, 1.0, 0.4); },
+                     Side::In, 0.35, Vec3(-1.5, -1.5, -0.5), Vec3(1.5, 1.5, 0.5)});
+    cases.push_back({"box-both", box(half, 4), [&](const Vec3& p) { return eiko::test::boxDistance(p, half); }, Side::Both, 0.25,
+                     -half - Vec3::Constant(0.4), half + Vec3::Constant(0.4)});
+    const double h = 0.025;
+    for (const Case& c : cases) {
+        const DistanceField f = computeDistanceField(c.s, opts(h, c.D, c.side));
+        const double lo = c.side == Side::Out ? 0.0 : -c.D, hi = c.side == Side::In ? 0.0 : c.D;
+        const auto pts = pointsInShell(c.exact, lo, hi, c.lo, c.hi, 20000);
+        std::size_t missing = 0;
+        for (const auto& p : pts) {
+            double phi;
+            Vec3 g;
+            if (!f.trySample(p, phi, g)) ++missing;
+        }
+        // Needed lattice points.
+        const double st = (std::sqrt(3.0) + 1.0) * h;
+        const double nlo = c.side == Side::Out ? -st : -c.D - st, nhi = c.side == Side::In ? st : c.D + st;
+        std::size_t needed = 0;
+        const Vec3 blo = c.lo - Vec3::Constant(0.3), bhi = c.hi + Vec3::Constant(0.3);
+        for (int i = int(std::floor(blo.x() / h)); i <= int(std::ceil(bhi.x() / h)); ++i)
+            for (int j = int(std::floor(blo.y() / h)); j <= int(std::ceil(bhi.y() / h)); ++j)
+                for (int k = int(std::floor(blo.z() / h)); k <= int(std::ceil(bhi.z() / h)); ++k) {
+                    const double d = c.exact(Vec3(i, j, k) * h);
+                    if (d >= nlo && d <= nhi) ++needed;
+                }
+        const double ratio = double(f.stats().activeVoxels) / double(needed);
+        std::printf("%s: D=%.0f voxels, %zu points, %zu outside band; active %zu / needed %zu = %.3f\n", c.name,
+                    c.D / h, pts.size(), missing, f.stats().activeVoxels, needed, ratio);
+        EXPECT_EQ(missing, 0u) << c.name;
+        EXPECT_LE(ratio, 1.2) << c.name;
+        EXPECT_GE(ratio, 0.98) << c.name;
+        // A point well beyond the band is an error the caller sees.
+        const Vec3 farPoint = c.side == Side::In ? Vec3(1.0, 0, 0) : Vec3(c.hi.x() + 1.0, 0, 0);
+        double phi;
+        Vec3 g;
+        EXPECT_FALSE(f.trySample(farPoint, phi, g)) << c.name;
+        EXPECT_THROW(f.gradient(farPoint), OutsideBand);
+        EXPECT_THROW(f.phi(farPoint), OutsideBand);
+    }
+}
+
+// The same model in millimetres (×10⁻³) and ×10³: identical voxels and φ/h to 10⁻⁴ voxel.
+TEST(FieldScale, ScaleInvariantInVoxelUnits)
+{
+    const Surface base = torus(1.0, 0.35, 64, 24);
+    std::vector<std::vector<double>> vals;
+    std::vector<std::size_t> counts;
+    for (double scale : {1e-3, 1e3}) {
+        Surface s = base;
+        for (auto& p : s.points) p = (p + Vec3(0.31, -0.17, 0.05)) * scale;
+        const DistanceField f = computeDistanceField(s, opts(0.05 * scale, 0.4 * scale, Side::Both));
+        std::vector<double> v;
+        f.forEachActiveVoxel([&](int, int, int, double phi) { v.push_back(phi / f.voxelSize()); });
+        vals.push_back(v);
+        counts.push_back(f.stats().activeVoxels);
+        // Sampling also scales: φ/h and ∇φ at a corresponding point.
+    }
+    ASSERT_EQ(counts[0], counts[1]);
+    ASSERT_EQ(vals[0].size(), vals[1].size());
+    double worst = 0;
+    for (std::size_t i = 0; i < vals[0].size(); ++i) worst = std::max(worst, std::fabs(vals[0][i] - vals[1][i]));
+    std::printf("scale 1e-3 vs 1e3: %zu voxels, max |diff| %.3g voxels\n", counts[0], worst);
+    EXPECT_LE(worst, 1e-4);
+}
+
+// Sparse leaf-block sweeping equals Zhao's dense sweeping on the box (same initialisation).
+TEST(FieldSparse, AgreesWithDense)
+{
+    for (Side side : {Side::Both, Side::Out, Side::In}) {
+        const Surface s = side == Side::In ? torus(1.0, 0.4, 96, 32) : icosphere(1.0, 4);
+        const FieldOptions o = opts(0.04, 0.3, side);
+        const DistanceField f = computeDistanceField(s, o);
+        const DenseField d = computeDenseDistanceField(s, o);
+        double worst = 0;
+        std::size_t n = 0, outside = 0;
+        f.forEachActiveVoxel([&](int i, int j, int k, double phi) {
+            if (!d.contains(i, j, k)) { ++outside; return; }
+            worst = std::max(worst, std::fabs(phi / o.voxel - d.at(i, j, k)));
+            ++n;
+        });
+        std::printf("sparse vs dense (%s): %zu voxels, max |diff| %.3g voxels; sparse %d cycles, dense %d\n",
+                    sideName(side), n, worst, f.stats().iterations, d.iterations);
+        EXPECT_EQ(outside, 0u);
+        EXPECT_GT(n, 1000u);
+        EXPECT_LE(worst, 2e-4);
+    }
+}
+
+// Hyperplane-ordered leaf sweeps are a serial Gauss–Seidel order: 1 and 2 threads agree exactly.
+TEST(FieldThreads, OneAndTwoThreadsAgree)
+{
+    const Surface s = torus(1.0, 0.4, 96, 32);
+    const DistanceField a = computeDistanceField(s, opts(0.03, 0.3, Side::Both, 1));
+    const DistanceField b = computeDistanceField(s, opts(0.03, 0.3, Side::Both, 2));
+    std::vector<double> va, vb;
+    a.forEachActiveVoxel([&](int, int, int, double p) { va.push_back(p); });
+    b.forEachActiveVoxel([&](int, int, int, double p) { vb.push_back(p); });
+    ASSERT_EQ(va.size(), vb.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < va.size(); ++i) worst = std::max(worst, std::fabs(va[i] - vb[i]));
+    EXPECT_EQ(worst, 0.0);
+    EXPECT_EQ(a.stats().sweeps, b.stats().sweeps);
+}
+
+// Quads passed as quads give the same field as the same quads split in two triangles (planar).
+TEST(FieldInput, QuadsAndTrianglesAgree)
+{
+    const Vec3 half(0.5, 0.4, 0.3);
+    const DistanceField q = computeDistanceField(box(half, 3, true), opts(0.05, 0.2, Side::Both));
+    const DistanceField t = computeDistanceField(box(half, 3, false), opts(0.05, 0.2, Side::Both));
+    EXPECT_EQ(q.stats().activeVoxels, t.stats().activeVoxels);
+    EXPECT_NEAR(q.phi(Vec3(0.61, 0.1, 0.05)), t.phi(Vec3(0.61, 0.1, 0.05)), 1e-5);
+    EXPECT_NEAR(q.phi(Vec3(0.61, 0.1, 0.05)), 0.11, 0.05 * 0.1);
+}
+
+TEST(FieldInput, BadOptionsAreRefused)
+{
+    const Surface s = icosphere(1.0, 1);
+    EXPECT_THROW(computeDistanceField(s, opts(0.0, 0.1, Side::Both)), std::invalid_argument);
+    EXPECT_THROW(computeDistanceField(s, opts(0.1, 0.0, Side::Both)), std::invalid_argument);
+    EXPECT_THROW(computeDistanceField(s, opts(-0.1, 0.1, Side::Both)), std::invalid_argument);
+    EXPECT_THROW(computeDistanceField(s, opts(NAN, 0.1, Side::Both)), std::invalid_argument);
+    EXPECT_THROW(computeDistanceField(Surface{}, opts(0.1, 0.1, Side::Both)), std::invalid_argument);
+    EXPECT_THROW(parseSide("up"), std::invalid_argument);
+    EXPECT_EQ(parseSide("in"), Side::In);
+    DistanceField empty;
+    EXPECT_THROW(empty.phi(Vec3::Zero()), OutsideBand);
+}
+
+TEST(FieldSampling, GradientIsUnitAndPhiIsContinuous)
+{
+    const DistanceField f = computeDistanceField(icosphere(1.0, 4), opts(0.05, 0.4, Side::Out));
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (int n = 0; n < 2000; ++n) {
+        Vec3 dir(U(rng), U(rng), U(rng));
+        if (dir.norm() < 1e-3) continue;
+        const Vec3 p = dir.normalized() * (1.05 + 0.3 * (U(rng) + 1) / 2);
+        const Vec3 g = f.gradient(p);
+        EXPECT_NEAR(g.norm(), 1.0, 0.03);
+        EXPECT_NEAR(f.phi(p), p.norm() - 1.0, 0.2 * 0.05);
+    }
+}
