@@ -45,6 +45,12 @@ const Faces& outwardFaces(CellType t)
     return tet;
 }
 
+/// Insertion sort of the first n (<= 4) entries (std::sort trips GCC's -Warray-bounds here).
+inline void sortSmall(std::int32_t* k, int n)
+{
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && k[j - 1] > k[j]; --j) std::swap(k[j - 1], k[j]);
+}
 using Key = std::array<std::int32_t, 4>;
 struct KeyHash {
     std::size_t operator()(const Key& k) const
@@ -58,7 +64,7 @@ Key keyOf(const std::int32_t* v, int n)
 {
     Key k{-1, -1, -1, -1};
     std::copy(v, v + n, k.begin());
-    std::sort(k.begin(), k.begin() + n);
+    sortSmall(k.data(), n);
     return k;
 }
 

@@ -498,8 +498,8 @@ HybridMesh readMsh(const std::string& path)
         return it->second;
     };
     auto addElement = [&](int type, long long phys, const std::vector<long long>& tags) {
-        CellType t;
-        bool volume;
+        CellType t = CellType::Tet;
+        bool volume = false;
         const int n = gmshNodes(type, t, volume);
         std::int32_t v[8];
         for (int k = 0; k < n; ++k) v[k] = node(tags[k]);
@@ -677,7 +677,7 @@ HybridMesh readSu2(const std::string& path)
         } else if (key(w, "NELEM=")) {
             const long long n = valueAfter(w, "NELEM=");
             for (long long e = 0; e < n; ++e) {
-                CellType t;
+                CellType t = CellType::Tet;
                 const int code = static_cast<int>(T.integer());
                 if (!fromVtkType(code, t)) throw InputError(path, "element type " + std::to_string(code) + " is not supported");
                 std::int32_t v[8];

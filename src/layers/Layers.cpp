@@ -853,28 +853,19 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
 
 } // namespace
 
-LayerStack growLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options)
+LayerStack growLayersWithStep(const Surface& surface, const FieldSampler& field, const LayerOptions& options,
+                              double autoStep)
 {
     if (options.threads > 0) {
         tbb::task_arena arena(options.threads);
-        return arena.execute([&] { return growImpl(surface, field, options, 0.0); });
+        return arena.execute([&] { return growImpl(surface, field, options, autoStep); });
     }
-    return growImpl(surface, field, options, 0.0);
+    return growImpl(surface, field, options, autoStep);
 }
 
-LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options)
+LayerStack growLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options)
 {
-    const double T = layerDistances(options).empty() ? 0.0 : layerDistances(options).back();
-    if (T > 0 && field.band() < T)
-        logWarning("layers: the distance band (" + std::to_string(field.band()) +
-                   ") is thinner than the layers (" + std::to_string(T) + "); paths will be limited");
-    FieldSampler f = [&field](const Vec3& p, double& phi, Vec3& g) { return field.trySample(p, phi, g); };
-    auto run = [&] { return growImpl(surface, f, options, 0.25 * field.voxelSize()); };
-    if (options.threads > 0) {
-        tbb::task_arena arena(options.threads);
-        return arena.execute(run);
-    }
-    return run();
+    return growLayersWithStep(surface, field, options, 0.0);
 }
 
 HybridMesh layerMesh(const LayerStack& st, const std::vector<std::string>& patchNames)

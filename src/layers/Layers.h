@@ -57,6 +57,11 @@ using FieldSampler = std::function<bool(const Vec3& p, double& phi, Vec3& grad)>
 /// for inconsistent options.
 LayerStack growLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options);
 
+/// The same with the automatic RK4 step (used when options.stepLength is 0) given; growLayers
+/// passes 0 (T/20), the DistanceField overload a quarter voxel.
+LayerStack growLayersWithStep(const Surface& surface, const FieldSampler& field, const LayerOptions& options,
+                              double autoStep);
+
 /// Convenience: samples a solved DistanceField (src/field/DistanceField.h, trySample); the default
 /// RK4 step is a quarter voxel.
 LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options);

@@ -48,6 +48,12 @@ const CornerTable& cellCorners(CellType t)
     return kTetCorners;
 }
 
+/// Insertion sort of the first n (<= 4) entries (std::sort trips GCC's -Warray-bounds here).
+inline void sortSmall(std::int32_t* k, int n)
+{
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && k[j - 1] > k[j]; --j) std::swap(k[j - 1], k[j]);
+}
 using FaceKey = std::array<std::int32_t, 4>;
 struct FaceKeyHash {
     std::size_t operator()(const FaceKey& k) const
@@ -62,7 +68,7 @@ FaceKey sortedKey(const std::int32_t* v, int n)
 {
     FaceKey k{-1, -1, -1, -1};
     std::copy(v, v + n, k.begin());
-    std::sort(k.begin(), k.begin() + n);
+    sortSmall(k.data(), n);
     return k;
 }
 

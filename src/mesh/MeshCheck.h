@@ -30,21 +30,21 @@ struct MeshCheckReport {
     std::size_t tets = 0, pyramids = 0, prisms = 0, hexes = 0;
     bool external = false;
     /// Interior cell faces seen by two cells in the same orientation.
-    MeshCheckItem misorientedFaces{"misoriented-interior-faces"};
+    MeshCheckItem misorientedFaces{"misoriented-interior-faces", 0, {}};
     /// Faces shared by three or more cells (duplicated / overlapping cells).
-    MeshCheckItem overSharedFaces{"faces-shared-by-3+-cells"};
+    MeshCheckItem overSharedFaces{"faces-shared-by-3+-cells", 0, {}};
     /// Cell faces with one cell and no boundary face on them (hanging / non-conforming faces, holes).
-    MeshCheckItem unmatchedCellFaces{"cell-faces-without-neighbour-or-boundary"};
+    MeshCheckItem unmatchedCellFaces{"cell-faces-without-neighbour-or-boundary", 0, {}};
     /// Boundary faces that are no cell's face, or whose normal points into the domain.
-    MeshCheckItem badBoundaryFaces{"bad-boundary-faces"};
+    MeshCheckItem badBoundaryFaces{"bad-boundary-faces", 0, {}};
     /// Cells with a non-positive Jacobian at some corner (inverted, degenerate).
-    MeshCheckItem negativeJacobian{"non-positive-jacobian-cells"};
+    MeshCheckItem negativeJacobian{"non-positive-jacobian-cells", 0, {}};
     /// Edges of the boundary not shared by exactly two boundary faces in opposite directions.
-    MeshCheckItem openBoundaryEdges{"open-boundary-edges"};
+    MeshCheckItem openBoundaryEdges{"open-boundary-edges", 0, {}};
     /// With a surface: surface faces missing from the boundary + boundary faces not on it.
-    MeshCheckItem surfaceMismatch{"boundary-differs-from-surface"};
+    MeshCheckItem surfaceMismatch{"boundary-differs-from-surface", 0, {}};
     /// Cells with an out-of-range node index or a bad node count.
-    MeshCheckItem badCells{"invalid-cells"};
+    MeshCheckItem badCells{"invalid-cells", 0, {}};
     double cellVolume = 0;      ///< sum of cell volumes
     double expectedVolume = 0;  ///< enclosed by the boundary (internal) / farfield minus body (external)
     double volumeError = 0;     ///< |cellVolume - expectedVolume| / |expectedVolume|

@@ -26,6 +26,7 @@ using ExactNormal = std::function<Vec3(const Vec3&)>;
 
 struct Errors {
     double maxVox = 0, meanVox = 0;  ///< |φ − exact| / h over active voxels
+    double maxOut = 0, maxIn = 0;    ///< the max outside (φ > 0) and inside
     std::size_t voxels = 0;
 };
 
@@ -38,6 +39,7 @@ Errors voxelErrors(const DistanceField& f, const Exact& exact)
     f.forEachActiveVoxel([&](int i, int j, int k, double phi) {
         const double d = std::fabs(phi - exact(Vec3(i, j, k) * h)) / h;
         e.maxVox = std::max(e.maxVox, d);
+        (phi > 0 ? e.maxOut : e.maxIn) = std::max(phi > 0 ? e.maxOut : e.maxIn, d);
         sum += d;
         ++e.voxels;
     });
@@ -119,8 +121,8 @@ TEST(FieldAccuracy, SphereConvergence)
         for (const auto& p : pts)
             if (p.norm() > 0.6) far.push_back(p);
         const AngleStats a = normalAngles(f, far, normal);
-        std::printf("sphere h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg; iterations %d\n",
-                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg, f.stats().iterations);
+        std::printf("sphere h=%.3f: voxels %zu, |phi-exact| max %.4f (out %.4f, in %.4f) mean %.4f voxels; normal angle max %.3f mean %.4f deg; iterations %d\n",
+                    h, e.voxels, e.maxVox, e.maxOut, e.maxIn, e.meanVox, a.maxDeg, a.meanDeg, f.stats().iterations);
         EXPECT_LT(e.maxVox, 0.35) << "h=" << h;
         EXPECT_LT(e.meanVox, 0.08) << "h=" << h;
         EXPECT_EQ(a.outside, 0u);
@@ -153,8 +155,8 @@ TEST(FieldAccuracy, Torus)
         const Errors e = voxelErrors(f, exact);
         const auto pts = pointsInShell(exact, -0.25, 0.3, Vec3(-1.8, -1.8, -0.8), Vec3(1.8, 1.8, 0.8), 4000);
         const AngleStats a = normalAngles(f, pts, normal);
-        std::printf("torus h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
-                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg);
+        std::printf("torus h=%.3f: voxels %zu, |phi-exact| max %.4f (out %.4f, in %.4f) mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
+                    h, e.voxels, e.maxVox, e.maxOut, e.maxIn, e.meanVox, a.maxDeg, a.meanDeg);
         EXPECT_LT(e.maxVox, 0.35);
         EXPECT_LT(e.meanVox, 0.08);
         EXPECT_EQ(a.outside, 0u);
@@ -181,8 +183,8 @@ TEST(FieldAccuracy, BoxEdgesAndCorners)
         const Errors e = voxelErrors(f, exact);
         const auto pts = pointsInShell(exact, 2 * h, 0.4, -half - Vec3::Constant(0.5) + t, half + Vec3::Constant(0.5) + t, 4000);
         const AngleStats a = normalAngles(f, pts, normal);
-        std::printf("box h=%.3f: voxels %zu, |phi-exact| max %.4f mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
-                    h, e.voxels, e.maxVox, e.meanVox, a.maxDeg, a.meanDeg);
+        std::printf("box h=%.3f: voxels %zu, |phi-exact| max %.4f (out %.4f, in %.4f) mean %.4f voxels; normal angle max %.3f mean %.4f deg\n",
+                    h, e.voxels, e.maxVox, e.maxOut, e.maxIn, e.meanVox, a.maxDeg, a.meanDeg);
         EXPECT_LT(e.maxVox, 0.5);
         EXPECT_LT(e.meanVox, 0.08);
         EXPECT_EQ(a.outside, 0u);
@@ -234,7 +236,7 @@ TEST(FieldBand, CoversRequestedDistanceEverywhere)
         EXPECT_LE(ratio, 1.2) << c.name;
         EXPECT_GE(ratio, 0.98) << c.name;
         // A point well beyond the band is an error the caller sees.
-        const Vec3 farPoint = c.side == Side::In ? Vec3(1.0, 0, 0) : Vec3(c.hi.x() + 1.0, 0, 0);
+        const Vec3 farPoint = c.side == Side::In ? Vec3(0.0, 0, 0) : Vec3(c.hi.x() + 1.0, 0, 0);
         double phi;
         Vec3 g;
         EXPECT_FALSE(f.trySample(farPoint, phi, g)) << c.name;

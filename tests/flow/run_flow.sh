@@ -25,10 +25,12 @@ maxiter="${EIKO_FLOW_MAXITER:-3000}"
 PY=python3
 /usr/bin/python3 -c '' 2>/dev/null && PY=/usr/bin/python3
 
-# OpenFOAM environment (Debian's openfoam package; its bashrc is not set -u clean)
+# OpenFOAM environment: Debian's openfoam puts the tools in /usr/bin; otherwise source a bashrc
+# (inside a function, so it does not see this script's arguments; it is not set -u clean).
+foam_env() { local rc="$1"; shift; set +eu; . "$rc" > /dev/null 2>&1; set -eu; }
 if ! command -v simpleFoam >/dev/null || [[ -z "${WM_PROJECT_DIR:-}" ]]; then
-  for rc in /usr/share/openfoam/etc/bashrc /usr/lib/openfoam/openfoam*/etc/bashrc /opt/openfoam*/etc/bashrc; do
-    if [[ -f "$rc" ]]; then set +eu; . "$rc"; set -eu; break; fi
+  for rc in /usr/lib/openfoam/openfoam*/etc/bashrc /opt/openfoam*/etc/bashrc /usr/share/openfoam/etc/bashrc; do
+    if [[ -f "$rc" ]]; then foam_env "$rc"; break; fi
   done
 fi
 command -v simpleFoam >/dev/null || { echo "run_flow.sh: OpenFOAM not found (apt-get install openfoam)" >&2; exit 77; }
@@ -92,7 +94,7 @@ last=$(ls -d [0-9]* | sort -g | tail -1)
 postProcess -func writeCellCentres -time "$last" > "$work/postProcess.log" 2>&1 || fail "postProcess writeCellCentres"
 
 # --- 3. assertions --------------------------------------------------------------------------------
-$PY - "$work/simpleFoam.log" "$last" "$scale" "$iters" "$converged" "$secs" <<'PYEOF'
+$PY - "$work/simpleFoam.log" "$last" "$scale" "$iters" "$converged" "$secs" <<'PYEOF' || fail "assertions"
 import re, sys
 log, last, scale, iters, converged, secs = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
 ok = True
@@ -119,11 +121,11 @@ import glob
 qin = last_value(glob.glob('postProcessing/inletFlux/*/surfaceFieldValue.dat')[0])
 qout = last_value(glob.glob('postProcessing/outletFlux/*/surfaceFieldValue.dat')[0])
 imb = abs(qin + qout) / abs(qin)
-in3 = 1 / scale ** 3
+in3 = 1 / 0.0254 ** 3
 check(imb < 0.01, 'flux balance: inlet %.6e m^3/s (%.5f in^3/s), outlet %.6e m^3/s, imbalance %.3e (< 1%%)'
       % (qin, qin * in3, qout, imb))
-# the uniform inlet velocity times the inlet area (pi/4 in^2 for a round pipe of 1 in)
-print('        expected inlet flux 0.0127 m/s x inlet area; pi/4 in^2 gives %.6e m^3/s' % (0.0127 * 3.14159265 / 4 * 0.0254 ** 2))
+# inlet flux / inlet velocity = the (polygonal) inlet area; a round 1 in pipe has pi/4 = 0.785 in^2
+print('        inlet area from the flux: %.4f in^2 (pi/4 = 0.7854 in^2 for the round pipe)' % (abs(qin) / 0.0127 / 0.0254 ** 2))
 
 def read_vectors(path):
     s = open(path).read()
@@ -137,8 +139,7 @@ U = read_vectors(last + '/U')
 C = read_vectors(last + '/C')
 # downstream of the ball: beyond the ball/pipe junction z = sqrt(0.8^2 - 0.5^2) in (ball D 1.6 in,
 # pipe D 1 in; data/ball_valve.geo). Recirculation length: furthest reversed cell beyond it.
-zj = (0.8 ** 2 - 0.5 ** 2) ** 0.5 * 0.0254 / scale * scale  # metres
-zj = (0.8 ** 2 - 0.5 ** 2) ** 0.5 * 0.0254
+zj = (0.8 ** 2 - 0.5 ** 2) ** 0.5 * 0.0254  # metres
 down = [(c, u) for c, u in zip(C, U) if c[2] > zj]
 rev = [(c, u) for c, u in down if u[2] < 0]
 umin = min(u[2] for c, u in down) if down else float('nan')
@@ -146,7 +147,7 @@ umax = max((u[0] ** 2 + u[1] ** 2 + u[2] ** 2) ** 0.5 for u in U)
 if rev:
     zmax = max(c[2] for c, u in rev)
     L = zmax - zj
-    rl = 'recirculation from z = %.3f in to z = %.3f in: length %.3f in = %.2f D' % (zj / 0.0254, zmax / 0.0254, L / 0.0254, L / 0.0254)
+    rl = 'reversed flow from z = %.3f in to z = %.3f in: recirculation length %.3f in = %.2f D' % (zj / 0.0254, zmax / 0.0254, L / 0.0254, L / 0.0254)
 else:
     rl = 'no reversed flow'
 check(len(rev) > 0, 'recirculation behind the ball: %d of %d downstream cells with Uz < 0 (min Uz %.3e m/s = %.3f x inlet); %s'
@@ -154,7 +155,5 @@ check(len(rev) > 0, 'recirculation behind the ball: %d of %d downstream cells wi
 print('        max |U| %.4e m/s = %.2f x inlet velocity' % (umax, umax / 0.0127))
 sys.exit(0 if ok else 1)
 PYEOF
-status=$?
-[[ $status -eq 0 ]] || fail "assertions"
 echo "run_flow.sh: PASS" >&2
 [[ -n "${EIKO_FLOW_WORK:-}" ]] || rm -rf "$work"

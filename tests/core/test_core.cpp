@@ -1,0 +1,204 @@
+// Core fill (TetGen) and hybrid mesh assembly: conformity, positive cells, exact volumes, -Y.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Core.h"
+#include "mesh/MeshCheck.h"
+#include "mesh/MeshFixtures.h"
+#include "io/SurfaceIO.h"
+#include "SharedData.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace eiko;
+
+namespace {
+
+std::set<std::array<std::int32_t, 4>> sortedFaces(const std::vector<Surface::Face>& faces)
+{
+    std::set<std::array<std::int32_t, 4>> s;
+    for (auto f : faces) {
+        std::sort(f.begin(), f.begin() + Surface::arity(f));
+        s.insert(f);
+    }
+    return s;
+}
+
+void expectValid(const HybridMesh& m, const Surface* surface, double tol = 1e-9)
+{
+    MeshCheckOptions o;
+    o.surface = surface;
+    o.volumeTolerance = tol;
+    const MeshCheckReport r = checkMesh(m, o);
+    EXPECT_TRUE(r.ok()) << r.text();
+}
+
+double boxVolume(const HybridMesh& m, std::int32_t patch)
+{
+    // volume enclosed by one patch's (closed) faces
+    double v = 0;
+    for (std::size_t b = 0; b < m.boundaryFaces.size(); ++b)
+        if (m.boundaryPatch[b] == patch) {
+            const auto& F = m.boundaryFaces[b];
+            v += m.points[F[0]].dot(m.points[F[1]].cross(m.points[F[2]])) / 6.0;
+        }
+    return v;
+}
+
+} // namespace
+
+TEST(Core, SphereInternalNoLayersKeepsSurfaceAndVolume)
+{
+    const Surface s = test::icosphere(2);
+    const LayerStack L = noLayers(s, false);
+    CoreOptions o;
+    const HybridMesh m = buildHybridMesh(s, L, o);
+    EXPECT_GT(m.count(CellType::Tet), s.numFaces() / 3);
+    EXPECT_EQ(m.count(CellType::Tet), m.numCells());
+    // -Y: the boundary is exactly the input triangles, on the input points (same ids).
+    EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
+    for (std::size_t i = 0; i < s.numPoints(); ++i) EXPECT_EQ(m.points[i], s.points[i]);
+    expectValid(m, &s);
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * s.signedVolume());
+}
+
+TEST(Core, MaxSizeBoundsTetEdges)
+{
+    const Surface s = test::icosphere(3);
+    CoreOptions o;
+    o.maxSize = 0.25;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
+    // TetGen's -a volume bound: no tet larger than that of a regular tet with edge maxSize.
+    const double vmax = o.maxSize * o.maxSize * o.maxSize / (6 * std::sqrt(2.0));
+    double worst = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) worst = std::max(worst, cellVolume(m, c));
+    EXPECT_LE(worst, vmax * (1 + 1e-9));
+    expectValid(m, &s);
+}
+
+TEST(Core, SphereInBoxExternalVolumeIsBoxMinusBody)
+{
+    const Surface s = test::icosphere(2);
+    CoreOptions o;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 1.0;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    const int ff = [&] {
+        for (std::size_t i = 0; i < m.patchNames.size(); ++i)
+            if (m.patchNames[i] == "farfield") return int(i);
+        return -1;
+    }();
+    ASSERT_GE(ff, 0);
+    // box: body bbox grown by padding × diagonal on each side
+    Vec3 lo, hi;
+    s.bounds(lo, hi);
+    const double pad = o.farfield.padding * (hi - lo).norm();
+    const Vec3 e = hi - lo + Vec3::Constant(2 * pad);
+    const double box = e.x() * e.y() * e.z();
+    EXPECT_NEAR(boxVolume(m, ff), box, 1e-9 * box);
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, box - s.signedVolume(), 1e-9 * box);
+    expectValid(m, &s);
+    // no tet inside the body: every tet centroid is outside the sphere's inscribed radius
+    const double rin = 0.95;
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        Vec3 g = Vec3::Zero();
+        for (int k = 0; k < 4; ++k) g += 0.25 * m.points[m.cell(c)[k]];
+        ASSERT_GT(g.norm(), rin * 0.5) << "tet inside the body";
+    }
+}
+
+TEST(Core, SphereFarfieldIsClosedAndValid)
+{
+    const Surface s = test::icosphere(1);
+    CoreOptions o;
+    o.farfield.kind = FarfieldOptions::Kind::Sphere;
+    o.farfield.padding = 1.5;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    expectValid(m, &s);
+}
+
+TEST(Core, PrismLayersInternalShareNodesWithTets)
+{
+    const Surface s = test::icosphere(2);
+    const LayerStack L = test::extrude(s, {0.02, 0.045, 0.075}, false);
+    const HybridMesh m = buildHybridMesh(s, L, CoreOptions{});
+    EXPECT_EQ(m.count(CellType::Wedge), 3 * s.numFaces());
+    EXPECT_GT(m.count(CellType::Tet), 0u);
+    // regions: 1..3 for layers, 0 for tets
+    for (std::size_t c = 0; c < m.numCells(); ++c)
+        EXPECT_EQ(m.cellRegion[c] == kCoreRegion, m.cellType[c] == CellType::Tet);
+    // every prism top triangle is exactly one tet face (conformity is checked by checkMesh too)
+    expectValid(m, &s);
+}
+
+TEST(Core, PrismLayersExternalInBox)
+{
+    const Surface s = test::icosphere(2);
+    const LayerStack L = test::extrude(s, {0.02, 0.05}, true);
+    CoreOptions o;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 1.0;
+    const HybridMesh m = buildHybridMesh(s, L, o);
+    EXPECT_EQ(m.count(CellType::Wedge), 2 * s.numFaces());
+    expectValid(m, &s);
+}
+
+TEST(Core, HexLayersGetPyramidsAndStayConforming)
+{
+    const Surface s = test::quadCube(4, 1.0, true);
+    const LayerStack L = test::extrude(s, {0.03, 0.07}, false);
+    const HybridMesh m = buildHybridMesh(s, L, CoreOptions{});
+    EXPECT_EQ(m.count(CellType::Hex), 2 * s.numFaces());
+    EXPECT_EQ(m.count(CellType::Pyramid), s.numFaces());
+    expectValid(m, &s);
+    EXPECT_EQ(m.patchNames.size(), 6u);
+}
+
+TEST(Core, QuadSurfaceWithoutLayers)
+{
+    const Surface s = test::quadCube(3, 2.0);
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
+    EXPECT_EQ(m.count(CellType::Pyramid), s.numFaces());
+    expectValid(m, &s);
+}
+
+TEST(Core, SelfIntersectingCoreIsAMeshingErrorWithWhere)
+{
+    // Two overlapping spheres as one "surface": the core boundary intersects itself.
+    Surface a = test::icosphere(1), b = test::icosphere(1, 1.0, Vec3(0.7, 0.1, 0.05));
+    const auto off = static_cast<std::int32_t>(a.numPoints());
+    for (auto& p : b.points) a.points.push_back(p);
+    for (auto f : b.faces) {
+        for (int k = 0; k < 3; ++k) f[k] += off;
+        a.faces.push_back(f);
+        a.facePatch.push_back(0);
+    }
+    try {
+        buildHybridMesh(a, noLayers(a, false), CoreOptions{});
+        FAIL() << "expected a MeshingError";
+    } catch (const MeshingError& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("TetGen"), std::string::npos) << w;
+        EXPECT_NE(w.find("("), std::string::npos) << "no location in: " << w;
+    }
+}
+
+TEST(Core, BadCorePointIdIsRejected)
+{
+    const Surface s = test::icosphere(0);
+    LayerStack L = noLayers(s, false);
+    L.corePointId[3] = 999;
+    EXPECT_THROW(buildHybridMesh(s, L, CoreOptions{}), MeshingError);
+}
+
+TEST(Core, SharpModelFromSharedData)
+{
+    EIKO_REQUIRE_SHARED(path, "fichera_netgen.stl");
+    const Surface s = readSurface(path);
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
+    expectValid(m, &s);
+}

@@ -1,0 +1,332 @@
+// eikomesh tests — the layers stage on analytic fixtures (grid-sampled exact distances): sphere
+// inward/outward against the analytic radii, box (sharp convex edges and corners), Fichera block
+// (concave edges, re-entrant corner), a slot and a thin plate (the thickness limit must act), a
+// no-layer patch (rim slides on it). Every test checks all prism corner Jacobians, the closed,
+// non-self-intersecting core surface and the volume balance (no overlap, no gap).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "Fixtures.h"
+
+#include "common/Error.h"
+#include "layers/Layers.h"
+#include "quality/CellGeometry.h"
+#include "quality/Quality.h"
+#include "surface/SelfIntersection.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+using namespace eiko;
+using namespace eiko::test;
+
+namespace {
+
+struct StackFacts {
+    std::size_t cells = 0, invalid = 0;
+    double minScaledJacobian = 1, cellVolume = 0;
+    bool coreClosed = false;
+    std::size_t coreSelfIntersections = 0;
+    double coreVolume = 0;
+};
+
+/// Checks what must hold for every stack: every corner Jacobian positive, core closed and
+/// consistently oriented, core free of self-intersections.
+StackFacts facts(const LayerStack& st)
+{
+    StackFacts r;
+    r.cells = st.cells.numCells();
+    for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
+        const std::int32_t* n = st.cells.cell(c);
+        auto pt = [&](int i) -> const Vec3& { return st.points[n[i]]; };
+        double det[8], sc[8];
+        const int nc = cornerJacobians(st.cells.cellType[c], pt, det, sc);
+        bool ok = true;
+        for (int k = 0; k < nc; ++k) {
+            ok = ok && det[k] > 0;
+            r.minScaledJacobian = std::min(r.minScaledJacobian, sc[k]);
+        }
+        r.invalid += !ok;
+        r.cellVolume += cellVolume(st.cells.cellType[c], pt);
+    }
+    std::map<std::pair<int, int>, int> directed;
+    for (const auto& f : st.core.faces) {
+        const int m = Surface::arity(f);
+        for (int i = 0; i < m; ++i) ++directed[{f[i], f[(i + 1) % m]}];
+    }
+    r.coreClosed = true;
+    for (const auto& [e, cnt] : directed) {
+        auto it = directed.find({e.second, e.first});
+        if (cnt != 1 || it == directed.end() || it->second != 1) r.coreClosed = false;
+    }
+    r.coreSelfIntersections = findSelfIntersections(st.core).pairs.size();
+    r.coreVolume = st.core.signedVolume();
+    return r;
+}
+
+/// Asserts the universal properties; `volume` = signed volume enclosed by the input surface.
+void expectValid(const LayerStack& st, double volume, Side side)
+{
+    const StackFacts f = facts(st);
+    EXPECT_GT(f.cells, 0u);
+    EXPECT_EQ(f.invalid, 0u) << "prisms with a non-positive corner Jacobian";
+    EXPECT_GT(f.minScaledJacobian, 0.0);
+    EXPECT_TRUE(f.coreClosed) << "core surface not closed / not consistently oriented";
+    EXPECT_EQ(f.coreSelfIntersections, 0u);
+    // core volume (out of the fluid core) + layer volume = fluid volume: the layers neither
+    // overlap nor leave gaps. Inside: V = cells + core; outside: the offset body = V + cells.
+    if (side == Side::In) EXPECT_NEAR(f.cellVolume + f.coreVolume, volume, 1e-9 * std::abs(volume));
+    else EXPECT_NEAR(-f.coreVolume, volume + f.cellVolume, 1e-9 * std::abs(volume));
+    EXPECT_EQ(st.nodeThicknessRatio.size() >= 1, true);
+}
+
+LayerOptions opts(int n, double h1, double r, Side side)
+{
+    LayerOptions o;
+    o.layers = n;
+    o.firstHeight = h1;
+    o.growth = r;
+    o.side = side;
+    return o;
+}
+
+std::function<bool(int, int, int)> all() { return [](int, int, int) { return true; }; }
+
+} // namespace
+
+TEST(LayerDistances, GeometricLawAndDerivedThirdParameter)
+{
+    LayerOptions o = opts(10, 0.001, 1.2, Side::In);
+    auto d = layerDistances(o);
+    ASSERT_EQ(d.size(), 10u);
+    for (int k = 1; k <= 10; ++k) EXPECT_NEAR(d[k - 1], 0.001 * (std::pow(1.2, k) - 1) / 0.2, 1e-15);
+    // T, N, h1 -> r: total thickness hit exactly, first height kept
+    o.thickness = 0.05;
+    d = layerDistances(o);
+    EXPECT_DOUBLE_EQ(d.back(), 0.05);
+    EXPECT_NEAR(d[0], 0.001, 1e-12);
+    for (int k = 2; k < 10; ++k) // constant ratio of the gaps
+        EXPECT_NEAR((d[k] - d[k - 1]) / (d[k - 1] - d[k - 2]), (d[2] - d[1]) / (d[1] - d[0]), 1e-9);
+    // T, N -> h1 from r
+    o.firstHeight = 0;
+    d = layerDistances(o);
+    EXPECT_NEAR(d.back(), 0.05, 1e-15);
+    EXPECT_NEAR((d[1] - d[0]) / d[0], 1.2, 1e-12);
+    // T, h1 -> N
+    o.layers = 0;
+    o.firstHeight = 0.001;
+    d = layerDistances(o);
+    EXPECT_NEAR(d.back(), 0.05, 1e-15);
+    EXPECT_GT(d.size(), 5u);
+    EXPECT_TRUE(layerDistances(opts(0, 0, 1.2, Side::In)).empty());
+    EXPECT_THROW(layerDistances(opts(5, 0, 1.2, Side::In)), std::invalid_argument);
+    EXPECT_THROW(layerDistances(opts(5, -1, 1.2, Side::In)), std::invalid_argument);
+    LayerOptions bad = opts(3, 0.1, 1.2, Side::In);
+    bad.thickness = 0.05; // first height above the total
+    EXPECT_THROW(layerDistances(bad), std::invalid_argument);
+}
+
+// Sphere: paths are radial, layer k at R ∓ d_k. The tolerance covers the trilinear gradient's
+// direction error (grid h = 0.04 R) integrated over the path: 2e-3 d_k + 1e-9.
+TEST(Layers, SphereInwardAndOutwardHitAnalyticRadii)
+{
+    const double R = 1.0;
+    const Surface s = icosphere(R, 3);
+    const GridField g([&](const Vec3& p) { return p.norm() - R; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.04);
+    for (Side side : {Side::In, Side::Out}) {
+        const LayerOptions o = opts(10, 0.002, 1.2, side);
+        const LayerStack st = growLayers(s, g.sampler(), o);
+        const auto d = layerDistances(o);
+        ASSERT_EQ(st.numLayers, 10);
+        ASSERT_EQ(st.points.size(), s.numPoints() * 11);
+        double worst = 0;
+        for (int k = 1; k <= 10; ++k)
+            for (std::size_t i = 0; i < s.numPoints(); ++i) {
+                const double r = st.points[k * s.numPoints() + i].norm();
+                const double want = side == Side::In ? R - d[k - 1] : R + d[k - 1];
+                worst = std::max(worst, std::abs(r - want) / d[k - 1]);
+            }
+        EXPECT_LT(worst, 2e-3) << sideName(side);
+        EXPECT_DOUBLE_EQ(st.thicknessReached, 1.0);
+        EXPECT_DOUBLE_EQ(st.wallFacesFullThickness, 1.0);
+        expectValid(st, s.signedVolume(), side);
+        EXPECT_EQ(st.cells.count(CellType::Wedge), s.numFaces() * 10);
+    }
+}
+
+// y+ ≈ 1: a first height 1000 times below the voxel must still land on R - h1.
+TEST(Layers, FirstHeightFarBelowVoxel)
+{
+    const Surface s = icosphere(1.0, 2);
+    const GridField g([](const Vec3& p) { return p.norm() - 1.0; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.05);
+    LayerOptions o = opts(3, 5e-5, 1.5, Side::In);
+    o.stepLength = 0.0125; // a quarter voxel, as for a DistanceField
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    for (std::size_t i = 0; i < s.numPoints(); ++i)
+        EXPECT_NEAR(st.points[s.numPoints() + i].norm(), 1.0 - 5e-5, 1e-7);
+    expectValid(st, s.signedVolume(), Side::In);
+}
+
+// Box: sharp convex edges and corners. Outside the paths fan out (full thickness everywhere);
+// inside they converge at the edges — the layers are thinner than the 0.125 edge spacing, so the
+// prisms stay valid at full thickness there too.
+TEST(Layers, BoxSharpEdgesBothSidesTrianglesAndQuads)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
+    for (bool tri : {true, false}) {
+        const Surface s = voxelSurface(8, 8, 8, 0.125, lo, all(), tri);
+        for (Side side : {Side::In, Side::Out}) {
+            const LayerStack st = growLayers(s, g.sampler(), opts(10, 0.001, 1.2, side));
+            SCOPED_TRACE(std::string(tri ? "triangles " : "quads ") + sideName(side));
+            expectValid(st, 1.0, side);
+            EXPECT_EQ(st.cells.count(tri ? CellType::Wedge : CellType::Hex), s.numFaces() * 10);
+            if (side == Side::Out) EXPECT_DOUBLE_EQ(st.wallFacesFullThickness, 1.0);
+            EXPECT_GT(st.thicknessReached, 0.95);
+        }
+    }
+}
+
+// Box inside with layers thicker than the edge spacing: the limit must act at the edges (paths
+// merge on the bisector planes) and must not at the face centres (0.5 from every edge).
+TEST(Layers, BoxInsideThickLayersLimitedAtEdgesOnly)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
+    const Surface s = voxelSurface(10, 10, 10, 0.1, lo, all(), true);
+    LayerOptions o = opts(5, 0.0, 1.2, Side::In);
+    o.thickness = 0.15;
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, 1.0, Side::In);
+    EXPECT_LT(st.minThicknessRatio, 1.0);
+    for (std::size_t i = 0; i < s.numPoints(); ++i) {
+        const Vec3& p = s.points[i];
+        const double edgeDist = std::min({p.x(), 1 - p.x(), p.y(), 1 - p.y(), p.z(), 1 - p.z()}); // 0 on the faces
+        (void)edgeDist;
+        int onFace = 0; // how many box faces the node lies on: 1 interior, 2 edge, 3 corner
+        for (int a = 0; a < 3; ++a) onFace += (p[a] < 1e-12 || p[a] > 1 - 1e-12);
+        // distance to the nearest box edge within its face
+        double de = 1;
+        for (int a = 0; a < 3; ++a)
+            if (!(p[a] < 1e-12 || p[a] > 1 - 1e-12)) de = std::min({de, p[a], 1 - p[a]});
+        if (onFace == 1 && de >= 0.5 - 1e-9) EXPECT_DOUBLE_EQ(st.nodeThicknessRatio[i], 1.0) << p.transpose();
+    }
+    // a node next to an edge (0.1 away) cannot keep 0.15 of thickness without meeting the bisector
+    bool limitedNearEdge = false;
+    for (std::size_t i = 0; i < s.numPoints(); ++i)
+        if (std::abs(s.points[i].x() - 0.1) < 1e-9 && s.points[i].z() < 1e-12 && st.nodeThicknessRatio[i] < 1)
+            limitedNearEdge = true;
+    EXPECT_TRUE(limitedNearEdge);
+}
+
+// Fichera block (unit cube minus the octant [0.5,1]^3): three concave edges and a re-entrant corner.
+TEST(Layers, FicheraConcaveEdgesAndReentrantCorner)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1), olo(0.5, 0.5, 0.5), ohi(1.5, 1.5, 1.5);
+    auto phi = [&](const Vec3& p) { return std::max(sdBox(p, lo, hi), -sdBox(p, olo, ohi)); };
+    const GridField g(phi, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
+    const Surface s = voxelSurface(10, 10, 10, 0.1, lo, [](int i, int j, int k) { return !(i >= 5 && j >= 5 && k >= 5); }, true);
+    const double vol = 1.0 - 0.125;
+    ASSERT_NEAR(s.signedVolume(), vol, 1e-12);
+    for (Side side : {Side::In, Side::Out}) {
+        SCOPED_TRACE(sideName(side));
+        const LayerStack st = growLayers(s, g.sampler(), opts(10, 0.001, 1.2, side));
+        expectValid(st, vol, side);
+        EXPECT_GT(st.thicknessReached, 0.9);
+    }
+}
+
+// Slot 0.1 wide cut into a block, fluid outside: T = 0.08 > half the slot, so the slot walls'
+// layers must be limited below half the width; the outer faces, far from any collision, keep T.
+TEST(Layers, SlotNarrowerThanTwiceTheThicknessIsLimited)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    const Vec3 slo(0.45, -0.5, 0.5), shi(0.55, 1.5, 1.5);
+    auto phi = [&](const Vec3& p) { return std::max(sdBox(p, lo, hi), -sdBox(p, slo, shi)); };
+    const GridField g(phi, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.0125);
+    const Surface s = voxelSurface(20, 20, 20, 0.05, lo, [](int i, int, int k) { return !(i >= 9 && i < 11 && k >= 10); }, true);
+    LayerOptions o = opts(6, 0, 1.2, Side::Out);
+    o.thickness = 0.08;
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, s.signedVolume(), Side::Out);
+    int slotWall = 0, slotOk = 0, outer = 0, outerFull = 0;
+    for (std::size_t i = 0; i < s.numPoints(); ++i) {
+        const Vec3& p = s.points[i];
+        const bool wallX = std::abs(p.x() - 0.45) < 1e-9 || std::abs(p.x() - 0.55) < 1e-9;
+        if (wallX && p.z() > 0.65 && p.y() > 0.15 && p.y() < 0.85) {
+            ++slotWall;
+            slotOk += st.nodeThicknessRatio[i] * o.thickness < 0.05; // tops do not meet
+        }
+        if (std::abs(p.z()) < 1e-12 && p.x() > 0.2 && p.x() < 0.8 && p.y() > 0.2 && p.y() < 0.8) {
+            ++outer;
+            outerFull += st.nodeThicknessRatio[i] == 1.0;
+        }
+    }
+    ASSERT_GT(slotWall, 0);
+    EXPECT_EQ(slotOk, slotWall);
+    ASSERT_GT(outer, 0);
+    EXPECT_EQ(outerFull, outer);
+}
+
+// A thin plate 0.1 thick, fluid inside: facing walls 0.1 apart, T = 0.08 — limited everywhere.
+TEST(Layers, ThinPlateInsideIsLimited)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3(-0.2, -0.2, -0.2), Vec3(1.2, 1.2, 0.3), 0.01);
+    const Surface s = voxelSurface(20, 20, 2, 0.05, lo, all(), true);
+    LayerOptions o = opts(5, 0, 1.2, Side::In);
+    o.thickness = 0.08;
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, 0.1, Side::In);
+    for (std::size_t i = 0; i < s.numPoints(); ++i)
+        EXPECT_LT(st.nodeThicknessRatio[i] * o.thickness, 0.05) << s.points[i].transpose();
+}
+
+// No-layer patch (the top of a box as an outlet): rim nodes slide on it, its faces stay on z = 1,
+// the side quads of the prisms lie on it, and the volume balance still closes.
+TEST(Layers, NoLayerPatchRimSlidesOnThePatch)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
+    const Surface s = voxelSurface(8, 8, 8, 0.125, lo, all(), true,
+                                   [](int dir, const Vec3&) { return dir == 5 ? 1 : 0; }, {"wall", "outlet"});
+    LayerOptions o = opts(6, 0.002, 1.3, Side::In);
+    o.noLayers = {"outlet"};
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, 1.0, Side::In);
+    std::size_t sideQuads = 0;
+    for (std::size_t f = 0; f < st.boundaryFaces.size(); ++f) {
+        if (st.boundaryPatch[f] != 1) continue;
+        ++sideQuads;
+        for (int i = 0; i < 4; ++i) EXPECT_NEAR(st.points[st.boundaryFaces[f][i]].z(), 1.0, 1e-12);
+    }
+    EXPECT_EQ(sideQuads, 4u * 8u * 6u);
+    for (std::size_t f = 0; f < st.core.numFaces(); ++f) {
+        if (!st.coreFaceIsBoundary[f]) continue;
+        for (int i = 0; i < 3; ++i) EXPECT_NEAR(st.core.points[st.core.faces[f][i]].z(), 1.0, 1e-12);
+    }
+    // layered faces keep no cells on the outlet
+    for (std::size_t c = 0; c < st.cells.numCells(); ++c) EXPECT_EQ(st.cells.cellPatch[c], 0);
+    EXPECT_THROW(growLayers(s, g.sampler(), [&] { LayerOptions b = o; b.noLayers = {"nope"}; return b; }()),
+                 InputError);
+}
+
+TEST(Layers, ZeroLayersCoreIsTheSurface)
+{
+    const Surface s = icosphere(1.0, 1);
+    const GridField g([](const Vec3& p) { return p.norm() - 1.0; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.1);
+    for (Side side : {Side::In, Side::Out}) {
+        const LayerStack st = growLayers(s, g.sampler(), opts(0, 0, 1.2, side));
+        EXPECT_EQ(st.cells.numCells(), 0u);
+        EXPECT_EQ(st.core.numFaces(), s.numFaces());
+        EXPECT_NEAR(st.core.signedVolume(), side == Side::In ? s.signedVolume() : -s.signedVolume(), 1e-12);
+    }
+}
+
+// A surface folded onto itself cannot get valid prisms: a MeshingError that says where.
+TEST(Layers, DegenerateWallFaceIsAnInputError)
+{
+    Surface s = icosphere(1.0, 1);
+    s.points[s.faces[0][1]] = s.points[s.faces[0][0]];
+    const GridField g([](const Vec3& p) { return p.norm() - 1.0; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.1);
+    EXPECT_THROW(growLayers(s, g.sampler(), opts(3, 0.01, 1.2, Side::In)), InputError);
+}

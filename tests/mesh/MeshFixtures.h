@@ -1,0 +1,148 @@
+// Small analytic fixtures for the core / mesh / mesh_io tests: an icosphere, a quad-faced cube, and
+// prism/hex layers extruded by hand (so that these tests do not depend on the layers stage).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "layers/LayerStack.h"
+#include "surface/Surface.h"
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
+
+namespace eiko::test {
+
+/// Icosahedron subdivided `levels` times, projected on a sphere of radius r, outward triangles.
+inline Surface icosphere(int levels, double r = 1.0, const Vec3& centre = Vec3::Zero())
+{
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (auto& p : v) p.normalize();
+    for (int l = 0; l < levels; ++l) {
+        std::map<std::pair<int, int>, int> mid;
+        auto m = [&](int a, int b) {
+            auto k = std::minmax(a, b);
+            auto it = mid.find(k);
+            if (it != mid.end()) return it->second;
+            v.push_back((v[a] + v[b]).normalized());
+            return mid[k] = int(v.size()) - 1;
+        };
+        std::vector<std::array<int, 3>> g;
+        for (auto& tr : f) {
+            int ab = m(tr[0], tr[1]), bc = m(tr[1], tr[2]), ca = m(tr[2], tr[0]);
+            g.push_back({tr[0], ab, ca});
+            g.push_back({tr[1], bc, ab});
+            g.push_back({tr[2], ca, bc});
+            g.push_back({ab, bc, ca});
+        }
+        f.swap(g);
+    }
+    Surface s;
+    for (auto& p : v) s.points.push_back(centre + r * p);
+    for (auto& tr : f) s.faces.push_back({tr[0], tr[1], tr[2], -1});
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"wall"};
+    s.source = "icosphere";
+    return s;
+}
+
+/// Cube [0,a]^3 with n×n quads per side, outward; patch per side when `sixPatches`.
+inline Surface quadCube(int n, double a = 1.0, bool sixPatches = false)
+{
+    Surface s;
+    std::map<std::array<long, 3>, int> id;
+    auto pid = [&](int i, int j, int k) {
+        std::array<long, 3> key{i, j, k};
+        auto it = id.find(key);
+        if (it != id.end()) return it->second;
+        s.points.emplace_back(a * i / n, a * j / n, a * k / n);
+        return id[key] = int(s.points.size()) - 1;
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        for (int side = 0; side < 2; ++side)
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    auto P = [&](int ii, int jj) {
+                        int c[3];
+                        c[axis] = side * n, c[u] = ii, c[v] = jj;
+                        return pid(c[0], c[1], c[2]);
+                    };
+                    int q0 = P(i, j), q1 = P(i + 1, j), q2 = P(i + 1, j + 1), q3 = P(i, j + 1);
+                    if (side) s.faces.push_back({q0, q1, q2, q3});
+                    else s.faces.push_back({q0, q3, q2, q1});
+                    s.facePatch.push_back(sixPatches ? axis * 2 + side : 0);
+                }
+    }
+    if (sixPatches) s.patchNames = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
+    else s.patchNames = {"wall"};
+    s.source = "quadCube";
+    return s;
+}
+
+/// Hand-made layers: node i of layer k at p_i + d_k n_i (n_i the area-weighted vertex normal, pointing
+/// into the fluid: inward for an internal flow, outward for an external one). Wedges from triangles,
+/// hexes from quads; the core is the last layer's top, no un-layered patches.
+inline LayerStack extrude(const Surface& s, const std::vector<double>& d, bool external)
+{
+    LayerStack L;
+    const std::size_t n = s.numPoints();
+    std::vector<Vec3> normal(n, Vec3::Zero());
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        for (int k = 0; k < Surface::arity(s.faces[f]); ++k) normal[s.faces[f][k]] += s.faceAreaVector(f);
+    for (auto& v : normal) v = (external ? 1.0 : -1.0) * v.normalized();
+    L.points = s.points;
+    for (double dk : d)
+        for (std::size_t i = 0; i < n; ++i) L.points.push_back(s.points[i] + dk * normal[i]);
+    L.numLayers = static_cast<int>(d.size());
+    L.layerDistance = d;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const auto& F = s.faces[f];
+        const int m = Surface::arity(F);
+        // base face oriented into the cell: against the fluid-side normal of the face
+        std::int32_t base[4];
+        for (int k = 0; k < m; ++k) base[k] = F[k];
+        if (!external) std::reverse(base, base + m); // internal: the outward face points away from the cell
+        for (int l = 0; l < L.numLayers; ++l) {
+            std::int32_t c[8];
+            for (int k = 0; k < m; ++k) {
+                c[k] = base[k] + static_cast<std::int32_t>(l * n);
+                c[k + m] = base[k] + static_cast<std::int32_t>((l + 1) * n);
+            }
+            L.cells.addCell(m == 3 ? CellType::Wedge : CellType::Hex, c, static_cast<Region>(l + 1), s.facePatch[f]);
+        }
+        // wall face, out of the fluid: internal = the outward face; external = reversed
+        Surface::Face w = F;
+        if (external) std::reverse(w.begin(), w.begin() + m);
+        L.boundaryFaces.push_back(w);
+        L.boundaryPatch.push_back(s.facePatch[f]);
+    }
+    L.core.patchNames = s.patchNames;
+    L.core.source = s.source;
+    const std::size_t top = static_cast<std::size_t>(L.numLayers) * n;
+    for (std::size_t i = 0; i < n; ++i) {
+        L.core.points.push_back(L.points[top + i]);
+        L.corePointId.push_back(static_cast<std::int32_t>(top + i));
+    }
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        Surface::Face F = s.faces[f];
+        const int m = Surface::arity(F);
+        if (external) std::reverse(F.begin(), F.begin() + m); // out of the fluid = into the body
+        L.core.faces.push_back(F);
+        L.core.facePatch.push_back(s.facePatch[f]);
+    }
+    L.coreFaceIsBoundary.assign(s.numFaces(), 0);
+    L.wallFacesFullThickness = 1;
+    L.thicknessReached = 1;
+    L.minThicknessRatio = 1;
+    return L;
+}
+
+} // namespace eiko::test
