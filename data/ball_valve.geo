@@ -22,6 +22,9 @@ Cylinder(3) = {-D*Sin(a), 0, -D*Cos(a), 2*D*Sin(a), 0, 2*D*Cos(a), d/2}; // bore
 halves[] = BooleanDifference{ Volume{1}; Delete; }{ Volume{2}; };     // two pipe halves
 bore[]   = BooleanIntersection{ Volume{2}; Delete; }{ Volume{3}; Delete; };
 fluid[]  = BooleanUnion{ Volume{halves[]}; Delete; }{ Volume{bore[]}; Delete; };
+If (#halves[] != 2)
+  Error("ball_valve.geo: the ball (D = %g in) must be wider than the pipe (d = %g in) to split it", D, d);
+EndIf
 If (#fluid[] != 1)
   Error("ball_valve.geo: the fluid domain has %g volumes, expected 1 (is the bore too narrow?)", #fluid[]);
 EndIf

@@ -45,7 +45,7 @@ void registerInfo(CLI::App& app)
         logInfo("checks: " + std::to_string(clock.seconds()) + " s");
         if (o->json) {
             nlohmann::json j = r.toJson();
-            j["file"] = o->surface;
+            j["file"] = printableUtf8(o->surface);
             printJson(j);
         } else {
             std::cout << o->surface << "\n" << r.text();

@@ -22,6 +22,11 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <cerrno>
+#include <iostream>
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace eiko {
 
 namespace {
@@ -161,6 +166,142 @@ Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, doub
     return c + Vec3(0.5 * (0.5 * diag + R * std::cos(std::asin(std::min(1.0, edgeLen() / R)))), 0, 0);
 }
 
+/// What the core needs from TetGen's output, owned (so that it can come back from a child process).
+struct TetOutput {
+    int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
+    std::vector<REAL> points;
+    std::vector<int> tets, trifaces;
+    std::vector<REAL> attributes;
+    int numAttributes = 0;
+    int numberofpoints = 0, numberoftetrahedra = 0, numberoftrifaces = 0, numberoftetrahedronattributes = 0;
+    const REAL* pointlist = nullptr;
+    const int* tetrahedronlist = nullptr;
+    const int* trifacelist = nullptr;
+    const REAL* tetrahedronattributelist = nullptr;
+    void bind()
+    {
+        numberofpoints = static_cast<int>(points.size() / 3);
+        numberoftetrahedra = static_cast<int>(tets.size() / 4);
+        numberoftrifaces = static_cast<int>(trifaces.size() / 3);
+        numberoftetrahedronattributes = numAttributes;
+        pointlist = points.data();
+        tetrahedronlist = tets.data();
+        trifacelist = trifaces.data();
+        tetrahedronattributelist = attributes.empty() ? nullptr : attributes.data();
+    }
+};
+
+void copyOut(const tetgenio& o, TetOutput& r)
+{
+    r.points.assign(o.pointlist, o.pointlist + 3 * static_cast<std::size_t>(o.numberofpoints));
+    if (o.tetrahedronlist)
+        r.tets.assign(o.tetrahedronlist, o.tetrahedronlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
+    if (o.trifacelist) r.trifaces.assign(o.trifacelist, o.trifacelist + 3 * static_cast<std::size_t>(o.numberoftrifaces));
+    r.numAttributes = o.numberoftetrahedronattributes;
+    if (o.tetrahedronattributelist && r.numAttributes > 0)
+        r.attributes.assign(o.tetrahedronattributelist,
+                            o.tetrahedronattributelist + static_cast<std::size_t>(o.numberoftetrahedra) * r.numAttributes);
+}
+
+template <class T> bool writeAll(int fd, const T* data, std::size_t n)
+{
+    const char* p = reinterpret_cast<const char*>(data);
+    std::size_t left = n * sizeof(T);
+    while (left) {
+        const ssize_t w = ::write(fd, p, left);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return false;
+        p += w, left -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+template <class T> bool readAll(int fd, T* data, std::size_t n)
+{
+    char* p = reinterpret_cast<char*>(data);
+    std::size_t left = n * sizeof(T);
+    while (left) {
+        const ssize_t r = ::read(fd, p, left);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r, left -= static_cast<std::size_t>(r);
+    }
+    return true;
+}
+
+/// Runs tetrahedralize(switches, in) in a forked child process and brings the result back through
+/// a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error paths
+/// then crash in its destructor (a double free), which must not take eikomesh down. Falls back to
+/// an in-process call when fork() is unavailable.
+TetOutput runTetgen(const std::string& switches, tetgenio& in)
+{
+    TetOutput r;
+    std::string sw = switches;
+    int fds[2];
+    std::cout.flush();
+    std::fflush(nullptr);
+    const pid_t pid = ::pipe(fds) == 0 ? ::fork() : -1;
+    if (pid < 0) {
+        tetgenio out;
+        try {
+            tetrahedralize(&sw[0], &in, &out);
+            copyOut(out, r);
+        } catch (int code) {
+            r.status = code > 0 ? code : 2;
+        }
+        r.bind();
+        return r;
+    }
+    if (pid == 0) { // child: never returns
+        ::close(fds[0]);
+        std::int64_t head[5] = {0, 0, 0, 0, 0};
+        tetgenio out;
+        try {
+            tetrahedralize(&sw[0], &in, &out);
+            copyOut(out, r);
+        } catch (int code) {
+            head[0] = code > 0 ? code : 2;
+        } catch (...) {
+            head[0] = 1;
+        }
+        head[1] = static_cast<std::int64_t>(r.points.size());
+        head[2] = static_cast<std::int64_t>(r.tets.size());
+        head[3] = static_cast<std::int64_t>(r.trifaces.size());
+        head[4] = r.numAttributes;
+        bool ok = writeAll(fds[1], head, 5) && writeAll(fds[1], r.points.data(), r.points.size()) &&
+                  writeAll(fds[1], r.tets.data(), r.tets.size()) && writeAll(fds[1], r.trifaces.data(), r.trifaces.size()) &&
+                  writeAll(fds[1], r.attributes.data(), r.attributes.size());
+        std::fflush(nullptr);
+        ::_exit(ok ? 0 : 1);
+    }
+    ::close(fds[1]);
+    std::int64_t head[5];
+    bool ok = readAll(fds[0], head, 5);
+    if (ok) {
+        r.status = static_cast<int>(head[0]);
+        r.points.resize(static_cast<std::size_t>(head[1]));
+        r.tets.resize(static_cast<std::size_t>(head[2]));
+        r.trifaces.resize(static_cast<std::size_t>(head[3]));
+        r.numAttributes = static_cast<int>(head[4]);
+        r.attributes.resize(r.tets.size() / 4 * static_cast<std::size_t>(std::max(0, r.numAttributes)));
+        ok = readAll(fds[0], r.points.data(), r.points.size()) && readAll(fds[0], r.tets.data(), r.tets.size()) &&
+             readAll(fds[0], r.trifaces.data(), r.trifaces.size()) &&
+             readAll(fds[0], r.attributes.data(), r.attributes.size());
+    }
+    ::close(fds[0]);
+    int wstatus = 0;
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(wstatus)) {
+        r = TetOutput{};
+        r.status = -WTERMSIG(wstatus);
+    } else if (!ok) {
+        r = TetOutput{};
+        r.status = 2;
+    }
+    r.bind();
+    return r;
+}
+
 } // namespace
 
 FarfieldOptions::Kind parseFarfieldKind(const std::string& s)
@@ -281,7 +422,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         nrm = 0.5 * (pts[F[2]] - pts[F[0]]).cross(pts[F[3]] - pts[F[1]]);
         if (nrm.norm() <= 0) throw MeshingError("core fill: degenerate quad on the core surface at " + fmt(c));
         const auto apex = static_cast<std::int32_t>(pts.size());
-        pts.push_back(c - 0.5 * h * nrm.normalized());
+        pts.push_back(c - 0.25 * h * nrm.normalized());
         size.push_back(h);
         for (int k = 0; k < 4; ++k) tris.push_back({F[k], F[(k + 1) % 4], apex});
         const auto apexMesh = static_cast<std::int32_t>(mesh.points.size());
@@ -325,15 +466,17 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     }
     for (auto& s : size) s = std::min(std::max(s, 1e-300), maxSize);
 
-    tetgenio in, out;
+    tetgenio in;
     in.firstnumber = 0;
     in.numberofpoints = static_cast<int>(pts.size());
     in.pointlist = new REAL[pts.size() * 3];
     for (std::size_t i = 0; i < pts.size(); ++i)
         for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
-    in.numberofpointmtrs = 1;
-    in.pointmtrlist = new REAL[pts.size()];
-    for (std::size_t i = 0; i < pts.size(); ++i) in.pointmtrlist[i] = size[i];
+    if (options.sizeMetric) {
+        in.numberofpointmtrs = 1;
+        in.pointmtrlist = new REAL[pts.size()];
+        for (std::size_t i = 0; i < pts.size(); ++i) in.pointmtrlist[i] = size[i];
+    }
     in.numberoffacets = static_cast<int>(tris.size());
     in.facetlist = new tetgenio::facet[tris.size()];
     in.facetmarkerlist = new int[tris.size()];
@@ -354,26 +497,23 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
 
     const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
     std::ostringstream sw;
-    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << "ma" << maxVolume << (external ? "A" : "")
+    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << (options.sizeMetric ? "m" : "") << "a" << maxVolume << (external ? "A" : "")
        << (options.verbose ? "V" : "Q");
     std::string switches = sw.str();
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    try {
-        tetrahedralize(&switches[0], &in, &out);
-    } catch (int code) {
-        std::string msg = "core fill (TetGen) failed: " + tetgenReason(code);
-        if (code == 3 || code == 4 || code == 5 || code == 10) {
+    const TetOutput out = runTetgen(switches, in);
+    if (out.status != 0) {
+        const int code = out.status;
+        std::string msg = "core fill (TetGen) failed: " +
+                          (code < 0 ? "TetGen crashed (signal " + std::to_string(-code) + ")" : tetgenReason(code));
+        if (code == 3 || code == 4 || code == 5 || code == 10 || code < 0) {
             // Locate the offending faces with TetGen's -d (detect intersections) on the same PLC.
-            tetgenio diag;
-            std::string dsw = "pdQ";
-            try {
-                tetrahedralize(&dsw[0], &in, &diag);
-            } catch (int) {
-            }
-            if (diag.numberoftrifaces > 0 && diag.trifacelist) {
-                msg += "; intersecting faces near";
+            const TetOutput diag = runTetgen("pdQ", in);
+            if (diag.numberoftrifaces > 0) {
+                msg = "core fill (TetGen) failed: the core surface (layer top + un-layered patches) intersects "
+                      "itself (TetGen -d finds " + std::to_string(diag.numberoftrifaces) + " intersecting faces); near";
                 for (int t = 0; t < std::min(diag.numberoftrifaces, 3); ++t) {
                     Vec3 c = Vec3::Zero();
                     for (int k = 0; k < 3; ++k) {
@@ -413,9 +553,12 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     };
 
     // --- tets: keep the fluid region, orient positively, and check -Y held ------------------------
-    std::unordered_set<TriKey, TriKeyHash> boundaryOfTets;
+    // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
     std::unordered_map<TriKey, int, TriKeyHash> faceUse;
-    faceUse.reserve(static_cast<std::size_t>(out.numberoftetrahedra) * 3);
+    faceUse.reserve(tris.size());
+    for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
+    // Only faces made of PLC points can be PLC triangles: skip the others cheaply.
+    const int numPlcPoints = static_cast<int>(pts.size());
     std::size_t kept = 0;
     for (int t = 0; t < out.numberoftetrahedra; ++t) {
         if (external && out.tetrahedronattributelist &&
@@ -434,7 +577,11 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + fmt(0.25 * (p[0] + p[1] + p[2] + p[3])));
         for (int k = 0; k < 4; ++k) n[k] = v[order[k]];
         const int fv[4][3] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
-        for (auto& f : fv) ++faceUse[triKey(v[f[0]], v[f[1]], v[f[2]])];
+        for (auto& f : fv) {
+            if (v[f[0]] >= numPlcPoints || v[f[1]] >= numPlcPoints || v[f[2]] >= numPlcPoints) continue;
+            auto it = faceUse.find(triKey(v[f[0]], v[f[1]], v[f[2]]));
+            if (it != faceUse.end()) ++it->second;
+        }
         std::int32_t m[4];
         for (int k = 0; k < 4; ++k) m[k] = meshId(n[k]);
         mesh.addCell(CellType::Tet, m, kCoreRegion, -1);

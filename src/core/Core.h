@@ -34,6 +34,9 @@ struct CoreOptions {
     double minDihedral = 10;   ///< TetGen -q dihedral bound (degrees)
     double growthRate = 1.3;   ///< size grows from the top layer's local edge length to maxSize
     FarfieldOptions farfield;
+    /// TetGen -m: target size at each core-surface point = its mean edge length (far field: grown from
+    /// the body by growthRate); TetGen interpolates it linearly. false: quality + maxSize bound only.
+    bool sizeMetric = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

@@ -46,7 +46,9 @@ DenseField computeDenseDistanceField(const Surface& surface, const FieldOptions&
     DenseField out;
     out.voxel = o.voxel;
     Stopwatch sw;
-    auto grid = field::initialBand(surface, o.voxel, 3.0f);
+    float exW, inW;
+    field::exactBandWidths(o, exW, inW);
+    auto grid = field::initialBand(surface, o.voxel, exW, inW);
     const Box b = denseBox(surface, o);
     out.origin = b.lo;
     out.dims = b.dims;

@@ -212,7 +212,9 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
     tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
     arena.execute([&] {
         Stopwatch sw;
-        impl->grid = field::initialBand(surface, o.voxel, 3.0f);
+        float exW, inW;
+        field::exactBandWidths(o, exW, inW);
+        impl->grid = field::initialBand(surface, o.voxel, exW, inW);
         st.initSeconds = sw.seconds();
         sw.reset();
         field::BandLayout layout = field::extendBand(*impl->grid, cut, o.side);

@@ -31,6 +31,11 @@ struct FieldOptions {
     int threads = 0;           ///< 0 = TBB default
     double tolerance = 1e-4;   ///< stop sweeping when max |Δφ| over a full sweep cycle < tolerance·voxel
     int maxIterations = 50;    ///< max full 8-ordering sweep cycles
+    /// Added by the field stage: exact closest-triangle distance (openvdb meshToVolume) out to this
+    /// many voxels on the requested side(s), fast sweeping beyond. 3 = thin band (fast); ≥
+    /// band/voxel + kBandMarginVoxels = exact everywhere (the paper's future work: no first-order
+    /// sweeping error, ~0.5–1 voxel less error at edges and corners; slower).
+    double exactBand = 3.0;
 };
 
 /// What the solve did and cost, for `--json` summaries and benchmarks.

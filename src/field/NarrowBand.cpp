@@ -10,6 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -31,7 +32,16 @@ inline bool onSide(float v, Side side)
 }
 } // namespace
 
-openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float halfWidth)
+void exactBandWidths(const FieldOptions& o, float& exterior, float& interior)
+{
+    const float cut = float(o.band / o.voxel + kBandMarginVoxels);
+    const float w = std::max(3.0f, std::min(float(o.exactBand), cut + 1.0f));
+    exterior = o.side == Side::In ? 3.0f : w;
+    interior = o.side == Side::Out ? 3.0f : w;
+}
+
+openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float exteriorWidth,
+                                    float interiorWidth)
 {
     if (surface.points.empty() || surface.faces.empty())
         throw std::invalid_argument("the surface has no faces");
@@ -55,7 +65,7 @@ openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float 
     }
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> mesh(pts, polys);
     auto xform = openvdb::math::Transform::createLinearTransform(1.0);
-    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *xform, halfWidth, halfWidth);
+    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *xform, exteriorWidth, interiorWidth);
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     return grid;
 }
@@ -187,7 +197,10 @@ void pruneBand(openvdb::FloatGrid& grid, float cut, Side side)
         FloatLeaf& leaf = *all[i];
         float* buf = leaf.buffer().data();
         for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
-            if (leaf.isValueOn(n)) continue; // thin band
+            if (leaf.isValueOn(n)) { // exact initial band: may reach one voxel past the cut
+                if (std::fabs(buf[n]) > cut) leaf.setValueOff(n);
+                continue;
+            }
             if (onSide(buf[n], side) && std::fabs(buf[n]) <= cut) leaf.setValueOn(n);
             else buf[n] = std::copysign(cut, buf[n]);
         }

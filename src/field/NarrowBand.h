@@ -23,10 +23,15 @@ void initOpenVdb();
 
 /// Exact signed distance in a thin band: openvdb::tools::meshToVolume on the surface mapped to
 /// index space (points / voxel), quads passed as quads. Values in voxels (φ/h), negative inside;
-/// active voxels have |φ| ≤ halfWidth, inactive values are ±halfWidth (sign flood-filled).
-/// The grid's transform is the identity (index = world / voxel).
+/// active voxels have −interiorWidth ≤ φ ≤ exteriorWidth, inactive values carry the flood-filled
+/// sign. The grid's transform is the identity (index = world / voxel).
 /// Throws std::invalid_argument if the surface is empty or the grid would overflow int coordinates.
-openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float halfWidth);
+openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float exteriorWidth,
+                                    float interiorWidth);
+
+/// Exterior and interior widths (voxels) of the exact initial band for these options:
+/// options.exactBand on the solved side(s) (at least 3), 3 on the other.
+void exactBandWidths(const FieldOptions& options, float& exterior, float& interior);
 
 /// The unknowns of the sweep after extendBand.
 struct BandLayout {

@@ -109,6 +109,24 @@ void writeControlDict(const std::string& path)
     });
 }
 
+/// checkMesh (and any solver) needs system/fvSchemes and fvSolution; minimal ones when absent.
+void writeSystemDicts(const std::string& system)
+{
+    auto dict = [](const char* object, const char* body) {
+        return std::string("FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       dictionary;\n"
+                           "    object      ") + object + ";\n}\n\n" + body;
+    };
+    if (!fs::exists(system + "/fvSchemes"))
+        writeFileAtomically(system + "/fvSchemes", [&](std::ofstream& o) {
+            o << dict("fvSchemes",
+                      "ddtSchemes { default steadyState; }\ngradSchemes { default Gauss linear; }\n"
+                      "divSchemes { default none; }\nlaplacianSchemes { default Gauss linear corrected; }\n"
+                      "interpolationSchemes { default linear; }\nsnGradSchemes { default corrected; }\n");
+        });
+    if (!fs::exists(system + "/fvSolution"))
+        writeFileAtomically(system + "/fvSolution", [&](std::ofstream& o) { o << dict("fvSolution", "solvers {}\n"); });
+}
+
 } // namespace
 
 std::string foamPatchType(const std::string& name)
@@ -261,6 +279,7 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
     if (!polyMeshOnly) {
         fs::create_directories(p + "/system");
         if (!fs::exists(p + "/system/controlDict")) writeControlDict(p + "/system/controlDict");
+        writeSystemDicts(p + "/system");
     }
 }
 

@@ -5,12 +5,15 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/SurfaceReaders.h"
 
+#include "surface/SurfaceCheck.h" // printableUtf8
+
 #include "common/Error.h"
 #include "common/Log.h"
 
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -25,7 +28,7 @@ namespace {
 constexpr std::size_t kMaxReserve = std::size_t(1) << 22; // never trust a header count for reserve()
 constexpr std::size_t kMaxPolygon = 1 << 16;              // vertices of one polygon
 
-std::string quoted(std::string_view s)
+std::string quoteToken(std::string_view s)
 {
     std::string out = "'";
     for (char c : s.substr(0, 40)) out += (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) ? '?' : c;
@@ -93,8 +96,8 @@ public:
         if (t.front() == '+') t.remove_prefix(1);
         double v = 0;
         auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || ptr != t.data() + t.size()) fail(std::string("expected ") + what + ", found " + quoted(t));
-        if (!std::isfinite(v)) fail(std::string("non-finite ") + what + " " + quoted(t));
+        if (ec != std::errc() || ptr != t.data() + t.size()) fail(std::string("expected ") + what + ", found " + quoteToken(t));
+        if (!std::isfinite(v)) fail(std::string("non-finite ") + what + " " + quoteToken(t));
         return v;
     }
     long long integer(std::string_view t, const char* what) const
@@ -103,7 +106,7 @@ public:
         if (t.front() == '+') t.remove_prefix(1);
         long long v = 0;
         auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || ptr != t.data() + t.size()) fail(std::string("expected ") + what + ", found " + quoted(t));
+        if (ec != std::errc() || ptr != t.data() + t.size()) fail(std::string("expected ") + what + ", found " + quoteToken(t));
         return v;
     }
     Vec3 point(const char* what)
@@ -138,8 +141,9 @@ void addPolygon(Surface& s, const std::vector<std::int32_t>& poly, std::int32_t 
 }
 
 /// Patch index for `name`, created on first use.
-std::int32_t patchFor(Surface& s, const std::string& name)
+std::int32_t patchFor(Surface& s, const std::string& rawName)
 {
+    const std::string name = printableUtf8(rawName); // names from files end up in JSON and terminals
     const int i = s.patchIndex(name);
     if (i >= 0) return i;
     s.patchNames.push_back(name);
@@ -207,6 +211,15 @@ Surface readStlBinary(std::istream& in, const std::string& path, std::uint64_t c
     return s;
 }
 
+/// Case-insensitive keyword match (some exporters write FACET NORMAL ...).
+bool keyword(std::string_view t, std::string_view word)
+{
+    if (t.size() != word.size()) return false;
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(t[i])) != word[i]) return false;
+    return true;
+}
+
 Surface readStlAscii(std::istream& in, const std::string& path)
 {
     Surface s;
@@ -216,23 +229,23 @@ Surface readStlAscii(std::istream& in, const std::string& path)
     auto expect = [&](std::string_view word) {
         const std::string_view t = sc.anyToken();
         if (t.empty()) sc.fail("truncated: expected '" + std::string(word) + "', found end of file");
-        if (t != word) sc.fail("expected '" + std::string(word) + "', found " + quoted(t));
+        if (!keyword(t, word)) sc.fail("expected '" + std::string(word) + "', found " + quoteToken(t));
     };
     for (;;) {
         std::string_view t = sc.anyToken();
         if (t.empty()) break;
-        if (t != "solid") sc.fail("expected 'solid', found " + quoted(t));
+        if (!keyword(t, "solid")) sc.fail("expected 'solid', found " + quoteToken(t));
         std::string name = sc.rest();
         if (name.empty()) name = "patch_" + std::to_string(++unnamed);
         const std::int32_t patch = patchFor(s, name);
         for (;;) {
             t = sc.anyToken();
             if (t.empty()) sc.fail("truncated: file ends inside solid '" + name + "' (missing 'endsolid')");
-            if (t == "endsolid") {
+            if (keyword(t, "endsolid")) {
                 sc.rest();
                 break;
             }
-            if (t != "facet") sc.fail("expected 'facet' or 'endsolid', found " + quoted(t));
+            if (!keyword(t, "facet")) sc.fail("expected 'facet' or 'endsolid', found " + quoteToken(t));
             expect("normal");
             sc.point("normal component");
             expect("outer");
@@ -241,8 +254,8 @@ Surface readStlAscii(std::istream& in, const std::string& path)
             for (;;) {
                 t = sc.anyToken();
                 if (t.empty()) sc.fail("truncated: file ends inside a facet");
-                if (t == "endloop") break;
-                if (t != "vertex") sc.fail("expected 'vertex' or 'endloop', found " + quoted(t));
+                if (keyword(t, "endloop")) break;
+                if (!keyword(t, "vertex")) sc.fail("expected 'vertex' or 'endloop', found " + quoteToken(t));
                 if (poly.size() >= kMaxPolygon) sc.fail("facet with too many vertices");
                 poly.push_back(static_cast<std::int32_t>(s.points.size()));
                 s.points.push_back(sc.point("vertex coordinate"));
@@ -284,7 +297,7 @@ Surface readStl(const std::string& path)
     const std::size_t got = static_cast<std::size_t>(in.gcount());
     std::size_t k = 0;
     while (k < got && std::strchr(" \t\r\n", head[k]) && head[k]) ++k;
-    const bool saysSolid = got >= k + 5 && std::memcmp(head + k, "solid", 5) == 0;
+    const bool saysSolid = got >= k + 5 && keyword(std::string_view(head + k, 5), "solid");
     std::uint32_t count = 0;
     if (got == 84) std::memcpy(&count, head + 80, 4);
     const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
@@ -358,7 +371,7 @@ Surface readOff(const std::string& path)
     std::string_view t = significant("the OFF header");
     const bool isOff = t.size() >= 3 && t.substr(t.size() - 3) == "OFF" && t.size() <= 6 &&
                        t.find_first_not_of("CNST") == t.size() - 3;
-    if (!isOff) sc.fail("not an OFF file: expected 'OFF', found " + quoted(t));
+    if (!isOff) sc.fail("not an OFF file: expected 'OFF', found " + quoteToken(t));
     const bool texture = t.find("ST") != std::string_view::npos;
     (void)texture; // extra per-vertex values after x y z are ignored
     std::string_view c = sc.token();
@@ -499,7 +512,7 @@ Surface readPly(const std::string& path)
             if (f == "ascii") format = 0;
             else if (f == "binary_little_endian") format = 1;
             else if (f == "binary_big_endian") format = 2;
-            else sc.fail("unknown PLY format " + quoted(f));
+            else sc.fail("unknown PLY format " + quoteToken(f));
         } else if (key == "element") {
             PlyElement e;
             e.name = std::string(sc.token());
@@ -516,11 +529,11 @@ Surface readPly(const std::string& path)
                 if (!plyType(sc.token(), p.countType)) sc.fail("unknown PLY list count type");
                 t = sc.token();
             }
-            if (!plyType(t, p.type)) sc.fail("unknown PLY property type " + quoted(t));
+            if (!plyType(t, p.type)) sc.fail("unknown PLY property type " + quoteToken(t));
             p.name = std::string(sc.token());
             elements.back().props.push_back(p);
         } else {
-            sc.fail("unknown PLY header line " + quoted(sc.line()));
+            sc.fail("unknown PLY header line " + quoteToken(sc.line()));
         }
     }
     if (!ended) sc.fail("truncated PLY header: no 'end_header'");

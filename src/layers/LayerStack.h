@@ -48,6 +48,7 @@ struct LayerStack {
     std::vector<double> nodeThicknessRatio;
     int limitedNodes = 0;              ///< wall nodes whose thickness was limited (< 100% of T)
     int iterations = 0;                ///< shrink / re-check rounds the limiter needed
+    std::size_t droppedFaces = 0;      ///< wall faces left without layers (no valid prism possible)
 };
 
 } // namespace eiko

@@ -20,6 +20,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -70,6 +71,7 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 struct Topology {
     std::vector<std::vector<std::int32_t>> nodeFaces; ///< faces around each point
     std::vector<char> faceLayered;                    ///< face grows layers
+    std::vector<char> faceWall;                       ///< face not on a --no-layers patch (coverage counts it)
     std::vector<std::int32_t> wallId;                 ///< point -> wall index, -1 when no layers
     std::vector<std::int32_t> wallNodes;              ///< wall index -> point
     std::vector<char> rim;                            ///< point on a layered and a no-layer face
@@ -77,16 +79,18 @@ struct Topology {
     std::vector<std::array<std::int32_t, 4>> faceAcross; ///< per face and edge (i, i+1): other face
 };
 
-Topology buildTopology(const Surface& s, const std::vector<char>& patchNoLayers)
+Topology buildTopology(const Surface& s, const std::vector<char>& patchNoLayers, const std::vector<char>& dropped)
 {
     Topology t;
     const std::size_t np = s.numPoints(), nf = s.numFaces();
     t.nodeFaces.resize(np);
     t.faceLayered.resize(nf);
+    t.faceWall.resize(nf);
     for (std::size_t f = 0; f < nf; ++f) {
         const Face& q = s.faces[f];
         const int p = s.facePatch.size() > f ? s.facePatch[f] : 0;
-        t.faceLayered[f] = !(p >= 0 && std::size_t(p) < patchNoLayers.size() && patchNoLayers[p]);
+        t.faceWall[f] = !(p >= 0 && std::size_t(p) < patchNoLayers.size() && patchNoLayers[p]);
+        t.faceLayered[f] = t.faceWall[f] && !(f < dropped.size() && dropped[f]);
         for (int i = 0; i < Surface::arity(q); ++i) t.nodeFaces[q[i]].push_back(std::int32_t(f));
     }
     t.wallId.assign(np, -1);
@@ -143,6 +147,7 @@ struct Guide {
     int slide = 0;            ///< rim node: 1 = stay in the plane ⟂ slideN, 2 = along the line slideN
     Vec3 slideN = Vec3::Zero();
     std::vector<std::int32_t> slidePatches; ///< no-layer patches the node must stay on
+    double visibility = 1;    ///< max over unit n of min over its faces of N_f·n (≤ 0: no valid fan)
 };
 
 /// Marching velocity at x: ±∇φ/|∇φ| (sign = +1 outward / Out, −1 inward / In), restricted to the
@@ -169,10 +174,13 @@ bool velocity(const FieldSampler& field, double sign, const Guide& g, const Vec3
 }
 
 /// RK4 march of one node along the velocity field, recording x at arc lengths targets[0..n) exactly
-/// (each gap split into ≥ 2 equal steps no longer than hmax). With `detect`, stops where the path
-/// meets a medial axis: it turns by more than 35° from its start direction, or |∇φ| falls below 0.6
-/// after having reached 0.9. Returns the number of targets reached; sStop = arc length of the stop
-/// (kInf when all were reached), bandExit = stopped because the field was not available.
+/// (each gap split into ≥ 2 equal steps no longer than hmax). Where the path turns by more than 35°
+/// from its start direction it has met a crease of φ (the bisector of a sharp edge, a medial
+/// axis): following φ further would merge it with its neighbours' paths (the paper's Fig. 11), so
+/// it continues straight from there (the validity check decides whether that is far enough). With
+/// `detect`, stops where |∇φ| falls below 0.6 after having reached 0.9 (facing walls' medial axis).
+/// Returns the number of targets reached; sStop = arc length of the stop (kInf when all were
+/// reached), bandExit = stopped because the field was not available.
 int marchNode(const FieldSampler& field, double sign, const Guide& g, const double* targets, int n,
               double hmax, Vec3* out, bool detect, double& sStop, bool& bandExit)
 {
@@ -188,6 +196,8 @@ int marchNode(const FieldSampler& field, double sign, const Guide& g, const doub
     }
     if (g.straight || v.dot(g.dir) < 0.5) v = g.dir; // start along the validated node direction
     const Vec3 v0 = v;
+    Guide frozen; // straight continuation after a turn
+    const Guide* cur = &g;
     double gnMax = gn;
     for (int k = 0; k < n; ++k) {
         const double gap = targets[k] - s;
@@ -196,26 +206,36 @@ int marchNode(const FieldSampler& field, double sign, const Guide& g, const doub
         for (int i = 0; i < m; ++i) {
             Vec3 k2, k3, k4, vn;
             double g2, g3, g4, gnn;
-            const Vec3& k1 = v;
-            if (!velocity(field, sign, g, x + 0.5 * h * k1, k1, k2, g2) ||
-                !velocity(field, sign, g, x + 0.5 * h * k2, k2, k3, g3) ||
-                !velocity(field, sign, g, x + h * k3, k3, k4, g4)) {
+            const Vec3 k1 = v;
+            if (!velocity(field, sign, *cur, x + 0.5 * h * k1, k1, k2, g2) ||
+                !velocity(field, sign, *cur, x + 0.5 * h * k2, k2, k3, g3) ||
+                !velocity(field, sign, *cur, x + h * k3, k3, k4, g4)) {
                 sStop = s;
                 bandExit = true;
                 return k;
             }
             const Vec3 xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            if (!velocity(field, sign, g, xn, k4, vn, gnn)) {
+            if (!velocity(field, sign, *cur, xn, k4, vn, gnn)) {
                 sStop = s;
                 bandExit = true;
                 return k;
             }
-            x = xn;
-            v = vn;
+            if (cur == &g && vn.dot(v0) < kTurn) {
+                // the step crossed a crease: redo it straight along the direction before it
+                frozen = g;
+                frozen.straight = true;
+                frozen.dir = v;
+                cur = &frozen;
+                x = x + h * v;
+                gnn = 1;
+            } else {
+                x = xn;
+                v = vn;
+            }
             s = i + 1 == m ? targets[k] : s + h;
-            if (detect) {
+            if (detect && cur == &g) {
                 gnMax = std::max(gnMax, gnn);
-                if (v.dot(v0) < kTurn || (gnMax >= 0.9 && gnn < 0.6)) {
+                if (gnMax >= 0.9 && gnn < 0.6) {
                     sStop = s;
                     return k;
                 }
@@ -226,23 +246,27 @@ int marchNode(const FieldSampler& field, double sign, const Guide& g, const doub
     return n;
 }
 
-/// A direction seen from every face around a node: starts from the angle-weighted mean of the unit
-/// fluid-side face normals and tilts towards the worst face until min dot ≥ 0.2 (or 60 rounds).
-Vec3 visibilityNormal(const std::vector<Vec3>& normals, const std::vector<double>& weights)
+/// A direction seen from every face around a node: maximises min_f N_f·n over unit n (the fluid-
+/// side unit face normals N_f) by projected subgradient ascent from their angle-weighted mean.
+Vec3 visibilityNormal(const std::vector<Vec3>& normals, const std::vector<double>& weights, double* minDot = nullptr)
 {
     Vec3 n = Vec3::Zero();
     for (std::size_t i = 0; i < normals.size(); ++i) n += weights[i] * normals[i];
     if (n.norm() < 1e-12) n = normals.front();
     n.normalize();
-    for (int it = 0; it < 60; ++it) {
+    Vec3 best = n;
+    double bestDot = -kInf;
+    for (int it = 0; it < 400; ++it) {
         std::size_t worst = 0;
         double md = kInf;
         for (std::size_t i = 0; i < normals.size(); ++i)
             if (normals[i].dot(n) < md) md = normals[i].dot(n), worst = i;
-        if (md >= 0.2) break;
-        n = (n + 0.25 * normals[worst]).normalized();
+        if (md > bestDot) bestDot = md, best = n;
+        if (md >= 0.5) break;
+        n = (n + (0.5 / (1.0 + 0.05 * it)) * normals[worst]).normalized();
     }
-    return n;
+    if (minDot) *minDot = bestDot;
+    return best;
 }
 
 /// Everything the limiter loop works on.
@@ -265,6 +289,9 @@ struct Work {
     std::vector<std::vector<std::int32_t>> noLayerNbr; ///< per point: neighbours along no-layer faces
     std::vector<std::int32_t> patchOfNode; ///< no-layer interior node -> its patch
     int bandExits = 0, straightNodes = 0;
+    // diagnostics of the last check (EIKO_LAYERS_DEBUG=1 logs them per round)
+    mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, midHits{0};
+    mutable Vec3 firstBadCell = Vec3::Zero();
 
     Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
 
@@ -283,7 +310,7 @@ Vec3 projectOntoPatch(const Work& W, const Vec3& q, std::int32_t start, std::int
     const Surface& s = W.s;
     std::vector<std::int32_t> stack, seen;
     for (auto f : W.topo.nodeFaces[start])
-        if (s.facePatch[f] == patch) stack.push_back(f);
+        if (s.facePatch[f] == patch && !W.topo.faceLayered[f]) stack.push_back(f);
     double best = kInf;
     Vec3 bp = q;
     while (!stack.empty() && seen.size() < 4000) {
@@ -303,7 +330,8 @@ Vec3 projectOntoPatch(const Work& W, const Vec3& q, std::int32_t start, std::int
         if (dd <= 1.5 * best + 1e-300)
             for (int i = 0; i < Surface::arity(fa); ++i)
                 for (auto g : W.topo.nodeFaces[fa[i]])
-                    if (s.facePatch[g] == patch && std::find(seen.begin(), seen.end(), g) == seen.end())
+                    if (s.facePatch[g] == patch && !W.topo.faceLayered[g] &&
+                        std::find(seen.begin(), seen.end(), g) == seen.end())
                         stack.push_back(g);
     }
     return bp;
@@ -358,7 +386,9 @@ void setupGuides(Work& W)
                 }
             }
         }
-        Vec3 vis = visibilityNormal(nrm, ang);
+        double visDot = 0;
+        Vec3 vis = visibilityNormal(nrm, ang, &visDot);
+        g.visibility = visDot;
         auto constrain = [&](Vec3 v) {
             if (g.slide == 1) v -= v.dot(g.slideN) * g.slideN;
             else if (g.slide == 2) v = (v.dot(g.slideN) >= 0 ? 1.0 : -1.0) * g.slideN;
@@ -545,6 +575,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
 {
     const Surface& s = W.s;
     bad.assign(W.nW, 0);
+    W.badCells = 0, W.badNoLayer = 0, W.coreHits = 0, W.midHits = 0;
     std::atomic<std::size_t> nBad{0};
     std::atomic<long long> firstFace{-1};
     const double kq = W.opt.minCornerQuality;
@@ -581,7 +612,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
                 const Vec3 &x = W.at(W.N, q[i]), &xn = W.at(W.N, q[(i + 1) % m]), &xp = W.at(W.N, q[(i + m - 1) % m]);
                 okf = (xn - x).cross(xp - x).dot(a0) > 0;
             }
-            if (!okf) markFace(f);
+            if (!okf) ++W.badNoLayer, markFace(f);
             return;
         }
         const auto& co = W.cellOrder[f];
@@ -596,14 +627,16 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
                 ok = det[c] > 0 && sc[c] >= kq * sb;
             }
             if (!ok) {
+                if (W.badCells++ == 0) W.firstBadCell = s.faceCentroid(f);
                 markFace(f);
                 return;
             }
         }
     });
     // core surface self-intersections
-    auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src) {
+    auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src, std::atomic<std::size_t>& hits) {
         const SelfIntersections si = findSelfIntersections(surf);
+        hits += si.pairs.size();
         for (const auto& [a, b] : si.pairs) {
             markFace(std::size_t(src[a]));
             markFace(std::size_t(src[b]));
@@ -611,7 +644,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
     };
     if (W.N > 0) {
         const CoreBuild cb = buildCore(W);
-        checkSurface(cb.core, cb.src);
+        checkSurface(cb.core, cb.src, W.coreHits);
     }
     if (midLayers && nBad == 0) {
         for (int k = 1; k < W.N; ++k) {
@@ -625,7 +658,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
                     ls.facePatch.push_back(s.facePatch[f]);
                     src.push_back(std::int32_t(f));
                 }
-            checkSurface(ls, src);
+            checkSurface(ls, src, W.midHits);
             if (nBad) break;
         }
     }
@@ -700,13 +733,13 @@ LayerStack assemble(const Work& W)
     double area = 0, reached = 0;
     std::size_t wallFaces = 0, full = 0;
     for (std::size_t f = 0; f < s.numFaces(); ++f) {
-        if (!W.topo.faceLayered[f]) continue;
+        if (!W.topo.faceWall[f]) continue;
         const Face& q = s.faces[f];
         const int m = Surface::arity(q);
         double a = 0;
         bool all = true;
         for (int i = 0; i < m; ++i) {
-            const double al = W.N ? W.alpha[W.topo.wallId[q[i]]] : 0.0;
+            const double al = W.N && W.topo.faceLayered[f] ? W.alpha[W.topo.wallId[q[i]]] : 0.0;
             a += al / m;
             all = all && al >= 1.0 - 1e-12;
         }
@@ -721,31 +754,52 @@ LayerStack assemble(const Work& W)
     return st;
 }
 
+void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vector<char>& dropped);
+
+/// Thrown inside growImpl to restart with more faces dropped.
+struct Restart {};
+
+LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
+                    std::vector<char>& dropped, bool lastTry);
+
+/// growOnce, restarted with the faces around hopeless nodes dropped (no layers there) when allowed.
 LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep)
 {
-    Work W(s, field, opt);
-    W.d = layerDistances(opt);
-    W.N = int(W.d.size());
-    W.T = W.N ? W.d.back() : 0.0;
-    W.sign = opt.side == Side::Out ? 1.0 : -1.0;
-    if (opt.side == Side::Both) throw std::invalid_argument("layers: side must be 'in' or 'out'");
-    if (!(opt.maxThicknessRatio >= 1.0)) throw std::invalid_argument("layers: maxThicknessRatio must be >= 1");
-    if (s.facePatch.size() != s.numFaces()) throw InputError(s.source, "facePatch does not match the faces");
-    std::vector<char> noLay(s.numPatches(), 0);
-    for (const std::string& name : opt.noLayers) {
-        const int p = s.patchIndex(name);
-        if (p < 0) {
-            std::string all;
-            for (const auto& n : s.patchNames) all += (all.empty() ? "" : ", ") + n;
-            throw InputError(s.source, "no-layer patch '" + name + "' does not exist (patches: " + all + ")");
+    std::vector<char> dropped(s.numFaces(), 0);
+    for (int restart = 0;; ++restart) {
+        try {
+            LayerStack st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid);
+            std::size_t nd = 0;
+            for (char d : dropped) nd += d != 0;
+            st.droppedFaces = nd;
+            if (nd) {
+                for (std::size_t f = 0; f < dropped.size(); ++f)
+                    if (dropped[f]) {
+                        logWarning("layers: " + std::to_string(nd) + " wall faces get no layers (no valid prism "
+                                   "possible there), first at " + fmtPoint(s.faceCentroid(f)) + " on patch '" +
+                                   s.patchNames[s.facePatch[f]] + "'");
+                        break;
+                    }
+            }
+            return st;
+        } catch (const Restart&) {
         }
-        noLay[p] = 1;
     }
-    W.nP = int(s.numPoints());
-    W.points = s.points;
-    W.topo = buildTopology(s, noLay);
-    W.nW = W.N ? int(W.topo.wallNodes.size()) : 0;
-    W.hmax = opt.stepLength > 0 ? opt.stepLength : (autoStep > 0 ? autoStep : W.T / 20.0);
+}
+
+LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
+                    std::vector<char>& dropped, bool lastTry)
+{
+    Work W(s, field, opt);
+    prepare(W, opt, autoStep, dropped);
+    // drop the layered faces around wall nodes in `nodes`; restart when allowed
+    auto dropAround = [&](const std::vector<int>& nodes) {
+        if (lastTry || nodes.empty()) return false;
+        for (int w : nodes)
+            for (auto f : W.topo.nodeFaces[W.topo.wallNodes[w]])
+                if (W.topo.faceLayered[f]) dropped[f] = 1;
+        throw Restart{};
+    };
     if (W.N == 0) return assemble(W);
 
     // cell order (base normal into the fluid) and the base corner sines; degenerate faces are input errors
@@ -794,8 +848,32 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
     W.alpha.assign(W.nW, 1.0);
     W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
     setupGuides(W);
+    {
+        // a node whose faces see no common direction cannot carry a valid prism fan
+        std::vector<int> blind;
+        for (int w = 0; w < W.nW; ++w)
+            if (W.guide[w].visibility < 2 * opt.minCornerQuality) blind.push_back(w);
+        dropAround(blind);
+    }
     // first march at full thickness with collision detection; re-march the limited ones
+    const bool debug = std::getenv("EIKO_LAYERS_DEBUG") != nullptr;
+    if (debug) {
+        int lo1 = 0, lo0 = 0;
+        for (const Guide& g : W.guide) {
+            lo1 += g.visibility < 0.01;
+            lo0 += g.visibility <= 0;
+            if (g.visibility < 0.01) logInfo("low visibility " + std::to_string(g.visibility) + " at " + fmtPoint(g.x0));
+        }
+        logInfo("layers: visibility < 0.01 at " + std::to_string(lo1) + " nodes, <= 0 at " + std::to_string(lo0));
+    }
     std::vector<int> lim = marchAll(W, {}, true);
+    if (debug) {
+        int n = 0;
+        double amin = 1;
+        for (double a : W.alpha) amin = std::min(amin, a), n += a < 1;
+        logInfo("layers: detection limited " + std::to_string(n) + " nodes (min ratio " + std::to_string(amin) +
+                "), band exits " + std::to_string(W.bandExits) + ", straight " + std::to_string(W.straightNodes));
+    }
     std::vector<char> changed(W.nW, 0);
     for (int w : lim) changed[w] = 1;
     std::vector<int> redo = smoothRatio(W, changed);
@@ -821,12 +899,27 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
         }
         slideNoLayerPatches(W);
         const std::size_t nb = checkStack(W, bad, true, where, wherePatch);
+        if (debug) {
+            double amin = 1;
+            int lim = 0;
+            for (double a : W.alpha) amin = std::min(amin, a), lim += a < 1;
+            logInfo("layers round " + std::to_string(it) + ": bad cells " + std::to_string(W.badCells) +
+                    " (first " + fmtPoint(W.firstBadCell) + "), no-layer faces " + std::to_string(W.badNoLayer) +
+                    ", core intersections " + std::to_string(W.coreHits) + ", mid-layer intersections " +
+                    std::to_string(W.midHits) + "; limited " + std::to_string(lim) + ", min ratio " +
+                    std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
+                    std::to_string(W.straightNodes));
+        }
         if (nb == 0) break;
         if (it >= opt.maxIterations)
             throw MeshingError("layers: no valid prism layer after " + std::to_string(it) +
                                " thickness reductions; still invalid near " + fmtPoint(where) + " on patch '" +
                                s.patchNames[wherePatch] + "'");
         std::fill(changed.begin(), changed.end(), 0);
+        std::vector<int> hopeless;
+        for (int w = 0; w < W.nW; ++w)
+            if (bad[w] && W.alpha[w] <= opt.dropRatio * (1 + 1e-9)) hopeless.push_back(w);
+        dropAround(hopeless);
         for (int w = 0; w < W.nW; ++w) {
             if (!bad[w]) continue;
             if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))
@@ -851,7 +944,57 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
     return st;
 }
 
+/// Options and topology shared by growImpl and marchLayers.
+void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vector<char>& dropped)
+{
+    const Surface& s = W.s;
+    W.d = layerDistances(opt);
+    W.N = int(W.d.size());
+    W.T = W.N ? W.d.back() : 0.0;
+    W.sign = opt.side == Side::Out ? 1.0 : -1.0;
+    if (opt.side == Side::Both) throw std::invalid_argument("layers: side must be 'in' or 'out'");
+    if (!(opt.maxThicknessRatio >= 1.0)) throw std::invalid_argument("layers: maxThicknessRatio must be >= 1");
+    if (s.facePatch.size() != s.numFaces()) throw InputError(s.source, "facePatch does not match the faces");
+    std::vector<char> noLay(s.numPatches(), 0);
+    for (const std::string& name : opt.noLayers) {
+        const int p = s.patchIndex(name);
+        if (p < 0) {
+            std::string all;
+            for (const auto& n : s.patchNames) all += (all.empty() ? "" : ", ") + n;
+            throw InputError(s.source, "no-layer patch '" + name + "' does not exist (patches: " + all + ")");
+        }
+        noLay[p] = 1;
+    }
+    W.nP = int(s.numPoints());
+    W.points = s.points;
+    W.topo = buildTopology(s, noLay, dropped);
+    W.nW = W.N ? int(W.topo.wallNodes.size()) : 0;
+    W.hmax = opt.stepLength > 0 ? opt.stepLength : (autoStep > 0 ? autoStep : W.T / 20.0);
+}
+
 } // namespace
+
+MarchResult marchLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options,
+                        double autoStep)
+{
+    Work W(surface, field, options);
+    prepare(W, options, autoStep, {});
+    MarchResult r;
+    if (W.N == 0) return r;
+    W.alpha.assign(W.nW, 1.0);
+    W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
+    auto run = [&] {
+        setupGuides(W);
+        std::vector<int> lim = marchAll(W, {}, true);
+        if (!lim.empty()) marchAll(W, lim, false);
+    };
+    if (options.threads > 0) tbb::task_arena(options.threads).execute(run);
+    else run();
+    r.wallNodes = W.topo.wallNodes;
+    r.positions = std::move(W.pos);
+    r.thicknessRatio = std::move(W.alpha);
+    return r;
+}
 
 LayerStack growLayersWithStep(const Surface& surface, const FieldSampler& field, const LayerOptions& options,
                               double autoStep)

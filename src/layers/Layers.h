@@ -43,6 +43,12 @@ struct LayerOptions {
     double minCornerQuality = 0.01;
     int maxIterations = 80;    ///< shrink–re-stitch–re-check rounds before giving up
     double minThicknessRatio = 1e-6; ///< below this share of T a node that is still invalid fails
+    /// Where no valid prism fan exists (the node's faces see no common direction) or prisms stay
+    /// invalid even at dropRatio · T, the wall faces around that node get no layers (reported as
+    /// LayerStack::droppedFaces and in the coverage; the rim slides on them like on a no-layer
+    /// patch) instead of failing. false: throw MeshingError there.
+    bool dropInvalid = true;
+    double dropRatio = 1e-3;
 };
 
 /// Requested layer distances d_1..d_N from the options; throws std::invalid_argument when inconsistent.
@@ -65,6 +71,17 @@ LayerStack growLayersWithStep(const Surface& surface, const FieldSampler& field,
 /// Convenience: samples a solved DistanceField (src/field/DistanceField.h, trySample); the default
 /// RK4 step is a quarter voxel.
 LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options);
+
+/// Normals and RK4 marching alone (no limiting against invalid cells, no stitching): what the
+/// throughput benchmark times. positions[k * wallNodes.size() + w] = layer k+1 of wall node w at
+/// the requested distances, or at the collision-limited ones where a path met a medial axis.
+struct MarchResult {
+    std::vector<std::int32_t> wallNodes;
+    std::vector<Vec3> positions;
+    std::vector<double> thicknessRatio; ///< per wall node, after collision detection
+};
+MarchResult marchLayers(const Surface& surface, const FieldSampler& field, const LayerOptions& options,
+                        double autoStep = 0.0);
 
 /// A HybridMesh of the layer cells alone (points, cells, wall + no-layer side boundary faces, and the
 /// core surface as a boundary patch "core" appended to the patch names), for writing or checking the

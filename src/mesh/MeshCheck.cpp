@@ -233,8 +233,15 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
     r.external = options.external || farfield >= 0;
 
     // --- cells: validity, corner Jacobians, volumes, face incidences ------------------------------
-    std::unordered_map<FaceKey, Use, FaceKeyHash> faces;
-    faces.reserve(mesh.numCells() * 3);
+    // Cell faces as (sorted nodes, cell, local face), sorted: equal faces become neighbours
+    // (a sort is several times faster than a hash map at millions of faces).
+    struct Entry {
+        FaceKey key;
+        std::int64_t cell;
+        std::uint8_t face;
+    };
+    std::vector<Entry> entries;
+    entries.reserve(mesh.numCells() * 4);
     std::vector<std::uint8_t> valid(mesh.numCells(), 1);
     double volume = 0;
     r.minCellVolume = mesh.numCells() ? INFINITY : 0;
@@ -278,15 +285,35 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
         for (int f = 0; f < T.numFaces; ++f) {
             std::int32_t fv[4];
             for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = v[T.node[f][k]];
-            Use& u = faces[sortedKey(fv, T.faceSize[f])];
-            if (u.count < 2) {
-                u.cell[u.count] = static_cast<std::int64_t>(c);
-                u.face[u.count] = static_cast<std::uint8_t>(f);
-            }
-            ++u.count;
+            entries.push_back({sortedKey(fv, T.faceSize[f]), static_cast<std::int64_t>(c), static_cast<std::uint8_t>(f)});
         }
     }
     r.cellVolume = volume;
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        return a.key != b.key ? a.key < b.key : a.cell < b.cell;
+    });
+    std::vector<std::pair<FaceKey, Use>> faces;
+    faces.reserve(entries.size() / 2 + 16);
+    for (std::size_t i = 0; i < entries.size();) {
+        std::size_t j = i;
+        Use u;
+        while (j < entries.size() && entries[j].key == entries[i].key) {
+            if (u.count < 2) {
+                u.cell[u.count] = entries[j].cell;
+                u.face[u.count] = entries[j].face;
+            }
+            ++u.count;
+            ++j;
+        }
+        faces.emplace_back(entries[i].key, u);
+        i = j;
+    }
+    std::vector<Entry>().swap(entries);
+    auto findFace = [&](const FaceKey& k) {
+        auto it = std::lower_bound(faces.begin(), faces.end(), k,
+                                   [](const std::pair<FaceKey, Use>& a, const FaceKey& b) { return a.first < b; });
+        return (it != faces.end() && it->first == k) ? it : faces.end();
+    };
 
     auto faceNodes = [&](std::int64_t c, int f, std::int32_t* fv) {
         const auto& T = cellFaces(mesh.cellType[c]);
@@ -311,7 +338,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " duplicated at " + faceWhere(mesh, F.data(), n));
             continue;
         }
-        auto it = faces.find(key);
+        auto it = findFace(key);
         if (it == faces.end()) {
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " is no cell's face, at " + faceWhere(mesh, F.data(), n));
             continue;

@@ -301,8 +301,8 @@ std::string meshCutSvg(const HybridMesh& mesh, const Vec3& point, const Vec3& no
         const double px = len * scale;
         const double bx = W - margin - px;
         s << "<line x1=\"" << num(bx) << "\" y1=\"" << y0 + 7 << "\" x2=\"" << num(bx + px) << "\" y2=\"" << y0 + 7
-          << "\" stroke=\"black\" stroke-width=\"2\"/><text x=\"" << num(bx + 0.5 * px) << "\" y=\"" << y0 + 26
-          << "\" font-size=\"12\" text-anchor=\"middle\">";
+          << "\" stroke=\"black\" stroke-width=\"2\"/><text x=\"" << W - margin << "\" y=\"" << y0 + 26
+          << "\" font-size=\"12\" text-anchor=\"end\">";
         char b[32];
         std::snprintf(b, sizeof b, "%g", len);
         s << b << " (mesh units)</text>\n";

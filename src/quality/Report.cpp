@@ -220,8 +220,8 @@ std::string reportHtml(const ReportInput& in)
                       "NES class");
         h << "<table>\n<tr><th>class</th><th>range</th><th>layer cells</th><th>%</th><th>core cells</th><th>%</th></tr>\n";
         for (int k = 0; k < 5; ++k)
-            h << "<tr><td class=\"k\">" << nesClassNames()[k] << "</td><td>" << ranges[k] << "</td><td>" << lay[k]
-              << "</td><td>" << pct(std::size_t(lay[k]), sl.n) << "</td><td>" << core[k] << "</td><td>"
+            h << "<tr><td class=\"k\">" << nesClassNames()[k] << "</td><td>" << ranges[k] << "</td><td>" << std::size_t(lay[k])
+              << "</td><td>" << pct(std::size_t(lay[k]), sl.n) << "</td><td>" << std::size_t(core[k]) << "</td><td>"
               << pct(std::size_t(core[k]), sc.n) << "</td></tr>\n";
         h << "<tr><th class=\"k\">total</th><th></th><th>" << sl.n << "</th><th></th><th>" << sc.n << "</th><th></th></tr>\n";
         h << "<tr><td class=\"k\">mean NES</td><td></td><td>" << fmtg(sl.mean()) << "</td><td></td><td>"
@@ -252,7 +252,7 @@ std::string reportHtml(const ReportInput& in)
             h << barChart(labels, {bins}, {"prisms"}, {"#21918c"}, "aspect ratio");
             h << "<table>\n<tr><th>range</th><th>prisms</th><th>%</th></tr>\n";
             for (int b = 0; b < 10; ++b)
-                h << "<tr><td>" << fmtf(lo + b * w, 6) << " - " << fmtf(lo + (b + 1) * w, 6) << "</td><td>" << bins[b]
+                h << "<tr><td>" << fmtf(lo + b * w, 6) << " - " << fmtf(lo + (b + 1) * w, 6) << "</td><td>" << std::size_t(bins[b])
                   << "</td><td>" << pct(std::size_t(bins[b]), s.n) << "</td></tr>\n";
             h << "<tr><th>total</th><th>" << s.n << "</th><th>100</th></tr>\n<tr><td class=\"k\">mean</td><td>"
               << fmtg(s.mean(), 6) << "</td><td></td></tr>\n</table>\n";
@@ -301,27 +301,62 @@ std::string reportHtml(const ReportInput& in)
                 hi = hi.cwiseMax(x);
             }
         mid = 0.5 * (lo + hi);
+        auto centroid = [](const CutPolygon& p) {
+            Vec2 c = Vec2::Zero();
+            for (const Vec2& x : p.points) c += x;
+            return Vec2(c / double(p.points.size()));
+        };
+        // Wall cell (layer 1) nearest the middle of the section.
         double best = 1e300;
         Vec2 at = mid;
-        for (const CutPolygon& p : polys) {
-            if (p.region != 1) continue;
-            Vec2 cen = Vec2::Zero();
-            for (const Vec2& x : p.points) cen += x;
-            cen /= double(p.points.size());
-            if ((cen - mid).squaredNorm() < best) {
-                best = (cen - mid).squaredNorm();
-                at = cen;
+        for (const CutPolygon& p : polys)
+            if (p.region == 1 && (centroid(p) - mid).squaredNorm() < best) {
+                best = (centroid(p) - mid).squaredNorm();
+                at = centroid(p);
             }
-        }
         if (best < 1e300) {
-            const double half = 0.08 * std::min(hi.x() - lo.x(), hi.y() - lo.y()) + 1e-300;
+            // Stack thickness t: per layer the median of area / longest edge of its sections.
+            std::map<int, std::vector<double>> thick;
+            std::vector<double> wallEdge; // along the wall: the longest edge of a layer-1 section
+            for (const CutPolygon& p : polys) {
+                if (p.region <= kCoreRegion) continue;
+                double edge = 0;
+                for (std::size_t i = 0; i < p.points.size(); ++i)
+                    edge = std::max(edge, (p.points[i] - p.points[(i + 1) % p.points.size()]).norm());
+                if (edge > 0) thick[p.region].push_back(std::abs(polygonArea(p.points)) / edge);
+                if (p.region == 1) wallEdge.push_back(edge);
+            }
+            double t = 0;
+            int top = 1;
+            for (auto& [r, v] : thick) {
+                std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+                t += v[v.size() / 2];
+                top = std::max(top, r);
+            }
+            // Centre on the outermost layer next to that wall cell, so the window shows wall, layers
+            // and the first core cells.
+            double near = 1e300;
+            Vec2 c = at;
+            for (const CutPolygon& p : polys)
+                if (p.region == top && (centroid(p) - at).squaredNorm() < near) {
+                    near = (centroid(p) - at).squaredNorm();
+                    c = centroid(p);
+                }
+            at = c;
+            double half = std::max(3.0 * t, 1e-6 * (hi - lo).norm());
             MeshCutOptions z = o;
             z.horizontal = horiz;
             z.hasZoom = true;
-            z.zoomMin = at - Vec2(2 * half, half);
-            z.zoomMax = at + Vec2(2 * half, half);
+            // wide enough to show a wall cell or so
+            // (90th percentile: a plane cuts many wall cells near a corner, into short slivers)
+            const std::size_t q = wallEdge.size() * 9 / 10;
+            std::nth_element(wallEdge.begin(), wallEdge.begin() + q, wallEdge.end());
+            const double halfW = std::max(1.2 * wallEdge[q], 2 * half);
+            half = std::max(half, halfW / 3); // at most 3:1, so a slanted wall stays in view
+            z.zoomMin = at - Vec2(halfW, half);
+            z.zoomMax = at + Vec2(halfW, half);
             z.widthPx = 720;
-            z.title = "zoom on the wall nearest the middle of the section (u " + fmtg(z.zoomMin.x(), 3) + ".." +
+            z.title = "zoom on the layers nearest the middle of the section (u " + fmtg(z.zoomMin.x(), 3) + ".." +
                       fmtg(z.zoomMax.x(), 3) + ", v " + fmtg(z.zoomMin.y(), 3) + ".." + fmtg(z.zoomMax.y(), 3) + ")";
             h << meshCutSvg(*m, in.cutPoint, in.cutNormal, z);
         }

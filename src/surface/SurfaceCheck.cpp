@@ -204,6 +204,32 @@ SurfaceProblem problem(const std::string& kind, std::size_t count, bool fatal, c
 
 } // namespace
 
+std::string printableUtf8(const std::string& in)
+{
+    std::string out;
+    out.reserve(in.size());
+    const auto* b = reinterpret_cast<const unsigned char*>(in.data());
+    const std::size_t n = in.size();
+    for (std::size_t i = 0; i < n;) {
+        const unsigned char c = b[i];
+        int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        bool ok = len > 0 && i + len <= n;
+        for (int k = 1; ok && k < len; ++k) ok = (b[i + k] & 0xC0) == 0x80;
+        if (ok && len == 2) ok = c >= 0xC2;                                   // no overlong forms
+        if (ok && len == 3) ok = !(c == 0xE0 && b[i + 1] < 0xA0) && !(c == 0xED && b[i + 1] >= 0xA0); // no overlong, no surrogates
+        if (ok && len == 4) ok = !(c == 0xF0 && b[i + 1] < 0x90) && (c < 0xF4 || (c == 0xF4 && b[i + 1] < 0x90));
+        if (ok && len == 1 && (c < 0x20 || c == 0x7F)) ok = false;
+        if (!ok) {
+            out += '?';
+            ++i;
+            continue;
+        }
+        out.append(in, i, len);
+        i += len;
+    }
+    return out;
+}
+
 std::string SurfaceProblem::message() const
 {
     const SurfaceProblem& p = *this;
@@ -249,11 +275,15 @@ nlohmann::json SurfaceReport::toJson() const
     j["suggested_voxel"] = suggestedVoxel;
     j["bbox"] = {{"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}};
     j["patches"] = nlohmann::json::array();
-    for (const Patch& p : patches) j["patches"].push_back({{"name", p.name}, {"faces", p.faces}, {"area", p.area}});
+    for (const Patch& p : patches) j["patches"].push_back({{"name", printableUtf8(p.name)}, {"faces", p.faces}, {"area", p.area}});
     j["problems"] = nlohmann::json::array();
     for (const SurfaceProblem& p : problems)
-        j["problems"].push_back({{"kind", p.kind}, {"count", p.count}, {"where", p.where}, {"fatal", p.fatal},
-                                 {"hint", p.hint}, {"message", p.message()}});
+    {
+        std::vector<std::string> where;
+        for (const std::string& w : p.where) where.push_back(printableUtf8(w));
+        j["problems"].push_back({{"kind", printableUtf8(p.kind)}, {"count", p.count}, {"where", where}, {"fatal", p.fatal},
+                                 {"hint", printableUtf8(p.hint)}, {"message", printableUtf8(p.message())}});
+    }
     j["meshable"] = meshable();
     return j;
 }

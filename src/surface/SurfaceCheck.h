@@ -41,6 +41,10 @@ struct SurfaceReport {
 
 struct CheckOptions { bool selfIntersections = true; double featureAngle = 30.0; };
 
+/// `text` with every byte that is not part of a valid UTF-8 sequence (or is a control character)
+/// replaced by '?', so names from files can go into JSON and terminals.
+std::string printableUtf8(const std::string& text);
+
 /// Check a surface: counts, bbox, patches, topology verdicts, self-intersections, volume.
 SurfaceReport checkSurface(const Surface& surface, const CheckOptions& options = {});
 

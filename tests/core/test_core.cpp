@@ -1,5 +1,6 @@
 // Core fill (TetGen) and hybrid mesh assembly: conformity, positive cells, exact volumes, -Y.
 // SPDX-License-Identifier: AGPL-3.0-or-later
+#include "common/Error.h"
 #include "core/Core.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
@@ -183,6 +184,7 @@ TEST(Core, SelfIntersectingCoreIsAMeshingErrorWithWhere)
     } catch (const MeshingError& e) {
         const std::string w = e.what();
         EXPECT_NE(w.find("TetGen"), std::string::npos) << w;
+        std::cout << "message: " << w << "\n";
         EXPECT_NE(w.find("("), std::string::npos) << "no location in: " << w;
     }
 }

@@ -6,7 +6,7 @@ if(EIKO_SIMPLEFOAM)
   add_test(NAME flow_ball_valve
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/flow/run_flow.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/ball_valve.stl)
   set_tests_properties(flow_ball_valve PROPERTIES
-    ENVIRONMENT "EIKOMESH=$<TARGET_FILE:eikomesh>;EIKO_MESH_ARGS=--layers 3"
+    ENVIRONMENT "EIKOMESH=$<TARGET_FILE:eikomesh>;EIKO_MESH_ARGS=--layers 3 --no-layers inlet,outlet"
     LABELS "integration;flow" TIMEOUT 900 SKIP_RETURN_CODE 77)
 else()
   message(STATUS "simpleFoam not found: the flow test (tests/flow) is not registered (apt-get install openfoam)")

@@ -8,7 +8,7 @@
 #     MESH: an OpenFOAM case directory (with constant/polyMesh), a polyMesh directory, a Gmsh .msh
 #           (converted by gmshToFoam; a stand-in for debugging the case only), or a surface .stl, which
 #           is meshed by `eikomesh mesh` (binary: $EIKOMESH, else eikomesh on PATH; extra arguments in
-#           $EIKO_MESH_ARGS, default "--layers 3").
+#           $EIKO_MESH_ARGS, default "--layers 3 --no-layers inlet,outlet").
 #   Environment: EIKO_FLOW_WORK (keep the case there; default a temporary directory, removed on
 #           success), EIKO_FLOW_SCALE (mesh unit in metres, default 0.0254: the mesh is in inches),
 #           EIKO_FLOW_MAXITER (iteration cap, default 3000).
@@ -58,7 +58,7 @@ elif [[ "$mesh" == *.stl ]]; then
   eiko="${EIKOMESH:-$(command -v eikomesh || true)}"
   [[ -x "$eiko" ]] || fail "a surface needs the eikomesh binary: set EIKOMESH"
   # shellcheck disable=SC2086
-  "$eiko" mesh "$mesh" -o "$work/eikomesh" --format foam ${EIKO_MESH_ARGS:---layers 3} \
+  "$eiko" mesh "$mesh" -o "$work/eikomesh" --format foam ${EIKO_MESH_ARGS:---layers 3 --no-layers inlet,outlet} \
      --report "$work/report.html" > "$work/eikomesh.log" 2>&1 || { cat "$work/eikomesh.log" >&2; fail "eikomesh mesh failed"; }
   cp -r "$work/eikomesh/constant/polyMesh" "$case_/constant/"
 else

@@ -198,17 +198,20 @@ TEST(Layers, BoxInsideThickLayersLimitedAtEdgesOnly)
     const LayerStack st = growLayers(s, g.sampler(), o);
     expectValid(st, 1.0, Side::In);
     EXPECT_LT(st.minThicknessRatio, 1.0);
+    // face centres (0.5 from every edge, no collision within T) are limited only through the
+    // neighbour ratio 1.3 from the edge region 4 hops away: they keep ≥ 90% of T
     for (std::size_t i = 0; i < s.numPoints(); ++i) {
         const Vec3& p = s.points[i];
-        const double edgeDist = std::min({p.x(), 1 - p.x(), p.y(), 1 - p.y(), p.z(), 1 - p.z()}); // 0 on the faces
-        (void)edgeDist;
-        int onFace = 0; // how many box faces the node lies on: 1 interior, 2 edge, 3 corner
-        for (int a = 0; a < 3; ++a) onFace += (p[a] < 1e-12 || p[a] > 1 - 1e-12);
-        // distance to the nearest box edge within its face
+        int onFace = 0;
         double de = 1;
-        for (int a = 0; a < 3; ++a)
-            if (!(p[a] < 1e-12 || p[a] > 1 - 1e-12)) de = std::min({de, p[a], 1 - p[a]});
-        if (onFace == 1 && de >= 0.5 - 1e-9) EXPECT_DOUBLE_EQ(st.nodeThicknessRatio[i], 1.0) << p.transpose();
+        for (int a = 0; a < 3; ++a) {
+            const bool on = p[a] < 1e-12 || p[a] > 1 - 1e-12;
+            onFace += on;
+            if (!on) de = std::min({de, p[a], 1 - p[a]});
+        }
+        if (onFace == 1 && de >= 0.5 - 1e-9) {
+            EXPECT_GE(st.nodeThicknessRatio[i], 0.9) << p.transpose();
+        }
     }
     // a node next to an edge (0.1 away) cannot keep 0.15 of thickness without meeting the bisector
     bool limitedNearEdge = false;

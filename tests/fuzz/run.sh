@@ -1,0 +1,44 @@
+#!/bin/sh
+# SPDX-License-Identifier: AGPL-3.0-or-later
+# Build the libFuzzer target for the surface readers (clang, ASan + UBSan) and run it for SECONDS
+# (default 60) on a seed corpus of tiny valid files. Fails on any crash, leak or sanitizer report.
+# Usage: tests/fuzz/run.sh [SECONDS]      (BUILD=dir to choose the build directory)
+set -eu
+SECONDS_TO_RUN=${1:-60}
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${BUILD:-$SRC/build-fuzz}
+command -v clang++ >/dev/null || { echo "run.sh: needs clang++ (apt-get install clang)" >&2; exit 2; }
+
+CXX=clang++ cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEIKO_BUILD_FUZZERS=ON \
+    -DEIKO_SANITIZE=ON -DEIKO_BUILD_TESTS=OFF -DEIKO_BUILD_BENCHMARKS=OFF >"$BUILD.configure.log" 2>&1 ||
+    { cat "$BUILD.configure.log" >&2; exit 1; }
+cmake --build "$BUILD" --target fuzz_readers -j2
+
+CORPUS="$BUILD/fuzz-corpus"
+mkdir -p "$CORPUS"
+printf 'solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid a\n' >"$CORPUS/tri.stl"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\ng side\nf 1 3 2\nf 1 2 4\no top\nf 2/1 3/1 4/1\nf -1 -2 -4 1\n' >"$CORPUS/tet.obj"
+printf 'OFF\n# tet\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n4 2 0 3 1\n' >"$CORPUS/tet.off"
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"$CORPUS/tri.ply"
+# A binary STL with one triangle and a header that starts with "solid".
+python3 - "$CORPUS/bin.stl" <<'PY'
+import struct, sys
+with open(sys.argv[1], "wb") as f:
+    f.write(b"solid binary".ljust(80, b" ") + struct.pack("<I", 1))
+    f.write(struct.pack("<12fH", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0))
+PY
+
+LOG="$BUILD/fuzz.log"
+set +e
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    "$BUILD/fuzz_readers" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+    -dict="$SRC/tests/fuzz/readers.dict" -artifact_prefix="$BUILD/" "$CORPUS" >"$LOG" 2>&1
+rc=$?
+set -e
+tail -n 5 "$LOG"
+runs=$(grep -Eo 'Done [0-9]+ runs' "$LOG" | grep -Eo '[0-9]+' || true)
+if [ $rc -ne 0 ] || grep -Eq 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$LOG"; then
+    echo "run.sh: FUZZING FOUND A PROBLEM (exit $rc); see $LOG and the crash-* files in $BUILD" >&2
+    exit 1
+fi
+echo "run.sh: clean, ${runs:-?} executions in $SECONDS_TO_RUN s"

@@ -1,0 +1,306 @@
+#!/usr/bin/python3
+# Integration checks of eikomesh's volume meshes with the real tools: OpenFOAM checkMesh (on our
+# polyMesh, and on gmshToFoam's conversion of our .msh 2.2), meshio and gmsh reading our files back
+# with the same cell counts, and `eikomesh check` agreeing / failing on meshes broken on purpose.
+#
+#   mesh_tools.py MODE --eikomesh BIN --core-fill BIN --data DIR --work DIR
+#   MODE: foam-core | foam-layers | foam-external | foam-gmsh | meshio | gmsh | check-cli
+#
+# Exit 0 pass, 1 fail, 77 skip (a tool or the sample data is missing; a failure when CI=true).
+# SPDX-License-Identifier: AGPL-3.0-or-later
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+SKIP = 77
+FOAM_BASHRC = ["/usr/share/openfoam/etc/bashrc", "/usr/lib/openfoam/openfoam/etc/bashrc"]
+
+
+def skip(why):
+    if os.environ.get("CI") == "true":
+        print("FAIL (CI must have it): " + why)
+        sys.exit(1)
+    print("SKIP: " + why)
+    sys.exit(SKIP)
+
+
+def run(cmd, ok=(0,), **kw):
+    print("+ " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    if p.returncode not in ok:
+        print(p.stdout[-4000:])
+        raise SystemExit("FAIL: exit %d from %s" % (p.returncode, cmd[0]))
+    return p
+
+
+def foam(cmd, case):
+    """Runs an OpenFOAM utility with the environment from its etc/bashrc."""
+    rc = next((b for b in FOAM_BASHRC if os.path.exists(b)), None)
+    if rc is None and shutil.which(cmd[0]) is None:
+        skip("OpenFOAM not installed (Debian package openfoam)")
+    src = "source %s >/dev/null 2>&1; " % rc if rc else ""
+    line = src + " ".join(cmd) + " -case '%s'" % case
+    p = subprocess.run(["bash", "-c", line], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return p.returncode, p.stdout
+
+
+def check_mesh(case, label):
+    rc, out = foam(["checkMesh"], case)
+    cells = re.search(r"^\s+cells:\s+(\d+)", out, re.M)
+    verdict = "Mesh OK" if re.search(r"^Mesh OK\.", out, re.M) else "FAILED"
+    print("checkMesh %-28s cells %-8s %s" % (label, cells.group(1) if cells else "?", verdict), flush=True)
+    if verdict != "Mesh OK" or rc != 0:
+        print(out[-5000:])
+        return False
+    return True
+
+
+def icosphere(path, levels=3, r=1.0):
+    """An outward icosphere as OFF (pure python, no numpy)."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+         (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
+         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5),
+         (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    norm = lambda p: tuple(c / math.sqrt(sum(x * x for x in p)) for c in p)
+    v = [norm(p) for p in v]
+    for _ in range(levels):
+        mid = {}
+
+        def m(a, b):
+            k = (min(a, b), max(a, b))
+            if k not in mid:
+                v.append(norm(tuple((v[a][i] + v[b][i]) / 2 for i in range(3))))
+                mid[k] = len(v) - 1
+            return mid[k]
+        g = []
+        for a, b, c in f:
+            ab, bc, ca = m(a, b), m(b, c), m(c, a)
+            g += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        f = g
+    with open(path, "w") as o:
+        o.write("OFF\n%d %d 0\n" % (len(v), len(f)))
+        for p in v:
+            o.write("%.17g %.17g %.17g\n" % tuple(r * c for c in p))
+        for a, b, c in f:
+            o.write("3 %d %d %d\n" % (a, b, c))
+
+
+def model(args, name):
+    p = os.path.join(args.data, name)
+    if not os.path.exists(p):
+        skip("sample geometry not found: " + p)
+    return p
+
+
+def mesh_json(args, surface, out, *extra):
+    p = run([args.eikomesh, "mesh", surface, "-o", out, "--json", "-q"] + list(extra))
+    return json.loads(p.stdout[p.stdout.index("{"):])
+
+
+# Models with sharp features (see ../shared/data/README.md); small enough for the suite.
+SHARP = ["fichera_netgen.stl", "cube-meshed.off", "lshape3d_netgen.stl", "joint.off"]
+
+
+def foam_core(args):
+    ok = True
+    sphere = os.path.join(args.work, "sphere.off")
+    icosphere(sphere)
+    case = os.path.join(args.work, "core_sphere")
+    run([args.core_fill, sphere, case])
+    ok &= check_mesh(case, "sphere (tets only)")
+    case = os.path.join(args.work, "core_sphere_box")
+    run([args.core_fill, sphere, case, "--farfield", "box", "--padding", "2"])
+    ok &= check_mesh(case, "sphere in box (tets only)")
+    for name in SHARP:
+        case = os.path.join(args.work, "core_" + name.split(".")[0])
+        run([args.core_fill, model(args, name), case])
+        ok &= check_mesh(case, name + " (tets only)")
+    return ok
+
+
+def foam_layers(args):
+    ok = True
+    sphere = os.path.join(args.work, "sphere.off")
+    icosphere(sphere)
+    case = os.path.join(args.work, "layers_sphere")
+    j = mesh_json(args, sphere, case, "--layers", "4")
+    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "sphere, 4 layers")
+    for name in SHARP[:3]:
+        case = os.path.join(args.work, "layers_" + name.split(".")[0])
+        j = mesh_json(args, model(args, name), case, "--layers", "3")
+        ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", 3 layers")
+    return ok
+
+
+def foam_external(args):
+    sphere = os.path.join(args.work, "sphere.off")
+    icosphere(sphere, levels=2)
+    case = os.path.join(args.work, "external_sphere")
+    j = mesh_json(args, sphere, case, "--layers", "3", "--side", "out", "--farfield", "box", "--farfield-padding", "2")
+    ok = j["cells"]["prism"] > 0 and check_mesh(case, "sphere in a box, 3 layers")
+    boundary = open(os.path.join(case, "constant/polyMesh/boundary")).read()
+    if not re.search(r"farfield\s*\{\s*type\s+patch;", boundary):
+        print("FAIL: no farfield patch of type patch in the boundary file")
+        ok = False
+    return ok
+
+
+def write_system(case):
+    """Minimal system/ dictionaries, so that gmshToFoam and checkMesh run on the case."""
+    head = "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object %s;\n}\n"
+    body = {"controlDict": "application checkMesh;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\n"
+                           "endTime 1;\ndeltaT 1;\nwriteControl timeStep;\nwriteInterval 1;\n",
+            "fvSchemes": "ddtSchemes { default steadyState; }\ngradSchemes { default Gauss linear; }\n"
+                         "divSchemes { default none; }\nlaplacianSchemes { default Gauss linear corrected; }\n"
+                         "interpolationSchemes { default linear; }\nsnGradSchemes { default corrected; }\n",
+            "fvSolution": "solvers {}\n"}
+    for k, v in body.items():
+        with open(os.path.join(case, "system", k), "w") as o:
+            o.write(head % k + v)
+
+
+def foam_gmsh(args):
+    ok = True
+    for name in ["fichera_netgen.stl", "cube-meshed.off"]:
+        case = os.path.join(args.work, "gmsh_" + name.split(".")[0])
+        os.makedirs(os.path.join(case, "system"), exist_ok=True)
+        msh = os.path.join(case, "mesh.msh")
+        j = mesh_json(args, model(args, name), msh, "--layers", "2", "--format", "msh2")
+        write_system(case)
+        rc, out = foam(["gmshToFoam", "'%s'" % msh], case)
+        if rc != 0:
+            print(out[-4000:])
+            raise SystemExit("FAIL: gmshToFoam")
+        ok &= check_mesh(case, name + " via gmshToFoam")
+        rc, out = foam(["checkMesh"], case)
+        m = re.search(r"^\s+cells:\s+(\d+)", out, re.M)
+        if not m or int(m.group(1)) != j["cells"]["total"]:
+            print("FAIL: gmshToFoam cell count %s != %d" % (m and m.group(1), j["cells"]["total"]))
+            ok = False
+    return ok
+
+
+def meshio_counts(path):
+    import meshio
+    m = meshio.read(path)
+    counts = {}
+    for block in m.cells:
+        counts[block.type] = counts.get(block.type, 0) + len(block.data)
+    return counts, len(m.points)
+
+
+def meshio_check(args):
+    try:
+        import meshio  # noqa: F401
+    except ImportError:
+        skip("python3-meshio not installed")
+    ok = True
+    for name in ["fichera_netgen.stl", "cube-meshed.off"]:
+        base = os.path.join(args.work, "meshio_" + name.split(".")[0])
+        for ext, fmt in [("vtu", "vtu"), ("msh", "msh"), ("msh", "msh2"), ("su2", "su2")]:
+            out = "%s_%s.%s" % (base, fmt, ext)
+            j = mesh_json(args, model(args, name), out, "--layers", "2", "--format", fmt)
+            counts, npts = meshio_counts(out)
+            want = {"wedge": j["cells"]["prism"], "tetra": j["cells"]["tet"]}
+            got = {k: counts.get(k, 0) for k in want}
+            good = got == want and npts == j["points"]
+            if fmt != "vtu":  # boundary faces travel as triangles (Gmsh elements, SU2 markers)
+                good &= counts.get("triangle", 0) > 0
+            print("meshio %-22s %-5s %s points %d -> %s" % (name, fmt, got, npts, "ok" if good else "MISMATCH"))
+            ok &= good
+    return ok
+
+
+def gmsh_check(args):
+    gmsh = shutil.which("gmsh")
+    if gmsh is None:
+        skip("gmsh not installed")
+    ok = True
+    for fmt in ["msh", "msh2"]:
+        out = os.path.join(args.work, "gmsh_read_%s.msh" % fmt)
+        j = mesh_json(args, model(args, "fichera_netgen.stl"), out, "--layers", "2", "--format", fmt)
+        p = run([gmsh, "-check", out])
+        nodes = re.search(r"(\d+) nodes", p.stdout)
+        elems = re.search(r"(\d+) elements", p.stdout)
+        # elements = cells + boundary faces
+        c = run([args.eikomesh, "check", out, "--json", "-q"])
+        nb = json.loads(c.stdout[c.stdout.index("{"):])["boundary_faces"]
+        good = nodes and int(nodes.group(1)) == j["points"] and elems and int(elems.group(1)) == j["cells"]["total"] + nb
+        print("gmsh -check %-5s nodes %s elements %s (cells %d) -> %s" %
+              (fmt, nodes and nodes.group(1), elems and elems.group(1), j["cells"]["total"], "ok" if good else "MISMATCH"))
+        ok &= bool(good)
+    return ok
+
+
+def check_cli(args):
+    ok = True
+    surf = model(args, "fichera_netgen.stl")
+    good = os.path.join(args.work, "good.su2")
+    mesh_json(args, surf, good, "--layers", "2")
+    p = run([args.eikomesh, "check", good, "--surface", surf, "--json"], ok=(0, 3))
+    ok &= p.returncode == 0
+    lines = open(good).read().split("\n")
+
+    def broken(tag, edit):
+        path = os.path.join(args.work, "broken_%s.su2" % tag)
+        L = list(lines)
+        edit(L)
+        open(path, "w").write("\n".join(L))
+        p = run([args.eikomesh, "check", path, "--json"], ok=(0, 1, 3))
+        rep = json.loads(p.stdout[p.stdout.index("{"):]) if "{" in p.stdout else {}
+        failed = [k for k, v in rep.get("checks", {}).items() if v["count"]]
+        print("eikomesh check on %-14s exit %d, failing: %s" % (tag, p.returncode, failed))
+        return p.returncode == 3 and failed
+
+    elem0 = lines.index(next(l for l in lines if l.startswith("NELEM="))) + 1
+    prism = next(i for i in range(elem0, len(lines)) if lines[i].startswith("13 "))
+
+    def flip(L):  # swap base and top of one prism: inverted cell
+        t = L[prism].split()
+        t[1:4], t[4:7] = t[4:7], t[1:4]
+        L[prism] = " ".join(t)
+
+    def duplicate(L):
+        L.insert(prism + 1, L[prism])
+        i = L.index(next(l for l in L if l.startswith("NELEM=")))
+        L[i] = "NELEM= %d" % (int(L[i].split("=")[1]) + 1)
+
+    def hole(L):  # drop one boundary triangle
+        i = L.index(next(l for l in L if l.startswith("MARKER_ELEMS=")))
+        del L[i + 1]
+        L[i] = "MARKER_ELEMS= %d" % (int(L[i].split("=")[1]) - 1)
+
+    ok &= bool(broken("flipped-prism", flip))
+    ok &= bool(broken("duplicated-cell", duplicate))
+    ok &= bool(broken("boundary-hole", hole))
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("mode")
+    ap.add_argument("--eikomesh", required=True)
+    ap.add_argument("--core-fill", required=True)
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--work", required=True)
+    args = ap.parse_args()
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    modes = {"foam-core": foam_core, "foam-layers": foam_layers, "foam-external": foam_external,
+             "foam-gmsh": foam_gmsh, "meshio": meshio_check, "gmsh": gmsh_check, "check-cli": check_cli}
+    ok = modes[args.mode](args)
+    print("PASS" if ok else "FAIL")
+    if ok:
+        shutil.rmtree(args.work, ignore_errors=True)
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,171 @@
+// checkMesh: passes on valid meshes (hand-made and TetGen-filled), fails on meshes broken on purpose.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Core.h"
+#include "mesh/MeshCheck.h"
+#include "mesh/MeshFixtures.h"
+
+#include <gtest/gtest.h>
+
+using namespace eiko;
+
+namespace {
+
+/// Unit cube as one hex, with its 6 boundary quads (outward).
+HybridMesh unitHex()
+{
+    HybridMesh m;
+    const Surface c = test::quadCube(1);
+    m.points = c.points;
+    // quadCube(1) numbers the corners by first use; find them by coordinates.
+    auto id = [&](double x, double y, double z) {
+        for (std::size_t i = 0; i < m.points.size(); ++i)
+            if (m.points[i] == Vec3(x, y, z)) return static_cast<std::int32_t>(i);
+        return -1;
+    };
+    const std::int32_t n[8] = {id(0, 0, 0), id(1, 0, 0), id(1, 1, 0), id(0, 1, 0),
+                               id(0, 0, 1), id(1, 0, 1), id(1, 1, 1), id(0, 1, 1)};
+    m.addCell(CellType::Hex, n, 1, 0);
+    m.boundaryFaces = c.faces;
+    m.boundaryPatch.assign(c.faces.size(), 0);
+    m.patchNames = {"wall"};
+    return m;
+}
+
+HybridMesh layeredSphere()
+{
+    const Surface s = test::icosphere(1);
+    return buildHybridMesh(s, test::extrude(s, {0.05, 0.12}, false), CoreOptions{});
+}
+
+std::size_t firstCellOf(const HybridMesh& m, CellType t)
+{
+    for (std::size_t c = 0; c < m.numCells(); ++c)
+        if (m.cellType[c] == t) return c;
+    return m.numCells();
+}
+
+} // namespace
+
+TEST(MeshCheck, UnitHexIsValidWithExactVolume)
+{
+    const HybridMesh m = unitHex();
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_TRUE(r.ok()) << r.text();
+    EXPECT_NEAR(r.cellVolume, 1.0, 1e-14);
+    EXPECT_NEAR(r.expectedVolume, 1.0, 1e-14);
+    EXPECT_EQ(r.hexes, 1u);
+}
+
+TEST(MeshCheck, CellVolumesOfReferenceCells)
+{
+    HybridMesh m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {0.5, 0.5, 1}, {1, 0, 1}, {0, 1, 1}};
+    const std::int32_t tet[4] = {0, 1, 2, 3};
+    const std::int32_t wedge[6] = {0, 1, 2, 3, 6, 7}; // unit right prism of height 1
+    const std::int32_t pyr[5] = {0, 1, 4, 2, 5};       // unit square base, height 1
+    m.addCell(CellType::Tet, tet, 0);
+    m.addCell(CellType::Wedge, wedge, 1);
+    m.addCell(CellType::Pyramid, pyr, 0);
+    EXPECT_NEAR(cellVolume(m, 0), 1.0 / 6.0, 1e-15);
+    EXPECT_NEAR(cellVolume(m, 1), 0.5, 1e-15);
+    EXPECT_NEAR(cellVolume(m, 2), 1.0 / 3.0, 1e-15);
+}
+
+TEST(MeshCheck, HybridSphereIsValid)
+{
+    const HybridMesh m = layeredSphere();
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_TRUE(r.ok()) << r.text();
+    EXPECT_GT(r.prisms, 0u);
+    EXPECT_GT(r.tets, 0u);
+    EXPECT_LT(r.volumeError, 1e-10);
+}
+
+TEST(MeshCheck, FlippedPrismFails)
+{
+    HybridMesh m = layeredSphere();
+    const std::size_t c = firstCellOf(m, CellType::Wedge);
+    ASSERT_LT(c, m.numCells());
+    std::int32_t* v = m.cellNodes.data() + m.cellOffset[c];
+    std::swap(v[1], v[2]);
+    std::swap(v[4], v[5]);
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.negativeJacobian.count, 1u) << r.text();
+    EXPECT_GT(r.misorientedFaces.count + r.badBoundaryFaces.count, 0u);
+    ASSERT_FALSE(r.negativeJacobian.where.empty());
+    EXPECT_NE(r.negativeJacobian.where[0].find("cell " + std::to_string(c)), std::string::npos);
+}
+
+TEST(MeshCheck, DuplicatedCellFails)
+{
+    HybridMesh m = layeredSphere();
+    const std::size_t c = firstCellOf(m, CellType::Tet);
+    std::vector<std::int32_t> n(m.cell(c), m.cell(c) + 4);
+    m.addCell(CellType::Tet, n.data(), kCoreRegion);
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    EXPECT_GT(r.overSharedFaces.count + r.misorientedFaces.count, 0u) << r.text();
+    EXPECT_GT(r.volumeError, 1e-6); // the duplicate's volume is counted twice
+}
+
+TEST(MeshCheck, HoleInBoundaryFails)
+{
+    HybridMesh m = layeredSphere();
+    m.boundaryFaces.erase(m.boundaryFaces.begin() + 7);
+    m.boundaryPatch.erase(m.boundaryPatch.begin() + 7);
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.unmatchedCellFaces.count, 1u) << r.text();
+    EXPECT_EQ(r.openBoundaryEdges.count, 3u);
+}
+
+TEST(MeshCheck, MissingCellFails)
+{
+    HybridMesh m = layeredSphere();
+    // drop the last tet: its faces become hanging, the volume balance breaks
+    m.cellType.pop_back();
+    m.cellRegion.pop_back();
+    m.cellPatch.pop_back();
+    m.cellOffset.pop_back();
+    m.cellNodes.resize(m.cellOffset.back());
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    EXPECT_GT(r.unmatchedCellFaces.count, 0u);
+    EXPECT_GT(r.volumeError, 0.0);
+}
+
+TEST(MeshCheck, InwardBoundaryFaceFails)
+{
+    HybridMesh m = unitHex();
+    std::swap(m.boundaryFaces[2][1], m.boundaryFaces[2][3]);
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.badBoundaryFaces.count, 1u) << r.text();
+}
+
+TEST(MeshCheck, SurfaceComparison)
+{
+    const Surface s = test::icosphere(1);
+    const HybridMesh m = buildHybridMesh(s, test::extrude(s, {0.05}, false), CoreOptions{});
+    MeshCheckOptions o;
+    o.surface = &s;
+    EXPECT_TRUE(checkMesh(m, o).ok());
+    Surface other = test::icosphere(1, 1.01);
+    o.surface = &other;
+    const MeshCheckReport r = checkMesh(m, o);
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.surfaceMismatch.count, 2 * s.numFaces());
+}
+
+TEST(MeshCheck, JsonAndTextNameTheFailures)
+{
+    HybridMesh m = unitHex();
+    m.points[6] = Vec3(-1, -1, -1); // fold a corner through the cell
+    const MeshCheckReport r = checkMesh(m);
+    EXPECT_FALSE(r.ok());
+    const auto j = r.toJson();
+    EXPECT_FALSE(j["ok"].get<bool>());
+    EXPECT_GT(j["checks"]["non-positive-jacobian-cells"]["count"].get<int>(), 0);
+    EXPECT_NE(r.text().find("FAIL non-positive-jacobian-cells"), std::string::npos);
+}

@@ -1,0 +1,230 @@
+// Mesh writers/readers: round trips keep points bit for bit, cells, regions, boundary faces and
+// patches; the OpenFOAM polyMesh obeys its ordering rules; errors are InputErrors; writes are atomic.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "common/Error.h"
+#include "core/Core.h"
+#include "io/MeshIO.h"
+#include "mesh/MeshCheck.h"
+#include "mesh/MeshFixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace eiko;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tmpDir()
+{
+    fs::path d = fs::temp_directory_path() / ("eiko_mesh_io_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+/// Prisms + hexes + pyramids + tets, internal, several patches.
+const HybridMesh& hybrid()
+{
+    static const HybridMesh m = [] {
+        const Surface s = test::quadCube(2, 1.0, true);
+        return buildHybridMesh(s, test::extrude(s, {0.05, 0.1}, false), CoreOptions{});
+    }();
+    return m;
+}
+
+/// Prisms + tets in a far-field box.
+const HybridMesh& external()
+{
+    static const HybridMesh m = [] {
+        const Surface s = test::icosphere(1);
+        CoreOptions o;
+        o.farfield.kind = FarfieldOptions::Kind::Box;
+        o.farfield.padding = 1.0;
+        return buildHybridMesh(s, test::extrude(s, {0.05}, true), o);
+    }();
+    return m;
+}
+
+void expectSameMesh(const HybridMesh& a, const HybridMesh& b, bool regions)
+{
+    ASSERT_EQ(a.numPoints(), b.numPoints());
+    for (std::size_t i = 0; i < a.numPoints(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << "point " << i;
+    ASSERT_EQ(a.numCells(), b.numCells());
+    // Gmsh groups cells by region and type: compare as multisets of (type, nodes, region).
+    auto cells = [&](const HybridMesh& m) {
+        std::multiset<std::vector<std::int32_t>> s;
+        for (std::size_t c = 0; c < m.numCells(); ++c) {
+            std::vector<std::int32_t> v(m.cell(c), m.cell(c) + cellNodeCount(m.cellType[c]));
+            v.push_back(static_cast<std::int32_t>(m.cellType[c]));
+            if (regions) v.push_back(m.cellRegion[c]);
+            s.insert(v);
+        }
+        return s;
+    };
+    EXPECT_EQ(cells(a), cells(b));
+    auto faces = [&](const HybridMesh& m) {
+        std::multiset<std::pair<std::string, Surface::Face>> s;
+        for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f) s.insert({m.patchNames[m.boundaryPatch[f]], m.boundaryFaces[f]});
+        return s;
+    };
+    EXPECT_EQ(faces(a), faces(b));
+}
+
+std::vector<std::string> foamTokens(const fs::path& file)
+{
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string s = ss.str();
+    const auto body = s.find("}\n", s.find("FoamFile"));
+    s = s.substr(body + 2);
+    for (auto& c : s)
+        if (c == '(' || c == ')') c = ' ';
+    std::istringstream is(s);
+    std::vector<std::string> t;
+    for (std::string w; is >> w;) t.push_back(w);
+    return t;
+}
+
+struct CleanUp : ::testing::Environment {
+    void TearDown() override
+    {
+        std::error_code ec;
+        fs::remove_all(tmpDir(), ec);
+    }
+};
+const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+
+} // namespace
+
+class RoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RoundTrip, KeepsEverything)
+{
+    const std::string fmt = GetParam();
+    for (const HybridMesh* m : {&hybrid(), &external()}) {
+        const fs::path p = tmpDir() / ("m." + std::string(fmt == "msh2" ? "msh" : fmt));
+        std::vector<double> field(m->numCells());
+        for (std::size_t c = 0; c < field.size(); ++c) field[c] = 0.5 * c;
+        writeMesh(*m, p.string(), fmt, {{"NES", field}});
+        const HybridMesh r = readMesh(p.string());
+        expectSameMesh(*m, r, fmt != "su2");
+        const MeshCheckReport rep = checkMesh(r);
+        EXPECT_TRUE(rep.ok()) << fmt << "\n" << rep.text();
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values("vtu", "msh", "msh2", "su2"));
+
+TEST(MeshIO, FormatByExtension)
+{
+    EXPECT_EQ(meshFormatFor("a.vtu"), "vtu");
+    EXPECT_EQ(meshFormatFor("a.MSH"), "msh");
+    EXPECT_EQ(meshFormatFor("a.msh", "msh2"), "msh2");
+    EXPECT_EQ(meshFormatFor("a.su2"), "su2");
+    EXPECT_EQ(meshFormatFor("case"), "foam");
+    EXPECT_EQ(meshFormatFor("case/constant/polyMesh/"), "foam");
+    EXPECT_THROW(meshFormatFor("a.xyz"), InputError);
+}
+
+TEST(MeshIO, FoamPolyMeshOrderingRules)
+{
+    const HybridMesh& m = external();
+    const fs::path c = tmpDir() / "case";
+    writeMesh(m, c.string());
+    const fs::path pm = c / "constant/polyMesh";
+    ASSERT_TRUE(fs::exists(c / "system/controlDict"));
+    const auto owner = foamTokens(pm / "owner"), neigh = foamTokens(pm / "neighbour"), faces = foamTokens(pm / "faces");
+    const std::size_t nf = std::stoul(owner[0]), ni = std::stoul(neigh[0]);
+    ASSERT_EQ(owner.size(), nf + 1);
+    // every cell face once: internal faces twice-counted
+    std::size_t cellFacesTotal = 0;
+    for (std::size_t k = 0; k < m.numCells(); ++k) cellFacesTotal += cellFaces(m.cellType[k]).numFaces;
+    EXPECT_EQ(2 * ni + (nf - ni), cellFacesTotal);
+    EXPECT_EQ(nf - ni, m.boundaryFaces.size());
+    long prevO = -1, prevN = -1;
+    for (std::size_t f = 0; f < ni; ++f) {
+        const long o = std::stol(owner[f + 1]), n = std::stol(neigh[f + 1]);
+        EXPECT_LT(o, n);
+        EXPECT_TRUE(o > prevO || (o == prevO && n > prevN)) << "not upper-triangular at face " << f;
+        prevO = o, prevN = n;
+    }
+    // boundary file: patches contiguous, covering [ni, nf)
+    std::ifstream b(pm / "boundary");
+    std::stringstream bs;
+    bs << b.rdbuf();
+    const std::string text = bs.str();
+    EXPECT_NE(text.find("farfield"), std::string::npos);
+    EXPECT_NE(text.find("type            patch;"), std::string::npos);
+    EXPECT_NE(text.find("type            wall;"), std::string::npos);
+    std::size_t expectStart = ni, pos = 0, covered = 0;
+    while ((pos = text.find("nFaces", pos)) != std::string::npos) {
+        const std::size_t n = std::stoul(text.substr(pos + 6));
+        const std::size_t s0 = text.find("startFace", pos);
+        const std::size_t st = std::stoul(text.substr(s0 + 9));
+        EXPECT_EQ(st, expectStart);
+        expectStart += n, covered += n, pos = s0;
+    }
+    EXPECT_EQ(covered, nf - ni);
+    // face normals: owner -> neighbour, i.e. the face points away from the owner's centroid
+    const auto pts = foamTokens(pm / "points");
+    std::vector<Vec3> P;
+    for (std::size_t i = 1; i + 2 < pts.size(); i += 3) P.emplace_back(std::stod(pts[i]), std::stod(pts[i + 1]), std::stod(pts[i + 2]));
+    ASSERT_EQ(P.size(), m.numPoints());
+    std::size_t t = 1, bad = 0;
+    for (std::size_t f = 0; f < nf; ++f) {
+        const int n = std::stoi(faces[t]);
+        Vec3 fc = Vec3::Zero(), area = Vec3::Zero();
+        std::vector<int> v(n);
+        for (int k = 0; k < n; ++k) v[k] = std::stoi(faces[t + 1 + k]);
+        t += n + 1;
+        for (int k = 0; k < n; ++k) fc += P[v[k]] / n;
+        for (int k = 0; k < n; ++k) area += (P[v[k]] - fc).cross(P[v[(k + 1) % n]] - fc);
+        const std::size_t o = std::stoul(owner[f + 1]);
+        Vec3 cc = Vec3::Zero();
+        const int nn = cellNodeCount(m.cellType[o]);
+        for (int k = 0; k < nn; ++k) cc += m.points[m.cell(o)[k]] / nn;
+        bad += area.dot(fc - cc) <= 0;
+    }
+    EXPECT_EQ(bad, 0u);
+}
+
+TEST(MeshIO, ReadErrorsAreInputErrors)
+{
+    const fs::path d = tmpDir();
+    EXPECT_THROW(readMesh((d / "missing.vtu").string()), InputError);
+    const fs::path p = d / "full.msh";
+    writeMesh(hybrid(), p.string());
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string s = ss.str();
+    for (const char* ext : {"msh", "vtu", "su2"}) {
+        const fs::path src = d / (std::string("src.") + ext);
+        writeMesh(hybrid(), src.string());
+        std::ifstream a(src);
+        std::stringstream as;
+        as << a.rdbuf();
+        const std::string full = as.str();
+        for (double cut : {0.1, 0.5, 0.93}) {
+            const fs::path t = d / (std::string("trunc.") + ext);
+            std::ofstream(t) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
+            EXPECT_THROW(readMesh(t.string()), InputError) << ext << " cut at " << cut;
+        }
+    }
+}
+
+TEST(MeshIO, FailedWriteLeavesNoFile)
+{
+    const fs::path d = tmpDir() / "atomic";
+    fs::create_directories(d);
+    const fs::path p = d / "m.vtu";
+    // a cell field of the wrong length is refused before anything is written
+    EXPECT_THROW(writeMesh(hybrid(), p.string(), "", {{"bad", {1.0, 2.0}}}), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(p));
+    EXPECT_THROW(writeMesh(hybrid(), (d / "no/such/dir/m.vtu").string()), std::exception);
+    for (auto& e : fs::directory_iterator(d)) ADD_FAILURE() << "left behind: " << e.path();
+}

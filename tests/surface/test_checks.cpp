@@ -1,0 +1,298 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Each input check on a small hand-made bad surface, the fixes, and patch splitting.
+#include "surface/SelfIntersection.h"
+#include "surface/SurfaceCheck.h"
+#include "surface/Weld.h"
+
+#include "common/Error.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using namespace eiko;
+
+namespace {
+
+/// Axis-aligned box [lo, hi] as 12 outward triangles, appended to s (points not shared with others).
+void addBox(Surface& s, const Vec3& lo, const Vec3& hi, bool quads = false)
+{
+    const std::int32_t o = static_cast<std::int32_t>(s.points.size());
+    for (int i = 0; i < 8; ++i)
+        s.points.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    if (s.patchNames.empty()) s.patchNames = {"wall"};
+    for (const auto& f : q) {
+        if (quads) {
+            s.faces.push_back({o + f[0], o + f[1], o + f[2], o + f[3]});
+            s.facePatch.push_back(0);
+        } else {
+            s.faces.push_back({o + f[0], o + f[1], o + f[2], -1});
+            s.faces.push_back({o + f[0], o + f[2], o + f[3], -1});
+            s.facePatch.insert(s.facePatch.end(), 2, 0);
+        }
+    }
+}
+
+Surface box(bool quads = false)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1), quads);
+    return s;
+}
+
+const SurfaceProblem* find(const SurfaceReport& r, const std::string& kind)
+{
+    for (const auto& p : r.problems)
+        if (p.kind == kind) return &p;
+    return nullptr;
+}
+
+} // namespace
+
+TEST(SurfaceCheck, ClosedBoxIsMeshable)
+{
+    for (bool quads : {false, true}) {
+        const SurfaceReport r = checkSurface(box(quads));
+        EXPECT_TRUE(r.meshable()) << r.text();
+        EXPECT_TRUE(r.closed && r.manifold && r.oriented && r.outward);
+        EXPECT_EQ(r.shells, 1u);
+        EXPECT_EQ(r.selfIntersections, 0u);
+        EXPECT_NEAR(r.volume, 1.0, 1e-14);
+        EXPECT_NEAR(r.area, 6.0, 1e-14);
+        EXPECT_EQ(r.featureEdges, 12u); // the 12 box edges; triangle diagonals are flat
+        const double diag = std::sqrt(3.0);
+        EXPECT_GE(r.suggestedVoxel, diag / 400 * (1 - 1e-12));
+        EXPECT_LE(r.suggestedVoxel, diag / 200 * (1 + 1e-12));
+        EXPECT_EQ(r.triangles + r.quads, quads ? 6u : 12u);
+    }
+}
+
+TEST(SurfaceCheck, OpenBoxReportsOpenEdgesWithLocations)
+{
+    Surface s = box(true);
+    s.faces.pop_back();
+    s.facePatch.pop_back();
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_FALSE(r.closed);
+    const SurfaceProblem* p = find(r, "open-edges");
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->count, 4u);
+    EXPECT_TRUE(p->fatal);
+    ASSERT_FALSE(p->where.empty());
+    EXPECT_NE(p->where[0].find("edge"), std::string::npos);
+    EXPECT_NE(p->message().find("not watertight"), std::string::npos);
+    EXPECT_NE(r.text().find("open (boundary) edges"), std::string::npos);
+}
+
+TEST(SurfaceCheck, BoxesSharingAnEdgeAreNonManifold)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1));
+    addBox(s, Vec3(1, 1, 0), Vec3(2, 2, 1));
+    weldPoints(s, 0.0);
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_FALSE(r.manifold);
+    const SurfaceProblem* e = find(r, "non-manifold-edges");
+    ASSERT_NE(e, nullptr);
+    EXPECT_EQ(e->count, 1u); // the shared vertical edge x = y = 1
+    const SurfaceProblem* v = find(r, "non-manifold-vertices");
+    ASSERT_NE(v, nullptr);
+    EXPECT_EQ(v->count, 2u); // its two end points
+    EXPECT_THROW(fixOrientation(s), InputError);
+}
+
+TEST(SurfaceCheck, BoxesSharingAVertexAreNonManifoldAtThatVertex)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1));
+    addBox(s, Vec3(1, 1, 1), Vec3(2, 2, 2));
+    weldPoints(s, 0.0);
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_EQ(find(r, "non-manifold-edges"), nullptr);
+    const SurfaceProblem* v = find(r, "non-manifold-vertices");
+    ASSERT_NE(v, nullptr);
+    EXPECT_EQ(v->count, 1u);
+    EXPECT_NE(v->where[0].find("(1, 1, 1)"), std::string::npos);
+}
+
+TEST(SurfaceCheck, OneFlippedFaceIsInconsistentAndFixable)
+{
+    Surface s = box(true);
+    std::swap(s.faces[2][1], s.faces[2][3]);
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.oriented);
+    const SurfaceProblem* p = find(r, "inconsistent-orientation");
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->count, 4u);
+    EXPECT_NE(p->hint.find("--fix-orientation"), std::string::npos);
+    EXPECT_EQ(fixOrientation(s), 1u);
+    const SurfaceReport fixed = checkSurface(s);
+    EXPECT_TRUE(fixed.meshable()) << fixed.text();
+    EXPECT_NEAR(fixed.volume, 1.0, 1e-14);
+}
+
+TEST(SurfaceCheck, InsideOutIsFatalAndFixable)
+{
+    Surface s = box();
+    for (auto& f : s.faces) std::swap(f[1], f[2]);
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_TRUE(r.oriented);
+    EXPECT_FALSE(r.outward);
+    const SurfaceProblem* p = find(r, "inside-out");
+    ASSERT_NE(p, nullptr);
+    EXPECT_TRUE(p->fatal);
+    EXPECT_EQ(fixOrientation(s), 12u);
+    EXPECT_TRUE(checkSurface(s).meshable());
+    EXPECT_GT(s.signedVolume(), 0);
+}
+
+TEST(SurfaceCheck, CavityPointingIntoTheVoidIsOutward)
+{
+    // Hollow body: outer box outward, inner box reversed (its normals point into the cavity).
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(4, 4, 4));
+    const std::size_t first = s.faces.size();
+    addBox(s, Vec3(1, 1, 1), Vec3(2, 2, 2));
+    for (std::size_t f = first; f < s.faces.size(); ++f) std::swap(s.faces[f][1], s.faces[f][2]);
+    SurfaceReport r = checkSurface(s);
+    EXPECT_TRUE(r.meshable()) << r.text();
+    EXPECT_TRUE(r.outward);
+    EXPECT_NEAR(r.volume, 63.0, 1e-12);
+    // The cavity oriented like a body is wrong (but not every shell: a warning), and fixable.
+    for (std::size_t f = first; f < s.faces.size(); ++f) std::swap(s.faces[f][1], s.faces[f][2]);
+    r = checkSurface(s);
+    EXPECT_FALSE(r.outward);
+    const SurfaceProblem* p = find(r, "inward-shells");
+    ASSERT_NE(p, nullptr);
+    EXPECT_FALSE(p->fatal);
+    EXPECT_EQ(fixOrientation(s), 12u);
+    EXPECT_NEAR(checkSurface(s).volume, 63.0, 1e-12);
+}
+
+TEST(SurfaceCheck, SeveralShellsIsOnlyAWarning)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1));
+    addBox(s, Vec3(3, 0, 0), Vec3(4, 1, 1));
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_TRUE(r.meshable());
+    EXPECT_EQ(r.shells, 2u);
+    const SurfaceProblem* p = find(r, "several-shells");
+    ASSERT_NE(p, nullptr);
+    EXPECT_FALSE(p->fatal);
+}
+
+TEST(SurfaceCheck, OverlappingBoxesSelfIntersect)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1));
+    addBox(s, Vec3(0.5, 0.25, 0.25), Vec3(1.5, 0.75, 0.75));
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_GT(r.selfIntersections, 0u);
+    const SurfaceProblem* p = find(r, "self-intersections");
+    ASSERT_NE(p, nullptr);
+    EXPECT_NE(p->where[0].find("faces"), std::string::npos);
+    // Every reported pair really is a pair of faces from different boxes.
+    for (auto [f, g] : findSelfIntersections(s).pairs) EXPECT_TRUE(f < 12 && g >= 12) << f << " " << g;
+    // The check can be switched off.
+    EXPECT_EQ(checkSurface(s, CheckOptions{false, 30}).selfIntersections, 0u);
+}
+
+TEST(SurfaceCheck, CornerPushedThroughTheOppositeFaceSelfIntersects)
+{
+    Surface s = box();
+    EXPECT_EQ(checkSurface(s).selfIntersections, 0u);
+    s.points[7] = Vec3(0.5, 0.5, -0.5); // corner (1,1,1) pushed down through the bottom face z = 0
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_TRUE(r.closed && r.manifold);
+    EXPECT_GT(r.selfIntersections, 0u);
+    EXPECT_FALSE(r.meshable());
+}
+
+TEST(SurfaceCheck, DegenerateAndDuplicateFaces)
+{
+    Surface s = box();
+    s.points.push_back(Vec3(0.5, 0, 0)); // on the edge (0,0,0)-(1,0,0)
+    s.faces.push_back({0, 1, 8, -1});    // collinear: zero area
+    s.facePatch.push_back(0);
+    s.faces.push_back(s.faces[0]); // duplicate
+    s.facePatch.push_back(0);
+    const SurfaceReport r = checkSurface(s);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_EQ(r.degenerateFaces, 1u);
+    EXPECT_EQ(r.duplicateFaces, 1u);
+    ASSERT_NE(find(r, "degenerate-faces"), nullptr);
+    EXPECT_NE(find(r, "degenerate-faces")->where[0].find("face 12"), std::string::npos);
+    ASSERT_NE(find(r, "duplicate-faces"), nullptr);
+    EXPECT_NE(find(r, "duplicate-faces")->where[0].find("repeats face 0"), std::string::npos);
+}
+
+TEST(SurfaceCheck, NonFiniteCoordinatesAndBadIndicesAreReportedNotCrashed)
+{
+    Surface s = box();
+    s.points[3].y() = std::numeric_limits<double>::quiet_NaN();
+    SurfaceReport r = checkSurface(s);
+    ASSERT_NE(find(r, "non-finite-coordinates"), nullptr);
+    EXPECT_FALSE(r.meshable());
+    Surface t = box();
+    t.faces[0][1] = 99;
+    r = checkSurface(t);
+    ASSERT_NE(find(r, "invalid-indices"), nullptr);
+    EXPECT_FALSE(r.meshable());
+    EXPECT_FALSE(checkSurface(Surface{}).meshable());
+}
+
+TEST(SurfaceCheck, JsonHasTheDocumentedKeys)
+{
+    const nlohmann::json j = checkSurface(box()).toJson();
+    for (const char* k : {"triangles", "vertices", "patches", "closed", "manifold", "oriented", "outward",
+                          "self_intersections", "volume", "problems", "suggested_voxel", "feature_edges", "bbox"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_EQ(j["patches"][0]["name"], "wall");
+    EXPECT_EQ(j["patches"][0]["faces"], 12);
+}
+
+TEST(SurfacePatches, SplitByFeatureAngle)
+{
+    Surface s = box();
+    EXPECT_EQ(splitPatchesByFeatureAngle(s, 30.0), 6u);
+    for (std::size_t p = 0; p < 6; ++p) {
+        EXPECT_EQ(std::count(s.facePatch.begin(), s.facePatch.end(), static_cast<std::int32_t>(p)), 2);
+        EXPECT_EQ(s.patchNames[p], "patch_" + std::to_string(p + 1));
+    }
+    // Above 90 degrees no box edge is a feature: one patch, name kept.
+    Surface t = box();
+    t.patchNames = {"body"};
+    EXPECT_EQ(splitPatchesByFeatureAngle(t, 95.0), 1u);
+    EXPECT_EQ(t.patchNames[0], "body");
+    // Named patches split into <name>_<k>; faces never change patch across the original borders.
+    Surface u = box();
+    u.patchNames = {"a", "b"};
+    for (std::size_t f = 6; f < 12; ++f) u.facePatch[f] = 1;
+    EXPECT_EQ(splitPatchesByFeatureAngle(u, 30.0), 6u);
+    EXPECT_EQ(u.patchNames[0], "a_1");
+    EXPECT_EQ(u.patchNames[5], "b_3");
+}
+
+TEST(SurfaceWeld, MergesWithinToleranceOnly)
+{
+    Surface s;
+    s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1e-9, 0, 0}, {1, 1e-9, 0}, {0, 0, 1}};
+    s.faces = {{0, 1, 2, -1}, {3, 4, 5, -1}};
+    s.facePatch = {0, 0};
+    s.patchNames = {"wall"};
+    Surface exact = s;
+    EXPECT_EQ(weldPoints(exact, 0.0), 0u);
+    EXPECT_EQ(exact.points.size(), 6u);
+    EXPECT_EQ(weldPoints(s, 1e-8), 2u);
+    EXPECT_EQ(s.points.size(), 4u);
+    EXPECT_EQ(s.faces[1][0], s.faces[0][0]); // (1e-9,0,0) merged into (0,0,0)
+    EXPECT_EQ(s.faces[1][1], s.faces[0][1]);
+}
