@@ -111,6 +111,7 @@ if(EIKO_BUILD_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.cmake)
   endif()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/tests/flow/flow.cmake)
 endif()
 
 if(EIKO_BUILD_BENCHMARKS)

@@ -29,6 +29,7 @@
 #include <tbb/task_arena.h>
 
 #include <malloc.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <cmath>
@@ -108,14 +109,23 @@ void noteAlloc(std::size_t n)
     std::int64_t p = gPeak.load(std::memory_order_relaxed);
     while (now > p && !gPeak.compare_exchange_weak(p, now, std::memory_order_relaxed)) {}
 }
-/// Starts a peak measurement: returns the live heap bytes now.
+double gCpu0 = 0;
+double cpuNow()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+/// Starts a peak (and CPU time) measurement: returns the live heap bytes now.
 std::size_t resetPeak()
 {
+    gCpu0 = cpuNow();
     const std::int64_t live = gLive.load();
     gPeak.store(live);
     return std::size_t(live);
 }
 /// Peak live heap bytes since resetPeak, above the live bytes then.
+double cpuSince() { return cpuNow() - gCpu0; }
 std::size_t peakSince(std::size_t base)
 {
     const std::int64_t p = gPeak.load();
@@ -127,6 +137,7 @@ struct Row {
     int N = 0, threads = 0;
     double voxel = 0, bandVox = 0;
     double seconds = 0, totalSeconds = 0; ///< seconds: extend+solve (dense: solve); total incl. init
+    double cpuSeconds = 0;                ///< process CPU time of the whole method (the machine is shared)
     std::size_t active = 0, restBytes = 0, peakBytes = 0;
     double updatesPerSec = 0, maxErr = NAN, meanErr = NAN, coverage = NAN;
     int iterations = 0;
@@ -188,8 +199,8 @@ std::string fmtBytes(double b)
 
 void printRow(const Row& r)
 {
-    std::printf("%-10s %5d %-14s %2d %8.2f %8.2f %11zu %10s %10s %6.2f %8.1f %7.3f %7.3f %7.4f %3d %s\n", r.model.c_str(), r.N,
-                r.method.c_str(), r.threads, r.seconds, r.totalSeconds, r.active, fmtBytes(double(r.restBytes)).c_str(),
+    std::printf("%-10s %5d %-14s %2d %8.2f %8.2f %7.2f %11zu %10s %10s %6.2f %8.1f %7.3f %7.3f %7.4f %3d %s\n", r.model.c_str(), r.N,
+                r.method.c_str(), r.threads, r.seconds, r.totalSeconds, r.cpuSeconds, r.active, fmtBytes(double(r.restBytes)).c_str(),
                 fmtBytes(double(r.peakBytes)).c_str(), r.active ? double(r.restBytes) / double(r.active) : 0.0,
                 r.updatesPerSec / 1e6, r.maxErr, r.meanErr, r.coverage, r.iterations, r.note.c_str());
     std::fflush(stdout);
@@ -285,8 +296,8 @@ int main(int argc, char** argv)
         std::printf("# case %s: %zu faces\n", c.name.c_str(), c.surface.numFaces());
     std::printf("# band: %.0f voxels outside (side out) + %.0f margin; tolerance 1e-4 voxel; dense skipped above %.1f GiB\n",
                 bandVox, kBandMarginVoxels, denseMaxGiB);
-    std::printf("%-10s %5s %-14s %2s %8s %8s %11s %10s %10s %6s %8s %7s %7s %7s %3s %s\n", "model", "N", "method", "th",
-                "solve_s", "total_s", "active", "at_rest", "peak", "B/vox", "Mupd/s", "maxErr", "meanErr", "cover", "it",
+    std::printf("%-10s %5s %-14s %2s %8s %8s %7s %11s %10s %10s %6s %8s %7s %7s %7s %3s %s\n", "model", "N", "method", "th",
+                "solve_s", "total_s", "cpu_s", "active", "at_rest", "peak", "B/vox", "Mupd/s", "maxErr", "meanErr", "cover", "it",
                 "note");
 
     std::vector<Row> rows;
@@ -329,6 +340,7 @@ int main(int argc, char** argv)
             arena.execute([&] { reference = openvdb::tools::meshToVolume<Grid>(mesh, *xf, cut, 3.0f); });
             r.seconds = r.totalSeconds = sw.seconds();
             r.peakBytes = peakSince(b0);
+            r.cpuSeconds = cpuSince();
             r.active = reference->activeVoxelCount();
             r.restBytes = reference->memUsage();
             r.iterations = 0;
@@ -381,6 +393,7 @@ int main(int argc, char** argv)
             const std::size_t b0 = resetPeak();
             DistanceField f = computeDistanceField(c.surface, o);
             r.peakBytes = peakSince(b0);
+            r.cpuSeconds = cpuSince();
             const FieldStats& s = f.stats();
             r.seconds = s.extendSeconds + s.solveSeconds;
             r.totalSeconds = s.initSeconds + r.seconds;
@@ -397,7 +410,7 @@ int main(int argc, char** argv)
             if (th == 2) ours2 = f;
         }
         if (onlyOurs) return;
-        {   // Equal work with dilateSdf's default: one cycle of 8 sweeps.
+        if (N < 1024) { // Equal work with dilateSdf's default: one cycle of 8 sweeps.
             Row r = base("sparse 1 cycle", 2);
             FieldOptions o1 = o;
             o1.threads = 2;
@@ -405,6 +418,7 @@ int main(int argc, char** argv)
             const std::size_t b0 = resetPeak();
             DistanceField f = computeDistanceField(c.surface, o1);
             r.peakBytes = peakSince(b0);
+            r.cpuSeconds = cpuSince();
             const FieldStats& s = f.stats();
             r.seconds = s.extendSeconds + s.solveSeconds;
             r.totalSeconds = s.initSeconds + r.seconds;
@@ -435,6 +449,7 @@ int main(int argc, char** argv)
             });
             r.seconds = sw.seconds();
             r.peakBytes = peakSince(b0);
+            r.cpuSeconds = cpuSince();
             r.active = out->activeVoxelCount();
             r.restBytes = out->memUsage();
             r.updatesPerSec = 8.0 * double(r.active) / std::max(1e-9, r.seconds);
@@ -495,6 +510,7 @@ int main(int argc, char** argv)
                 const std::size_t b0 = resetPeak();
                 DenseField d = computeDenseDistanceField(c.surface, o);
                 r.peakBytes = peakSince(b0);
+            r.cpuSeconds = cpuSince();
                 r.seconds = d.solveSeconds;
                 r.totalSeconds = d.initSeconds + d.solveSeconds;
                 r.restBytes = d.bytes;
@@ -557,11 +573,11 @@ int main(int argc, char** argv)
                 "# dense/sp   dense array bytes / sparse grid bytes at rest; peak/rest: our transient heap peak / at-rest grid\n");
 
     std::ofstream csv(csvPath);
-    csv << "model,N,method,threads,voxel,band_voxels,solve_seconds,total_seconds,active_voxels,rest_bytes,peak_bytes,"
+    csv << "model,N,method,threads,voxel,band_voxels,solve_seconds,total_seconds,cpu_seconds,active_voxels,rest_bytes,peak_bytes,"
            "bytes_per_voxel,updates_per_second,max_err_voxels,mean_err_voxels,coverage,iterations,note\n";
     for (const Row& r : rows)
         csv << r.model << ',' << r.N << ',' << r.method << ',' << r.threads << ',' << r.voxel << ',' << r.bandVox << ','
-            << r.seconds << ',' << r.totalSeconds << ',' << r.active << ',' << r.restBytes << ',' << r.peakBytes << ','
+            << r.seconds << ',' << r.totalSeconds << ',' << r.cpuSeconds << ',' << r.active << ',' << r.restBytes << ',' << r.peakBytes << ','
             << (r.active ? double(r.restBytes) / double(r.active) : 0.0) << ',' << r.updatesPerSec << ',' << r.maxErr
             << ',' << r.meanErr << ',' << r.coverage << ',' << r.iterations << ",\"" << r.note << "\"\n";
     std::printf("# wrote %s\n", csvPath.c_str());

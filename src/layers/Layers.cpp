@@ -916,10 +916,12 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                                " thickness reductions; still invalid near " + fmtPoint(where) + " on patch '" +
                                s.patchNames[wherePatch] + "'");
         std::fill(changed.begin(), changed.end(), 0);
-        std::vector<int> hopeless;
-        for (int w = 0; w < W.nW; ++w)
-            if (bad[w] && W.alpha[w] <= opt.dropRatio * (1 + 1e-9)) hopeless.push_back(w);
-        dropAround(hopeless);
+        if (opt.dropRatio > 0) {
+            std::vector<int> hopeless;
+            for (int w = 0; w < W.nW; ++w)
+                if (bad[w] && W.alpha[w] <= opt.dropRatio * (1 + 1e-9)) hopeless.push_back(w);
+            dropAround(hopeless);
+        }
         for (int w = 0; w < W.nW; ++w) {
             if (!bad[w]) continue;
             if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))

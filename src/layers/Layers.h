@@ -43,12 +43,14 @@ struct LayerOptions {
     double minCornerQuality = 0.01;
     int maxIterations = 80;    ///< shrink–re-stitch–re-check rounds before giving up
     double minThicknessRatio = 1e-6; ///< below this share of T a node that is still invalid fails
-    /// Where no valid prism fan exists (the node's faces see no common direction) or prisms stay
-    /// invalid even at dropRatio · T, the wall faces around that node get no layers (reported as
-    /// LayerStack::droppedFaces and in the coverage; the rim slides on them like on a no-layer
-    /// patch) instead of failing. false: throw MeshingError there.
+    /// Where no valid prism fan exists (the node's faces see no common direction: a fold of the
+    /// surface) the wall faces around that node get no layers (reported as LayerStack::droppedFaces
+    /// and in the coverage; the rim slides on them like on a no-layer patch) instead of failing.
+    /// false: throw MeshingError there.
     bool dropInvalid = true;
-    double dropRatio = 1e-3;
+    /// > 0: also drop the faces around nodes whose prisms are still invalid at dropRatio · T
+    /// (experimental: dropping can cascade; 0 = shrink down to minThicknessRatio, then fail).
+    double dropRatio = 0;
 };
 
 /// Requested layer distances d_1..d_N from the options; throws std::invalid_argument when inconsistent.

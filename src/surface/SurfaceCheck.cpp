@@ -476,9 +476,14 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
     if (r.oriented) {
         const std::vector<double> vol = shellVolumes(s, t);
         const std::vector<int> depth = nestingDepth(s, t);
+        // Only closed shells enclose a volume whose sign means anything.
+        std::vector<char> shellOpen(t.shells, 0);
+        for (std::size_t g = 0; g + 1 < t.groups.size(); ++g)
+            if (t.groups[g + 1] - t.groups[g] == 1) shellOpen[t.shellOf[t.half[t.groups[g]].face]] = 1;
+        const std::size_t judged = t.shells - std::count(shellOpen.begin(), shellOpen.end(), 1);
         SurfaceProblem inward = problem("inside-out", 0, true, "rerun with --fix-orientation");
         for (std::size_t i = 0; i < t.shells; ++i) {
-            const bool ok = (depth[i] % 2 == 0) ? vol[i] > 0 : vol[i] < 0;
+            const bool ok = shellOpen[i] || ((depth[i] % 2 == 0) ? vol[i] > 0 : vol[i] < 0);
             if (ok) continue;
             if (inward.where.size() < kMaxWhere) {
                 std::size_t f = 0;
@@ -492,7 +497,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         r.outward = inward.count == 0;
         // All shells inward: the surface is inside out. Only some: an exporter's slip on a
         // multi-body file (simpleCar.stl's body); not fatal, prepareSurface flips those shells.
-        if (inward.count > 0 && inward.count < t.shells) {
+        if (inward.count > 0 && inward.count < judged) {
             inward.kind = "inward-shells";
             inward.fatal = false;
             inward.hint = "meshing flips them outward (as --fix-orientation does)";
@@ -606,9 +611,12 @@ std::size_t fixOrientation(Surface& s)
     const Topology t2 = buildTopology(s);
     const std::vector<double> vol = shellVolumes(s, t2);
     const std::vector<int> depth = nestingDepth(s, t2);
+    std::vector<char> shellOpen(t2.shells, 0); // open shells have no inside: left as they are
+    for (std::size_t g = 0; g + 1 < t2.groups.size(); ++g)
+        if (t2.groups[g + 1] - t2.groups[g] == 1) shellOpen[t2.shellOf[t2.half[t2.groups[g]].face]] = 1;
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
         const std::int32_t sh = t2.shellOf[f];
-        const bool ok = (depth[sh] % 2 == 0) ? vol[sh] > 0 : vol[sh] < 0;
+        const bool ok = shellOpen[sh] || ((depth[sh] % 2 == 0) ? vol[sh] > 0 : vol[sh] < 0);
         if (!ok) {
             flipFace(s.faces[f]);
             flip[f] ^= 1;

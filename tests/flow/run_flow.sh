@@ -33,7 +33,11 @@ if ! command -v simpleFoam >/dev/null || [[ -z "${WM_PROJECT_DIR:-}" ]]; then
     if [[ -f "$rc" ]]; then foam_env "$rc"; break; fi
   done
 fi
-command -v simpleFoam >/dev/null || { echo "run_flow.sh: OpenFOAM not found (apt-get install openfoam)" >&2; exit 77; }
+if ! command -v simpleFoam >/dev/null; then
+  echo "run_flow.sh: OpenFOAM not found (apt-get install openfoam)" >&2
+  [[ "${CI:-}" == true ]] && exit 1
+  exit 77
+fi
 
 if [[ -n "${EIKO_FLOW_WORK:-}" ]]; then
   work="$EIKO_FLOW_WORK"; rm -rf "$work"; mkdir -p "$work"
