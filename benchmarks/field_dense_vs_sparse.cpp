@@ -253,7 +253,7 @@ int main(int argc, char** argv)
         }
     }
     if (quick) {
-        sizes = {64, 128, 256};
+        if (sizes.size() == 4 && sizes[3] == 1024) sizes = {64, 128, 256};
         big = false;
         models = {"fandisk.off"};
         bandVox = 12;
@@ -410,7 +410,7 @@ int main(int argc, char** argv)
             if (th == 2) ours2 = f;
         }
         if (onlyOurs) return;
-        if (N < 1024) { // Equal work with dilateSdf's default: one cycle of 8 sweeps.
+        if (N < 512) { // Equal work with dilateSdf's default: one cycle of 8 sweeps.
             Row r = base("sparse 1 cycle", 2);
             FieldOptions o1 = o;
             o1.threads = 2;
@@ -541,10 +541,27 @@ int main(int argc, char** argv)
         }
     };
 
+    auto writeCsv = [&]() {
+        std::ofstream csv(csvPath);
+        csv << "model,N,method,threads,voxel,band_voxels,solve_seconds,total_seconds,cpu_seconds,active_voxels,rest_bytes,"
+               "peak_bytes,bytes_per_voxel,updates_per_second,max_err_voxels,mean_err_voxels,coverage,iterations,note\n";
+        for (const Row& r : rows)
+            csv << r.model << ',' << r.N << ',' << r.method << ',' << r.threads << ',' << r.voxel << ',' << r.bandVox
+                << ',' << r.seconds << ',' << r.totalSeconds << ',' << r.cpuSeconds << ',' << r.active << ','
+                << r.restBytes << ',' << r.peakBytes << ',' << (r.active ? double(r.restBytes) / double(r.active) : 0.0)
+                << ',' << r.updatesPerSec << ',' << r.maxErr << ',' << r.meanErr << ',' << r.coverage << ','
+                << r.iterations << ",\"" << r.note << "\"\n";
+    };
     for (const Case& c : cases)
         for (int N : sizes)
-            if (c.name == "sphere" || N <= othersMaxN) runCase(c, N, bandVox, false);
-    if (big) runCase(cases[0], 2048, 16, true);
+            if (c.name == "sphere" || N <= othersMaxN) {
+                runCase(c, N, bandVox, false);
+                writeCsv();
+            }
+    if (big) {
+        runCase(cases[0], 2048, 16, true);
+        writeCsv();
+    }
 
     // Ratios from this run.
     std::printf("\n# ratios (same run)\n");
@@ -572,14 +589,6 @@ int main(int argc, char** argv)
                 "# 1cyc/s:dil the same with ours stopped after one cycle (equal work)\n"
                 "# dense/sp   dense array bytes / sparse grid bytes at rest; peak/rest: our transient heap peak / at-rest grid\n");
 
-    std::ofstream csv(csvPath);
-    csv << "model,N,method,threads,voxel,band_voxels,solve_seconds,total_seconds,cpu_seconds,active_voxels,rest_bytes,peak_bytes,"
-           "bytes_per_voxel,updates_per_second,max_err_voxels,mean_err_voxels,coverage,iterations,note\n";
-    for (const Row& r : rows)
-        csv << r.model << ',' << r.N << ',' << r.method << ',' << r.threads << ',' << r.voxel << ',' << r.bandVox << ','
-            << r.seconds << ',' << r.totalSeconds << ',' << r.cpuSeconds << ',' << r.active << ',' << r.restBytes << ',' << r.peakBytes << ','
-            << (r.active ? double(r.restBytes) / double(r.active) : 0.0) << ',' << r.updatesPerSec << ',' << r.maxErr
-            << ',' << r.meanErr << ',' << r.coverage << ',' << r.iterations << ",\"" << r.note << "\"\n";
     std::printf("# wrote %s\n", csvPath.c_str());
     return 0;
 }

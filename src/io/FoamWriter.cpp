@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -146,38 +147,66 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
     const bool polyMeshOnly = fs::path(p).filename() == "polyMesh";
     const std::string polyDir = polyMeshOnly ? p : p + "/constant/polyMesh";
 
-    // --- faces: the first cell to see a face owns it (cells are visited in order, so owner < neighbour)
-    std::unordered_map<Key, std::int64_t, KeyHash> seen;
-    seen.reserve(mesh.numCells() * 3);
-    std::vector<Face> faces;
-    faces.reserve(mesh.numCells() * 3);
+    // --- faces: sorted (nodes, cell) entries; equal faces become neighbours, the lower cell owns --
+    struct Entry {
+        Key key;
+        std::int32_t cell;
+        std::uint8_t face;
+    };
+    std::vector<Entry> entries;
+    entries.reserve(mesh.numCells() * 4);
     for (std::size_t c = 0; c < mesh.numCells(); ++c) {
         const auto& T = outwardFaces(mesh.cellType[c]);
         const auto* cv = mesh.cell(c);
         for (int f = 0; f < T.n; ++f) {
             std::int32_t v[4] = {-1, -1, -1, -1};
             for (int k = 0; k < T.size[f]; ++k) v[k] = cv[T.node[f][k]];
-            const Key key = keyOf(v, T.size[f]);
-            auto [it, fresh] = seen.emplace(key, static_cast<std::int64_t>(faces.size()));
-            if (fresh) {
-                faces.push_back({{v[0], v[1], v[2], v[3]}, static_cast<std::int32_t>(c), -1, -1});
-            } else {
-                Face& F = faces[it->second];
-                if (F.neighbour >= 0)
-                    throw MeshingError("OpenFOAM writer: a face is shared by 3+ cells (cell " + std::to_string(c) +
-                                       "); run `eikomesh check`");
-                if (F.owner == static_cast<std::int32_t>(c))
-                    throw MeshingError("OpenFOAM writer: cell " + std::to_string(c) + " has two equal faces");
-                F.neighbour = static_cast<std::int32_t>(c);
-            }
+            entries.push_back({keyOf(v, T.size[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
         }
     }
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        return a.key != b.key ? a.key < b.key : a.cell < b.cell;
+    });
+    std::vector<Face> faces;
+    faces.reserve(entries.size() / 2 + 16);
+    for (std::size_t i = 0; i < entries.size();) {
+        std::size_t j = i + 1;
+        while (j < entries.size() && entries[j].key == entries[i].key) ++j;
+        if (j - i > 2)
+            throw MeshingError("OpenFOAM writer: a face is shared by " + std::to_string(j - i) + " cells (cell " +
+                               std::to_string(entries[i].cell) + "); run `eikomesh check`");
+        const Entry& o = entries[i];
+        const auto& T = outwardFaces(mesh.cellType[o.cell]);
+        Face F;
+        F.v = {-1, -1, -1, -1};
+        for (int k = 0; k < T.size[o.face]; ++k) F.v[k] = mesh.cell(o.cell)[T.node[o.face][k]];
+        F.owner = o.cell;
+        if (j - i == 2) {
+            if (entries[i + 1].cell == o.cell)
+                throw MeshingError("OpenFOAM writer: cell " + std::to_string(o.cell) + " has two equal faces");
+            F.neighbour = entries[i + 1].cell;
+        }
+        faces.push_back(F);
+        i = j;
+    }
+    std::vector<Entry>().swap(entries);
     std::unordered_map<Key, std::int32_t, KeyHash> bpatch;
     bpatch.reserve(mesh.boundaryFaces.size());
     for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b)
         bpatch[keyOf(mesh.boundaryFaces[b].data(), Surface::arity(mesh.boundaryFaces[b]))] = mesh.boundaryPatch[b];
 
-    std::vector<std::string> patchNames = mesh.patchNames;
+    // OpenFOAM words: no blanks, quotes, braces, parentheses, semicolons or slashes; unique.
+    std::vector<std::string> patchNames;
+    for (std::size_t q = 0; q < mesh.patchNames.size(); ++q) {
+        std::string w;
+        for (char ch : mesh.patchNames[q])
+            w += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.') ? ch : '_';
+        if (w.empty() || !std::isalpha(static_cast<unsigned char>(w[0]))) w = "patch_" + w;
+        std::string u = w;
+        for (int k = 1; std::find(patchNames.begin(), patchNames.end(), u) != patchNames.end(); ++k)
+            u = w + "_" + std::to_string(k);
+        patchNames.push_back(u);
+    }
     std::int32_t defaultPatch = -1;
     std::size_t numDefault = 0, numInternal = 0;
     for (auto& F : faces) {

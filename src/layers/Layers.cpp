@@ -881,6 +881,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     Vec3 where = Vec3::Zero();
     int wherePatch = 0;
     std::vector<char> bad;
+    std::vector<int> smoothed(W.nW, 0);
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
         for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
@@ -921,6 +922,37 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             for (int w = 0; w < W.nW; ++w)
                 if (bad[w] && W.alpha[w] <= opt.dropRatio * (1 + 1e-9)) hopeless.push_back(w);
             dropAround(hopeless);
+        }
+        // first remedy for an invalid cell: make its nodes' directions more parallel (average over
+        // the node's neighbours, kept if still seen from all its faces), then a straight path;
+        // only when that was tried twice, shrink
+        {
+            std::vector<Vec3> nd(W.nW);
+            std::vector<char> take(W.nW, 0);
+            tbb::parallel_for(0, W.nW, [&](int w) {
+                if (!bad[w] || smoothed[w] >= 2) return;
+                Vec3 a = W.guide[w].dir;
+                for (int nb : W.topo.wallNbr[w]) a += W.guide[nb].dir;
+                const Guide& g = W.guide[w];
+                if (g.slide == 1) a -= a.dot(g.slideN) * g.slideN;
+                else if (g.slide == 2) a = a.dot(g.slideN) * g.slideN;
+                if (a.norm() < 1e-9) return;
+                a.normalize();
+                const std::int32_t p = W.topo.wallNodes[w];
+                for (auto f : W.topo.nodeFaces[p])
+                    if (W.topo.faceLayered[f] && W.sign * s.faceAreaVector(f).normalized().dot(a) < 2 * opt.minCornerQuality)
+                        return;
+                nd[w] = a;
+                take[w] = 1;
+            });
+            for (int w = 0; w < W.nW; ++w)
+                if (take[w]) {
+                    W.guide[w].dir = nd[w];
+                    W.guide[w].straight = true;
+                    ++smoothed[w];
+                    changed[w] = 1;
+                    bad[w] = 0;
+                }
         }
         for (int w = 0; w < W.nW; ++w) {
             if (!bad[w]) continue;

@@ -47,7 +47,7 @@ struct LayerOptions {
     /// surface) the wall faces around that node get no layers (reported as LayerStack::droppedFaces
     /// and in the coverage; the rim slides on them like on a no-layer patch) instead of failing.
     /// false: throw MeshingError there.
-    bool dropInvalid = true;
+    bool dropInvalid = false;
     /// > 0: also drop the faces around nodes whose prisms are still invalid at dropRatio · T
     /// (experimental: dropping can cascade; 0 = shrink down to minThicknessRatio, then fail).
     double dropRatio = 0;

@@ -154,8 +154,7 @@ void leafPairs(const Tree& t, std::int32_t a, std::int32_t b, std::vector<std::p
         return;
     }
     // Descend the larger (or the only internal) node.
-    const bool splitA = lb || (!la && (na.end - na.begin >= 0) &&
-                                (na.box.hi - na.box.lo).squaredNorm() >= (nb.box.hi - nb.box.lo).squaredNorm());
+    const bool splitA = lb || (!la && (na.box.hi - na.box.lo).squaredNorm() >= (nb.box.hi - nb.box.lo).squaredNorm());
     if (splitA) {
         leafPairs(t, na.left, b, out);
         leafPairs(t, na.right, b, out);

@@ -37,10 +37,11 @@ std::size_t weldPoints(Surface& s, double tol)
     UnionFind uf(n);
     std::vector<std::int32_t> order(n);
     std::iota(order.begin(), order.end(), 0);
+    using Key = std::array<std::int64_t, 3>;
     Vec3 lo, hi;
     s.bounds(lo, hi);
     // Cell keys must fit in 64 bits; a tolerance that small is identical coordinates anyway.
-    if (tol > 0 && (hi - lo).maxCoeff() / tol > 1e15) tol = 0;
+    if (tol > 0 && (hi - lo).maxCoeff() / tol > 1e14) tol = 0;
     if (!(tol > 0)) {
         auto less = [&](std::int32_t a, std::int32_t b) {
             const Vec3 &p = s.points[a], &q = s.points[b];
@@ -50,30 +51,62 @@ std::size_t weldPoints(Surface& s, double tol)
         for (std::size_t i = 1; i < n; ++i)
             if (s.points[order[i]] == s.points[order[i - 1]]) uf.unite(order[i], order[i - 1]);
     } else {
-        // Cells of size tol: close points lie in the same or a neighbouring cell.
-        using Key = std::array<std::int64_t, 3>;
-        std::vector<Key> key(n);
-        for (std::size_t i = 0; i < n; ++i)
-            for (int k = 0; k < 3; ++k) key[i][k] = static_cast<std::int64_t>(std::floor((s.points[i][k] - lo[k]) / tol));
-        std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
-        std::vector<Key> sortedKeys(n);
-        for (std::size_t i = 0; i < n; ++i) sortedKeys[i] = key[order[i]];
-        const double tol2 = tol * tol;
+        // Cells of 16 tol, sorted: a point only looks into a neighbouring cell along the axes where
+        // it lies within tol of the cell's side, so almost every point meets only its own cell.
+        const double cell = 16.0 * tol;
+        struct Entry {
+            Key key;
+            std::int32_t id;
+        };
+        std::vector<Entry> e(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const std::int32_t a = order[i];
-            const Key& ka = key[a];
-            // Visit the 13 "forward" neighbour cells plus this cell, so each cell pair is seen once.
-            for (int dx = 0; dx <= 1; ++dx)
-                for (int dy = (dx ? -1 : 0); dy <= 1; ++dy)
-                    for (int dz = (dx || dy ? -1 : 0); dz <= 1; ++dz) {
-                        const Key kb{ka[0] + dx, ka[1] + dy, ka[2] + dz};
-                        auto range = std::equal_range(sortedKeys.begin(), sortedKeys.end(), kb);
-                        for (auto it = range.first; it != range.second; ++it) {
-                            const std::int32_t b = order[it - sortedKeys.begin()];
-                            if (b == a || (kb == ka && b < a)) continue;
-                            if ((s.points[a] - s.points[b]).squaredNorm() <= tol2) uf.unite(a, b);
+            for (int k = 0; k < 3; ++k) e[i].key[k] = static_cast<std::int64_t>(std::floor((s.points[i][k] - lo[k]) / cell));
+            e[i].id = static_cast<std::int32_t>(i);
+        }
+        std::sort(e.begin(), e.end(), [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key < y.key : x.id < y.id; });
+        // Runs of equal keys, found by binary search on the sorted entries.
+        auto run = [&](const Key& k) {
+            auto lb = std::lower_bound(e.begin(), e.end(), k, [](const Entry& x, const Key& v) { return x.key < v; });
+            auto ub = lb;
+            while (ub != e.end() && ub->key == k) ++ub;
+            return std::make_pair(lb, ub);
+        };
+        const double tol2 = tol * tol;
+        std::size_t b = 0;
+        while (b < n) {
+            std::size_t m = b + 1;
+            while (m < n && e[m].key == e[b].key) ++m;
+            // Within the cell: sweep along x.
+            std::vector<std::int32_t> ids;
+            ids.reserve(m - b);
+            for (std::size_t i = b; i < m; ++i) ids.push_back(e[i].id);
+            std::sort(ids.begin(), ids.end(), [&](std::int32_t x, std::int32_t y) { return s.points[x].x() < s.points[y].x(); });
+            for (std::size_t i = 0; i < ids.size(); ++i)
+                for (std::size_t j = i + 1; j < ids.size() && s.points[ids[j]].x() - s.points[ids[i]].x() <= tol; ++j)
+                    if ((s.points[ids[i]] - s.points[ids[j]]).squaredNorm() <= tol2) uf.unite(ids[i], ids[j]);
+            // Across cell sides: from points within tol of a side, into the cells beyond it; of
+            // each pair of cells only the lexicographically forward offset is visited.
+            const Key& kc = e[b].key;
+            const double reach = 1.01 * tol; // generous against rounding in the cell keys
+            for (std::size_t i = b; i < m; ++i) {
+                const Vec3& p = s.points[e[i].id];
+                int from[3], to[3];
+                for (int k = 0; k < 3; ++k) {
+                    const double x = p[k] - lo[k];
+                    from[k] = x - reach < kc[k] * cell ? -1 : 0;
+                    to[k] = x + reach >= (kc[k] + 1) * cell ? 1 : 0;
+                }
+                for (int dx = from[0]; dx <= to[0]; ++dx)
+                    for (int dy = from[1]; dy <= to[1]; ++dy)
+                        for (int dz = from[2]; dz <= to[2]; ++dz) {
+                            const int firstNonZero = dx != 0 ? dx : dy != 0 ? dy : dz;
+                            if (firstNonZero <= 0) continue; // (0,0,0) or a backward offset
+                            const auto [first, last] = run(Key{kc[0] + dx, kc[1] + dy, kc[2] + dz});
+                            for (auto it = first; it != last; ++it)
+                                if ((p - s.points[it->id]).squaredNorm() <= tol2) uf.unite(e[i].id, it->id);
                         }
-                    }
+            }
+            b = m;
         }
     }
     // Remap faces to cluster roots, then keep only referenced points (in order of first index).

@@ -10,7 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <numeric>
+#include <random>
 
 using namespace eiko;
 
@@ -295,4 +298,35 @@ TEST(SurfaceWeld, MergesWithinToleranceOnly)
     EXPECT_EQ(s.points.size(), 4u);
     EXPECT_EQ(s.faces[1][0], s.faces[0][0]); // (1e-9,0,0) merged into (0,0,0)
     EXPECT_EQ(s.faces[1][1], s.faces[0][1]);
+}
+
+TEST(SurfaceWeld, AgreesWithBruteForceAcrossCellSides)
+{
+    // Clusters of jittered copies around random centres: copies straddle the weld grid's cell sides
+    // in every direction. Brute force (all pairs within tol, transitively) must agree.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> centre(0, 1), jitter(-0.4e-3, 0.4e-3);
+    const double tol = 1e-3;
+    Surface s;
+    for (int c = 0; c < 5000; ++c) {
+        const Vec3 x(centre(rng), centre(rng), centre(rng));
+        for (int k = 0; k < 6; ++k) s.points.push_back(x + Vec3(jitter(rng), jitter(rng), jitter(rng)));
+    }
+    const std::size_t n = s.points.size();
+    for (std::size_t i = 0; i + 2 < n; i += 3)
+        s.faces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(i + 1), static_cast<std::int32_t>(i + 2), -1});
+    s.facePatch.assign(s.faces.size(), 0);
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    std::function<int(int)> root = [&](int x) { return parent[x] == x ? x : parent[x] = root(parent[x]); };
+    std::vector<int> byX(n);
+    std::iota(byX.begin(), byX.end(), 0);
+    std::sort(byX.begin(), byX.end(), [&](int a, int b) { return s.points[a].x() < s.points[b].x(); });
+    for (std::size_t i = 0; i < n; ++i) // all pairs within tol (a sweep along x skips the far ones)
+        for (std::size_t j = i + 1; j < n && s.points[byX[j]].x() - s.points[byX[i]].x() <= tol; ++j)
+            if ((s.points[byX[i]] - s.points[byX[j]]).norm() <= tol) parent[root(byX[i])] = root(byX[j]);
+    std::size_t clusters = 0;
+    for (std::size_t i = 0; i < n; ++i) clusters += root(static_cast<int>(i)) == static_cast<int>(i);
+    weldPoints(s, tol);
+    EXPECT_EQ(s.points.size(), clusters);
 }
