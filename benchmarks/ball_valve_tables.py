@@ -122,8 +122,10 @@ def checkmesh(case_dir, log):
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     with open(log, "a") as f:
         f.write(f"$ checkMesh -case {case_dir}\n{p.stdout}\n")
+    no = re.search(r"Mesh non-orthogonality Max: (\S+)", p.stdout)
+    nonortho = f" (max non-orthogonality {float(no.group(1)):.1f}°)" if no else ""
     if re.search(r"^\s*Mesh OK\.", p.stdout, re.M):
-        return "Mesh OK"
+        return "Mesh OK" + nonortho
     m = re.search(r"Failed (\d+) mesh checks", p.stdout)
     if not m:
         return f"checkMesh exit {p.returncode} (see log)"
@@ -131,19 +133,58 @@ def checkmesh(case_dir, log):
     for ln in p.stdout.splitlines():
         ln = ln.strip()
         if ln.startswith("***"):
+            ln = re.sub(r"\s*(detected)? which may impair the quality of the results", "", ln)
             failed.append(re.sub(r"\s+", " ", ln.lstrip("* ").rstrip(".")))
-    return f"Failed {m.group(1)}: " + "; ".join(failed)
+    return f"Failed {m.group(1)}: " + "; ".join(failed) + nonortho
 
 
 def eiko_check(eiko, vtu, surface, log):
-    rc, out, _ = run([eiko, "check", vtu, "--surface", surface, "--json"], log)
-    try:
-        j = json.loads(out)
-    except json.JSONDecodeError:
-        return f"exit {rc} (see log)"
-    if j.get("ok"):
+    """`eikomesh check` verdict, with --surface (boundary == input surface, vertex for vertex) and,
+    when that fails, without it (the no-layer patches are re-stitched, so they differ by design)."""
+    def verdict(extra):
+        rc, out, _ = run([eiko, "check", vtu, "--json"] + extra, log)
+        try:
+            j = json.loads(out)
+        except json.JSONDecodeError:
+            return False, f"exit {rc} (see log)"
+        bad = ", ".join(f"{k} {v['count']}" for k, v in j["checks"].items() if v["count"])
+        return bool(j.get("ok")), bad
+    ok, bad = verdict(["--surface", surface])
+    if ok:
         return "ok"
-    return "FAIL: " + ", ".join(f"{k} {v['count']}" for k, v in j["checks"].items() if v["count"])
+    ok2, bad2 = verdict([])
+    return f"with --surface: {bad}; without: " + ("ok" if ok2 else bad2)
+
+
+def read_foam_list(path, pattern):
+    with open(path) as f:
+        s = re.sub(r"/\*.*?\*/", "", f.read(), flags=re.S)
+    s = s[s.index("}", s.index("FoamFile")) + 1:]
+    return re.findall(pattern, s)
+
+
+def foam_patches_vs_stl(case_dir, stl):
+    """Per polyMesh patch: (faces, faces that are not a triangle of the ascii STL `stl`, vertex for
+    vertex to 1e-9). Shows which patches the layers changed (the no-layer ones are re-stitched)."""
+    pm = os.path.join(case_dir, "constant", "polyMesh")
+    P = [tuple(round(float(x), 9) for x in t.split()) for t in read_foam_list(os.path.join(pm, "points"), r"\(([^()]*)\)")]
+    F = [[int(x) for x in t.split()] for t in read_foam_list(os.path.join(pm, "faces"), r"\d+\(([^()]*)\)")]
+    tri, cur = set(), []
+    with open(stl) as f:
+        for ln in f:
+            t = ln.split()
+            if t and t[0] == "vertex":
+                cur.append(tuple(round(float(x), 9) for x in t[1:4]))
+                if len(cur) == 3:
+                    tri.add(tuple(sorted(cur)))
+                    cur = []
+    with open(os.path.join(pm, "boundary")) as f:
+        b = f.read()
+    out = {}
+    for name, nf, sf in re.findall(r"(\w+)\s*\{[^}]*?nFaces\s+(\d+);\s*startFace\s+(\d+);", b, re.S):
+        faces = F[int(sf):int(sf) + int(nf)]
+        out[name] = (len(faces), sum(1 for fc in faces if tuple(sorted(P[i] for i in fc)) not in tri))
+    return out
 
 
 def mesh(eiko, surface, name, args, work, log, foam=True):
@@ -167,6 +208,10 @@ def mesh(eiko, surface, name, args, work, log, foam=True):
         else:
             cells2 = json.loads(out2)["cells"]["total"]
             j["checkmesh"] = checkmesh(fdir, log)
+            try:
+                j["patches_vs_stl"] = foam_patches_vs_stl(fdir, surface)
+            except (OSError, ValueError, IndexError) as e:
+                j["patches_vs_stl"] = {"error": str(e)}
             if cells2 != j["cells"]["total"]:
                 j["checkmesh"] += f" (polyMesh run: {cells2} cells)"
     else:
@@ -351,10 +396,24 @@ def table_side_by_side(a, runs):
     row("mean aspect ratio", lambda r: f"{r['quality']['aspectRatio']['mean']:.5f}", PAPER["aspect_mean"])
     row("wall faces at full thickness", lambda r: f"{100 * r['layers']['wall_faces_full_thickness']:.1f}%", "—")
     row("thickness reached", lambda r: f"{100 * r['layers']['thickness_reached']:.1f}%", "—")
-    row("eikomesh check", lambda r: r["check"], "—")
+    row("eikomesh check", lambda r: "ok" if r["check"] == "ok" else
+        ("ok without --surface" if r["check"].endswith("without: ok") else "FAIL"), "—")
     row("checkMesh", lambda r: r["checkmesh"].split(":")[0], "—")
     o.append("")
     return "\n".join(o)
+
+
+def pvs(r):
+    """'wall 0/1592, inlet 102/102, ...' from mesh()'s patches_vs_stl."""
+    v = r.get("patches_vs_stl")
+    if not v:
+        return "—"
+    if "error" in v:
+        return v["error"]
+    if len(v) > 4:
+        bad = sum(b for _, b in v.values())
+        return f"{bad} of {sum(n for n, _ in v.values())} faces in {len(v)} patches"
+    return ", ".join(f"{k} {b}/{n}" for k, (n, b) in v.items())
 
 
 def main():
@@ -408,9 +467,11 @@ def main():
           tables_a(ra, angle, patches, window, a.paper_first_height),
           table_b(runs, a.first_height),
           "### (c) Checks\n",
-          "| run | eikomesh check (.vtu vs surface) | OpenFOAM checkMesh (polyMesh) |\n|---|---|---|",
-          f"| paper setting, 3 layers | {ra['check']} | {ra['checkmesh']} |"]
-    md += [f"| {n} layers | {r.get('check', '—')} | {r.get('checkmesh', r.get('error', '—'))} |" for n, r in runs]
+          "| run | eikomesh check (.vtu) | OpenFOAM checkMesh (polyMesh) | polyMesh faces not in the STL, per patch |\n"
+          "|---|---|---|---|",
+          f"| paper setting, 3 layers | {ra['check']} | {ra['checkmesh']} | {pvs(ra)} |"]
+    md += [f"| {n} layers | {r.get('check', '—')} | {r.get('checkmesh', r.get('error', '—'))} | {pvs(r)} |"
+           for n, r in runs]
     md += ["", table_side_by_side(ra, runs)]
     text = "\n".join(md)
     print(text)

@@ -12,6 +12,7 @@
 //   field_dense_vs_sparse [--quick] [--csv out.csv] [--band 20] [--sizes 128,256,512,1024]
 //                         [--dense-max-gib 1] [--exact-max-n 512] [--no-2048]
 //                         [--models bunny00.off,fandisk.off] [--others-max-n 512]
+//                         [--case sphere] [--only-ours]
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "field/DenseFastSweeping.h"
 #include "field/DistanceField.h"
@@ -228,7 +229,8 @@ std::vector<std::string> parseList(const std::string& s)
 
 int main(int argc, char** argv)
 {
-    bool quick = false, big = true;
+    bool quick = false, big = true, onlyOurs = false;
+    std::string onlyCase;
     std::string csvPath = "field_dense_vs_sparse.csv";
     double bandVox = 20, denseMaxGiB = 1.0;
     int exactMaxN = 512, othersMaxN = 512;
@@ -245,6 +247,8 @@ int main(int argc, char** argv)
         else if (a == "--no-2048") big = false;
         else if (a == "--exact-max-n") exactMaxN = std::stoi(next());
         else if (a == "--others-max-n") othersMaxN = std::stoi(next());
+        else if (a == "--only-ours") onlyOurs = true; // time-limited runs: ours on 2 threads only
+        else if (a == "--case") onlyCase = next();
         else if (a == "--models") models = parseList(next());
         else {
             std::fprintf(stderr, "usage: %s [--quick] [--csv FILE] [--band VOXELS] [--sizes 128,256,...] "
@@ -554,8 +558,8 @@ int main(int argc, char** argv)
     };
     for (const Case& c : cases)
         for (int N : sizes)
-            if (c.name == "sphere" || N <= othersMaxN) {
-                runCase(c, N, bandVox, false);
+            if ((onlyCase.empty() || c.name == onlyCase) && (c.name == "sphere" || N <= othersMaxN)) {
+                runCase(c, N, bandVox, onlyOurs);
                 writeCsv();
             }
     if (big) {

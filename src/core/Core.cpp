@@ -170,13 +170,14 @@ Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, doub
 struct TetOutput {
     int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
     std::vector<REAL> points;
-    std::vector<int> tets, trifaces;
+    std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;
     int numAttributes = 0;
     int numberofpoints = 0, numberoftetrahedra = 0, numberoftrifaces = 0, numberoftetrahedronattributes = 0;
     const REAL* pointlist = nullptr;
     const int* tetrahedronlist = nullptr;
     const int* trifacelist = nullptr;
+    const int* neighborlist = nullptr;
     const REAL* tetrahedronattributelist = nullptr;
     void bind()
     {
@@ -187,6 +188,7 @@ struct TetOutput {
         pointlist = points.data();
         tetrahedronlist = tets.data();
         trifacelist = trifaces.data();
+        neighborlist = neighbors.size() == tets.size() ? neighbors.data() : nullptr;
         tetrahedronattributelist = attributes.empty() ? nullptr : attributes.data();
     }
 };
@@ -196,6 +198,8 @@ void copyOut(const tetgenio& o, TetOutput& r)
     r.points.assign(o.pointlist, o.pointlist + 3 * static_cast<std::size_t>(o.numberofpoints));
     if (o.tetrahedronlist)
         r.tets.assign(o.tetrahedronlist, o.tetrahedronlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
+    if (o.neighborlist)
+        r.neighbors.assign(o.neighborlist, o.neighborlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
     if (o.trifacelist) r.trifaces.assign(o.trifacelist, o.trifacelist + 3 * static_cast<std::size_t>(o.numberoftrifaces));
     r.numAttributes = o.numberoftetrahedronattributes;
     if (o.tetrahedronattributelist && r.numAttributes > 0)
@@ -253,7 +257,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in)
     }
     if (pid == 0) { // child: never returns
         ::close(fds[0]);
-        std::int64_t head[5] = {0, 0, 0, 0, 0};
+        std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
             tetrahedralize(&sw[0], &in, &out);
@@ -267,15 +271,16 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in)
         head[2] = static_cast<std::int64_t>(r.tets.size());
         head[3] = static_cast<std::int64_t>(r.trifaces.size());
         head[4] = r.numAttributes;
-        bool ok = writeAll(fds[1], head, 5) && writeAll(fds[1], r.points.data(), r.points.size()) &&
+        head[5] = static_cast<std::int64_t>(r.neighbors.size());
+        bool ok = writeAll(fds[1], head, 6) && writeAll(fds[1], r.neighbors.data(), r.neighbors.size()) && writeAll(fds[1], r.points.data(), r.points.size()) &&
                   writeAll(fds[1], r.tets.data(), r.tets.size()) && writeAll(fds[1], r.trifaces.data(), r.trifaces.size()) &&
                   writeAll(fds[1], r.attributes.data(), r.attributes.size());
         std::fflush(nullptr);
         ::_exit(ok ? 0 : 1);
     }
     ::close(fds[1]);
-    std::int64_t head[5];
-    bool ok = readAll(fds[0], head, 5);
+    std::int64_t head[6];
+    bool ok = readAll(fds[0], head, 6);
     if (ok) {
         r.status = static_cast<int>(head[0]);
         r.points.resize(static_cast<std::size_t>(head[1]));
@@ -283,7 +288,8 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in)
         r.trifaces.resize(static_cast<std::size_t>(head[3]));
         r.numAttributes = static_cast<int>(head[4]);
         r.attributes.resize(r.tets.size() / 4 * static_cast<std::size_t>(std::max(0, r.numAttributes)));
-        ok = readAll(fds[0], r.points.data(), r.points.size()) && readAll(fds[0], r.tets.data(), r.tets.size()) &&
+        r.neighbors.resize(static_cast<std::size_t>(head[5]));
+        ok = readAll(fds[0], r.neighbors.data(), r.neighbors.size()) && readAll(fds[0], r.points.data(), r.points.size()) && readAll(fds[0], r.tets.data(), r.tets.size()) &&
              readAll(fds[0], r.trifaces.data(), r.trifaces.size()) &&
              readAll(fds[0], r.attributes.data(), r.attributes.size());
     }
@@ -448,11 +454,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         const double extent = external ? (1.0 + 2.0 * options.farfield.padding) * coreDiag : coreDiag;
         maxSize = std::max(maxEdge, extent / (external ? 10.0 : 20.0));
     }
-    Vec3 regionPoint = Vec3::Zero();
     std::int32_t farfieldPatch = -1;
     if (external) {
         const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
-        regionPoint = addFarfield(options.farfield, lo, hi, ffSize, pts, tris);
+        addFarfield(options.farfield, lo, hi, ffSize, pts, tris);
         farfieldPatch = patchOf("farfield");
         // Far-field size limited by the growth rate from the nearest body sizes (h + (g-1)·d),
         // so that the size field grows smoothly rather than jumping.
@@ -490,14 +495,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
         in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
     }
-    if (external) {
-        in.numberofregions = 1;
-        in.regionlist = new REAL[5]{regionPoint.x(), regionPoint.y(), regionPoint.z(), 1.0, -1.0};
-    }
 
     const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
     std::ostringstream sw;
-    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << (options.sizeMetric ? "m" : "") << "a" << maxVolume << (external ? "A" : "")
+    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << (options.sizeMetric ? "m" : "") << "a" << maxVolume << "n"
        << (options.verbose ? "V" : "Q");
     std::string switches = sw.str();
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
@@ -552,18 +553,68 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         return steinerId[v];
     };
 
-    // --- tets: keep the fluid region, orient positively, and check -Y held ------------------------
+    // --- the fluid: flood fill from the PLC faces' fluid sides ----------------------------------------
+    // Every PLC triangle is oriented out of the fluid (core faces, pyramid sides, far field), so the
+    // tet behind it is fluid and the one in front is not; fluid spreads across every non-PLC face.
+    // This needs no hole or region point, so it holds for thin and nested bodies alike.
+    std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
+    plcFace.reserve(tris.size());
+    for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
+    const int numPlcPoints = static_cast<int>(pts.size());
+    auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
+    auto plcFaceOf = [&](const int* v, int opposite) -> int {
+        int a[3], k = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != opposite) a[k++] = v[i];
+        if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
+        auto it = plcFace.find(triKey(a[0], a[1], a[2]));
+        return it == plcFace.end() ? -1 : it->second;
+    };
+    if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
+    std::vector<std::int8_t> side(out.numberoftetrahedra, 0); // 1 fluid, -1 solid (behind a PLC face)
+    std::vector<int> stack;
+    for (int t = 0; t < out.numberoftetrahedra; ++t) {
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int f = plcFaceOf(v, i);
+            if (f < 0) continue;
+            const Vec3 a = tetPoint(tris[f][0]);
+            const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
+            const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
+            if (fluid && side[t] == 0) stack.push_back(t);
+            if (fluid) side[t] = 1;
+            else if (side[t] == 0) side[t] = -1;
+        }
+    }
+    while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int u = out.neighborlist[4 * t + i];
+            if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
+            if (side[u] == -1) {
+                const int* w = out.tetrahedronlist + 4 * u;
+                throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
+                                   "inconsistently oriented) near " +
+                                   fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
+                                   (where.empty() ? "" : " [" + where + "]"));
+            }
+            if (side[u] == 0) {
+                side[u] = 1;
+                stack.push_back(u);
+            }
+        }
+    }
+
+    // --- tets: keep the fluid, orient positively, and check -Y held -------------------------------
     // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
     std::unordered_map<TriKey, int, TriKeyHash> faceUse;
     faceUse.reserve(tris.size());
     for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
-    // Only faces made of PLC points can be PLC triangles: skip the others cheaply.
-    const int numPlcPoints = static_cast<int>(pts.size());
     std::size_t kept = 0;
     for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        if (external && out.tetrahedronattributelist &&
-            out.tetrahedronattributelist[t * out.numberoftetrahedronattributes] != 1.0)
-            continue;
+        if (side[t] != 1) continue;
         const int* v = out.tetrahedronlist + 4 * t;
         std::int32_t n[4];
         Vec3 p[4];

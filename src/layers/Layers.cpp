@@ -595,7 +595,8 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
         firstFace.compare_exchange_strong(expected, (long long)f);
         ++nBad;
     };
-    // cells
+    // cells and no-layer faces, in parallel: each face flags only itself, nodes are marked after
+    std::vector<char> faceBad(s.numFaces(), 0);
     tbb::parallel_for(std::size_t(0), s.numFaces(), [&](std::size_t f) {
         const Face& q = s.faces[f];
         const int m = Surface::arity(q);
@@ -612,7 +613,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
                 const Vec3 &x = W.at(W.N, q[i]), &xn = W.at(W.N, q[(i + 1) % m]), &xp = W.at(W.N, q[(i + m - 1) % m]);
                 okf = (xn - x).cross(xp - x).dot(a0) > 0;
             }
-            if (!okf) ++W.badNoLayer, markFace(f);
+            if (!okf) ++W.badNoLayer, faceBad[f] = 1;
             return;
         }
         const auto& co = W.cellOrder[f];
@@ -628,11 +629,13 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             }
             if (!ok) {
                 if (W.badCells++ == 0) W.firstBadCell = s.faceCentroid(f);
-                markFace(f);
+                faceBad[f] = 1;
                 return;
             }
         }
     });
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (faceBad[f]) markFace(f);
     // core surface self-intersections
     auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src, std::atomic<std::size_t>& hits) {
         const SelfIntersections si = findSelfIntersections(surf);
@@ -923,14 +926,16 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 if (bad[w] && W.alpha[w] <= opt.dropRatio * (1 + 1e-9)) hopeless.push_back(w);
             dropAround(hopeless);
         }
-        // first remedy for an invalid cell: make its nodes' directions more parallel (average over
-        // the node's neighbours, kept if still seen from all its faces), then a straight path;
-        // only when that was tried twice, shrink
+        // where shrinking alone has not helped (α already ≤ 0.07), make the bad nodes' directions
+        // more parallel first (average over the node's neighbours, kept if still seen from all its
+        // faces; a straight path from then on); shrink when that was tried twice
         {
             std::vector<Vec3> nd(W.nW);
             std::vector<char> take(W.nW, 0);
             tbb::parallel_for(0, W.nW, [&](int w) {
-                if (!bad[w] || smoothed[w] >= 2) return;
+                // only once shrinking has not helped (slivers, creases): parallel straight paths
+                // are harmless for collisions at that thickness
+                if (!bad[w] || smoothed[w] >= 2 || W.alpha[w] > 0.07) return;
                 Vec3 a = W.guide[w].dir;
                 for (int nb : W.topo.wallNbr[w]) a += W.guide[nb].dir;
                 const Guide& g = W.guide[w];

@@ -204,3 +204,43 @@ TEST(Core, SharpModelFromSharedData)
     const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
     expectValid(m, &s);
 }
+
+TEST(Core, InternalFlowAroundAnInnerBodyLeavesItEmpty)
+{
+    // Fluid between an outer sphere (r = 2, outward) and an inner one (r = 0.5, faces into the body):
+    // no region/hole point is given, the flood fill from the faces' fluid sides must find the gap.
+    Surface s = test::icosphere(2, 2.0);
+    const Surface inner = test::icosphere(1, 0.5, Vec3(0.3, 0.1, 0));
+    const auto off = static_cast<std::int32_t>(s.numPoints());
+    for (auto& p : inner.points) s.points.push_back(p);
+    for (auto f : inner.faces) {
+        for (int k = 0; k < 3; ++k) f[k] += off;
+        std::swap(f[1], f[2]);
+        s.faces.push_back(f);
+        s.facePatch.push_back(0);
+    }
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * vol); // outer minus inner
+    EXPECT_LT(s.signedVolume(), test::icosphere(2, 2.0).signedVolume());
+    expectValid(m, &s);
+}
+
+TEST(Core, ThinPlateInAFarfieldBox)
+{
+    // A plate 1e-3 thick: no hole point could be placed reliably inside it; the flood fill needs none.
+    Surface s = test::quadCube(2, 1.0);
+    for (auto& p : s.points) p.z() *= 1e-3;
+    for (std::size_t f = 0; f < s.faces.size(); ++f) { // split quads: triangles only
+        auto q = s.faces[f];
+        s.faces[f] = {q[0], q[1], q[2], -1};
+        s.faces.push_back({q[0], q[2], q[3], -1});
+        s.facePatch.push_back(0);
+    }
+    CoreOptions o;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 0.5;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    expectValid(m, &s);
+}

@@ -20,13 +20,13 @@
 
 namespace {
 
-struct Run { int code; std::string out; };
+struct CmdRun { int code; std::string out; };
 
-Run run(const std::string& args)
+CmdRun run(const std::string& args)
 {
     const std::string cmd = std::string(EIKO_BINARY) + " " + args + " 2>/dev/null";
     FILE* p = popen(cmd.c_str(), "r");
-    Run r{-1, {}};
+    CmdRun r{-1, {}};
     if (!p) return r;
     std::array<char, 4096> buf;
     std::size_t n;
@@ -50,7 +50,7 @@ TEST(CmdDistance, WritesReadableLevelSetAndJson)
     const std::string dir = tempDir();
     const std::string surf = dir + "/sphere.off", vdb = dir + "/sphere.vdb";
     eiko::writeSurface(eiko::test::icosphere(1.0, 4), surf);
-    const Run r = run("distance " + surf + " --voxel 0.05 --band 0.3 --side out -o " + vdb + " --json -q");
+    const CmdRun r = run("distance " + surf + " --voxel 0.05 --band 0.3 --side out -o " + vdb + " --json -q");
     ASSERT_EQ(r.code, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_GT(j["active_voxels"].get<double>(), 1000);
@@ -105,8 +105,8 @@ TEST(CmdDistance, SharedModelInMillimetres)
     eiko::Surface s = eiko::readSurface(path);
     for (auto& p : s.points) p *= 1000.0;
     eiko::writeSurface(s, dir + "/fandisk_mm.off");
-    const Run a = run("distance " + path + " --voxel 0.02 --band 0.1 --side out -o " + dir + "/a.vdb --json -q");
-    const Run b = run("distance " + dir + "/fandisk_mm.off --voxel 20 --band 100 --side out -o " + dir + "/b.vdb --json -q");
+    const CmdRun a = run("distance " + path + " --voxel 0.02 --band 0.1 --side out -o " + dir + "/a.vdb --json -q");
+    const CmdRun b = run("distance " + dir + "/fandisk_mm.off --voxel 20 --band 100 --side out -o " + dir + "/b.vdb --json -q");
     ASSERT_EQ(a.code, 0);
     ASSERT_EQ(b.code, 0);
     const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);

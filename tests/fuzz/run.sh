@@ -7,11 +7,12 @@ set -eu
 SECONDS_TO_RUN=${1:-60}
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=${BUILD:-$SRC/build-fuzz}
+mkdir -p "$BUILD"
 command -v clang++ >/dev/null || { echo "run.sh: needs clang++ (apt-get install clang)" >&2; exit 2; }
 
 CXX=clang++ cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEIKO_BUILD_FUZZERS=ON \
-    -DEIKO_SANITIZE=ON -DEIKO_BUILD_TESTS=OFF -DEIKO_BUILD_BENCHMARKS=OFF >"$BUILD.configure.log" 2>&1 ||
-    { cat "$BUILD.configure.log" >&2; exit 1; }
+    -DEIKO_SANITIZE=ON -DEIKO_BUILD_TESTS=OFF -DEIKO_BUILD_BENCHMARKS=OFF >"$BUILD/configure.log" 2>&1 ||
+    { cat "$BUILD/configure.log" >&2; exit 1; }
 cmake --build "$BUILD" --target fuzz_readers -j2
 
 CORPUS="$BUILD/fuzz-corpus"

@@ -80,6 +80,7 @@ TEST(PublicModels, EveryModelGetsItsReadmeVerdict)
             EXPECT_TRUE(r.closed && r.manifold && r.oriented);
             EXPECT_EQ(r.shells, st["components"].get<std::size_t>());
             EXPECT_EQ(r.featureEdges, st["feature_edges_gt_30"].get<std::size_t>());
+            ASSERT_TRUE(m.contains("cgal") && m["cgal"].contains("self_intersecting_pairs"));
             EXPECT_EQ(r.selfIntersections, m["cgal"]["self_intersecting_pairs"].get<std::size_t>());
             EXPECT_NEAR(std::fabs(r.volume), std::fabs(st["signed_volume"].get<double>()),
                         1e-9 * std::fabs(st["signed_volume"].get<double>()));
@@ -113,8 +114,9 @@ TEST(PublicModels, UnweldedDefectsMatchTheIndependentCounts)
         }
         EXPECT_EQ(open, m["stats"]["boundary_edges"].get<std::size_t>());
         EXPECT_EQ(misoriented, m["stats"]["misoriented_edges"].get<std::size_t>());
-        if (m["cgal"]["self_intersecting_pairs"].is_number())
-            EXPECT_EQ(r.selfIntersections, m["cgal"]["self_intersecting_pairs"].get<std::size_t>());
+        const nlohmann::json cgal = m.value("cgal", nlohmann::json::object());
+        if (cgal.contains("self_intersecting_pairs") && cgal["self_intersecting_pairs"].is_number()) // n/a when not oriented
+            EXPECT_EQ(r.selfIntersections, cgal["self_intersecting_pairs"].get<std::size_t>());
     }
 }
 
