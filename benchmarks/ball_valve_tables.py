@@ -261,12 +261,12 @@ def cut_with_zoom(svg, zoom, width=960):
     top = full_h + 30
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{max(full_w, width + 20)}" height="{int(top + zh + 10)}" '
            f'font-family="sans-serif">',
-           f'<rect x="0" y="0" width="100%" height="100%" fill="white"/>',
+           f'<rect x="0" y="0" width="{max(full_w, width + 20)}" height="{int(top + zh + 10)}" fill="white"/>',
            f'<g>{inner}</g>',
            f'<rect x="{x0:.2f}" y="{y0:.2f}" width="{x1 - x0:.2f}" height="{y1 - y0:.2f}" fill="none" '
            f'stroke="#d62728" stroke-width="1.5"/>',
            f'<text x="10" y="{full_h + 20}" font-size="14">zoom (red box): u = {u0:g}..{u1:g}, '
-           f'v = {v0:g}..{v1:g} (mesh units), x{k * sx / sx:.1f}</text>',
+           f'v = {v0:g}..{v1:g} (mesh units), magnified {k:.1f}x</text>',
            f'<svg x="10" y="{top}" width="{width}" height="{zh:.1f}" viewBox="{x0:.2f} {y0:.2f} {x1 - x0:.2f} {y1 - y0:.2f}">',
            f'<g stroke="#202020" stroke-width="{0.8 / k:.4f}" stroke-linejoin="round">',
            *groups, "</g></svg>",
