@@ -1,115 +1,263 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: AGPL-3.0-or-later
 """Scaling benchmark (issue #7): the whole `eikomesh mesh` pipeline on 0.15M-10M-triangle surfaces.
 
 Inputs are generated (not committed) from ../shared/data models by its tools/subdivide.py (Loop), one model
-family at several levels so the slope measures size alone. For each input: peak RSS and time per stage
-(from `eikomesh mesh --json`), cells produced; then log-log slopes of time against triangles per stage, and
-figures (PNG + SVG) of time and memory against triangles.
+family at several levels so the slope measures size alone (homer.off, 9856 triangles: levels 2..5 give
+158k, 631k, 2.5M, 10.1M). For each input: peak RSS and wall time per stage (from `eikomesh mesh --json`),
+CPU time and the peak RSS of the whole process tree (wait4: includes TetGen's forked child, which the
+CLI's own VmHWM does not see), cells produced, field bytes per active voxel and per triangle; then
+log-log slopes against triangles per stage (<= 1.1 is the target) and figures (PNG + SVG) of time and
+memory against triangles. Optional: --threads-sweep 1,2 repeats one level with each thread count
+(speed-up of the parallel stages), --read-bench runs benchmarks/scale_read (read/weld/check phases,
+RSS after read against file size).
 
-usage: benchmarks/scale.py [--eikomesh build/eikomesh] [--model homer.off] [--levels 2,3,4,5]
-                           [--out bench-scale] [--layers 3] [--threads 2]
+usage: benchmarks/scale.py [--eikomesh build/eikomesh] [--model homer.off] [--levels 2,3,4]
+                           [--out /tmp/scale] [--layers 3] [--max-size-frac 0.05] [--as-limit 20e9]
+                           [--threads-sweep 1,2 --sweep-level 3] [--read-bench build/scale_read]
+                           [--input extra.stl ...]
 Needs Debian's python3 (numpy, matplotlib): run it as /usr/bin/python3 or ./benchmarks/scale.py.
+Timings are wall-clock: on a loaded machine compare CPU seconds too (column cpu).
 """
-import argparse, csv, json, math, os, subprocess, sys, time
+import argparse, csv, json, os, struct, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
+STAGES = ['surface', 'field', 'layers', 'core', 'quality', 'write', 'total']
 
 
-def run(cmd, **kw):
-    t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True, **kw)
-    return p, time.time() - t0
+def run_measured(cmd, as_limit=0):
+    """Runs cmd; returns (returncode, stdout, stderr, wall s, cpu s, peak RSS bytes of the process tree)."""
+    if as_limit:
+        cmd = ['prlimit', f'--as={int(as_limit)}', '--'] + cmd
+    import tempfile
+    with tempfile.TemporaryFile('w+') as fo, tempfile.TemporaryFile('w+') as fe:
+        t0 = time.time()
+        p = subprocess.Popen(cmd, stdout=fo, stderr=fe, text=True)
+        _, status, ru = os.wait4(p.pid, 0)  # rusage of the child and its reaped children (TetGen's fork)
+        p.returncode = rc = os.waitstatus_to_exitcode(status)
+        wall = time.time() - t0
+        fo.seek(0); fe.seek(0)
+        out, err = fo.read(), fe.read()
+    cpu = ru.ru_utime + ru.ru_stime
+    rss = ru.ru_maxrss * 1024
+    return rc, out, err, wall, cpu, rss
+
+
+def stl_diagonal(path):
+    """Bounding-box diagonal of a binary STL (numpy, no welding)."""
+    import numpy as np
+    with open(path, 'rb') as f:
+        f.seek(80)
+        n = struct.unpack('<I', f.read(4))[0]
+    rec = np.memmap(path, dtype=np.dtype([('n', '<f4', 3), ('v', '<f4', (3, 3)), ('a', '<u2')]), mode='r',
+                    offset=84, shape=(n,))
+    P = rec['v'].reshape(-1, 3)
+    return float(np.linalg.norm(P.max(0).astype(float) - P.min(0)))
+
+
+def make_input(shared, model, level, out):
+    """homer_L<level>.stl in out (Loop subdivision), from the previous level when it exists (cheaper)."""
+    base = os.path.splitext(model)[0]
+    surf = os.path.join(out, f'{base}_L{level}.stl')
+    if os.path.exists(surf):
+        return surf
+    src, lv = os.path.join(shared, model), level
+    for k in range(level - 1, 0, -1):
+        prev = os.path.join(out, f'{base}_L{k}.stl')
+        if os.path.exists(prev):
+            src, lv = prev, level - k
+            break
+    print(f'generating {surf} from {src} ({lv} Loop levels)', file=sys.stderr, flush=True)
+    p = subprocess.run(['/usr/bin/python3', os.path.join(shared, 'tools', 'subdivide.py'), src, surf, '--levels',
+                        str(lv), '--scheme', 'loop'], capture_output=True, text=True)
+    if p.returncode:
+        sys.exit(p.stderr)
+    return surf
+
+
+def mesh_row(a, surf, threads, tag):
+    out = os.path.join(a.out, os.path.splitext(os.path.basename(surf))[0] + f'_{tag}.vtu')
+    ms = a.max_size if a.max_size > 0 else a.max_size_frac * stl_diagonal(surf)
+    cmd = [a.eikomesh, 'mesh', surf, '-o', out, '--json', '-q', '--layers', str(a.layers), '--max-size', f'{ms:.6g}']
+    if not a.self_intersections:
+        cmd.append('--no-self-intersections')
+    if threads:
+        cmd += ['--threads', str(threads)]
+    cmd += a.extra.split()
+    print('running', ' '.join(cmd), file=sys.stderr, flush=True)
+    rc, so, se, wall, cpu, tree_rss = run_measured(cmd, a.as_limit)
+    r = {'input': os.path.basename(surf), 'tag': tag, 'threads': threads, 'wall': wall, 'cpu': cpu,
+         'tree_peak_rss_mib': tree_rss / 2**20, 'max_size': ms}
+    if rc:
+        lines = [l for l in se.strip().splitlines() if l.strip()]
+        r.update({'status': f'exit {rc}', 'error': lines[-1] if lines else ''})
+        print(f'{surf}: eikomesh exit {rc}: {se.strip()[-800:]}', file=sys.stderr)
+        return r
+    j = json.loads(so)
+    r.update({'status': 'ok', 'peak_rss_mib': j['peak_rss_bytes'] / 2**20, 'triangles': j['surface']['triangles'],
+              'cells': j['cells']['total'], 'prisms': j['cells']['prism'], 'tets': j['cells']['tet'],
+              'points': j['points'], 'active_voxels': j['field']['active_voxels'],
+              'field_mib': j['field']['memory_bytes'] / 2**20, 'voxel': j['field']['voxel'],
+              'out_mib': os.path.getsize(out) / 2**20 if os.path.exists(out) else 0})
+    r['field_B_per_voxel'] = j['field']['memory_bytes'] / max(1, j['field']['active_voxels'])
+    r['field_B_per_tri'] = j['field']['memory_bytes'] / max(1, r['triangles'])
+    r.update({f't_{k}': v for k, v in j['timings'].items()})
+    if not a.keep:
+        try:
+            os.remove(out)
+        except OSError:
+            pass
+    return r
+
+
+def read_row(a, surf):
+    rc, so, se, wall, cpu, rss = run_measured([a.read_bench, surf] + ([] if a.self_intersections else
+                                                                     ['--no-self-intersections']), a.as_limit)
+    if rc:
+        return {'input': os.path.basename(surf), 'error': se.strip()[-300:] or so[-300:]}
+    j = json.loads(so)
+    r = {'input': os.path.basename(surf), 'faces': j['faces'], 'file_mib': j['file_bytes'] / 2**20,
+         'raw_surface_mib': j['raw_surface_bytes'] / 2**20, 'surface_mib': j['surface_bytes'] / 2**20}
+    for k, v in j['phases'].items():
+        r[f'{k}_s'] = v['seconds']
+        r[f'{k}_rss_after_mib'] = (v['rss_after'] - j['rss_start']) / 2**20
+        r[f'{k}_peak_mib'] = (v['peak'] - j['rss_start']) / 2**20
+    return r
+
+
+def slopes(rows, keys):
+    import numpy as np
+    ok = [r for r in rows if r.get('status') == 'ok']
+    if len(ok) < 2:
+        return {}
+    x = np.log([r['triangles'] for r in ok])
+    res = {}
+    for k in keys:
+        y = [r.get(k) for r in ok]
+        if all(v is not None and v > 0 for v in y):
+            res[k] = float(np.polyfit(x, np.log(y), 1)[0])
+    return res
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
+    ap.add_argument('--read-bench', default='', help='path of the scale_read benchmark binary (optional)')
     ap.add_argument('--shared', default=os.path.join(root, '..', 'shared', 'data'))
     ap.add_argument('--model', default='homer.off')
-    ap.add_argument('--levels', default='2,3,4,5')
-    ap.add_argument('--out', default='bench-scale')
+    ap.add_argument('--levels', default='2,3,4')
+    ap.add_argument('--input', action='append', default=[], help='extra surface(s), e.g. bunny00_L2.stl')
+    ap.add_argument('--out', default='/tmp/scale')
     ap.add_argument('--layers', type=int, default=3)
     ap.add_argument('--threads', type=int, default=0)
+    ap.add_argument('--threads-sweep', default='', help='e.g. 1,2: rerun --sweep-level with each')
+    ap.add_argument('--sweep-level', type=int, default=3)
+    ap.add_argument('--max-size', type=float, default=0, help='core --max-size (default: frac x diagonal)')
+    ap.add_argument('--max-size-frac', type=float, default=0.05)
+    ap.add_argument('--as-limit', type=float, default=0, help='address-space cap in bytes (prlimit --as)')
+    ap.add_argument('--self-intersections', action='store_true', help='keep the self-intersection check')
+    ap.add_argument('--keep', action='store_true', help='keep the output meshes')
     ap.add_argument('--extra', default='', help='extra options for eikomesh mesh')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    src = os.path.join(a.shared, a.model)
-    if not os.path.exists(src):
-        sys.exit(f'scale.py: {src} not found (the public sample set lives in ../shared/data)')
-    base = os.path.splitext(a.model)[0]
-    rows = []
-    for lv in [int(x) for x in a.levels.split(',')]:
-        surf = os.path.join(a.out, f'{base}_L{lv}.stl')
-        if not os.path.exists(surf):
-            if lv == 0:
-                surf = src
-            else:
-                p, _ = run(['/usr/bin/python3', os.path.join(a.shared, 'tools', 'subdivide.py'), src, surf,
-                            '--levels', str(lv), '--scheme', 'loop'])
-                if p.returncode:
-                    sys.exit(p.stderr)
-        out = os.path.join(a.out, f'{base}_L{lv}.vtu')
-        cmd = [a.eikomesh, 'mesh', surf, '-o', out, '--json', '-q', '--layers', str(a.layers),
-               '--no-self-intersections'] + (['--threads', str(a.threads)] if a.threads else []) + a.extra.split()
-        print('running', ' '.join(cmd), file=sys.stderr, flush=True)
-        p, wall = run(cmd)
-        if p.returncode:
-            print(f'level {lv}: eikomesh exit {p.returncode}: {p.stderr.strip()[-600:]}', file=sys.stderr)
-            rows.append({'level': lv, 'triangles': None, 'status': f'exit {p.returncode}', 'wall': wall,
-                         'error': p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ''})
-            continue
-        j = json.loads(p.stdout)
-        r = {'level': lv, 'status': 'ok', 'wall': wall, 'peak_rss_mib': j['peak_rss_bytes'] / 2**20,
-             'cells': j['cells']['total'], 'prisms': j['cells']['prism'], 'tets': j['cells']['tet'],
-             'active_voxels': j['field']['active_voxels'], 'field_mib': j['field']['memory_bytes'] / 2**20}
-        r.update({f't_{k}': v for k, v in j['timings'].items()})
-        r['triangles'] = j['surface']['triangles']
-        rows.append(r)
-        try:
-            os.remove(out)
-        except OSError:
-            pass
-    keys = sorted({k for r in rows for k in r})
+    if not os.path.exists(os.path.join(a.shared, a.model)):
+        sys.exit(f'scale.py: {a.model} not found in {a.shared} (the public sample set lives in ../shared/data)')
+    levels = [int(x) for x in a.levels.split(',') if x]
+    surfs = [make_input(a.shared, a.model, lv, a.out) for lv in levels]
+    rows, extra_rows, sweep, reads = [], [], [], []
+    for s in surfs:
+        rows.append(mesh_row(a, s, a.threads, 'scale'))
+    for s in a.input:
+        extra_rows.append(mesh_row(a, s, a.threads, 'extra'))
+    if a.threads_sweep:
+        s = make_input(a.shared, a.model, a.sweep_level, a.out)
+        for t in [int(x) for x in a.threads_sweep.split(',')]:
+            sweep.append(mesh_row(a, s, t, f't{t}'))
+    if a.read_bench:
+        for s in surfs + a.input:
+            reads.append(read_row(a, s))
+
+    allrows = rows + extra_rows + sweep
+    keys = sorted({k for r in allrows for k in r})
     with open(os.path.join(a.out, 'scale.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
-        w.writerows(rows)
-    stages = ['surface', 'field', 'layers', 'core', 'quality', 'write', 'total']
-    ok = [r for r in rows if r['status'] == 'ok' and r['triangles']]
-    print('| triangles | cells | peak RSS MiB | ' + ' | '.join(f'{s} s' for s in stages) + ' |')
-    print('|' + '---:|' * (3 + len(stages)))
-    for r in ok:
-        print(f"| {r['triangles']:,} | {r['cells']:,} | {r['peak_rss_mib']:.0f} | " +
-              ' | '.join(f"{r.get('t_' + s, 0):.2f}" for s in stages) + ' |')
-    for r in rows:
-        if r['status'] != 'ok':
-            print(f"level {r['level']}: {r['status']} {r.get('error', '')}")
+        w.writerows(allrows)
+    with open(os.path.join(a.out, 'scale.json'), 'w') as f:
+        json.dump({'scale': rows, 'extra': extra_rows, 'threads': sweep, 'read': reads}, f, indent=1)
+
+    def table(rs):
+        print('| input | triangles | cells | peak RSS MiB (CLI / +TetGen child) | field MiB | B/voxel | B/tri | ' +
+              ' | '.join(f'{s} s' for s in STAGES) + ' | cpu s |')
+        print('|---|' + '---:|' * (7 + len(STAGES)))
+        for r in rs:
+            if r.get('status') != 'ok':
+                print(f"| {r['input']} | {r['status']}: {r.get('error', '')} (after {r['wall']:.0f} s, "
+                      f"peak {r['tree_peak_rss_mib']:.0f} MiB) |")
+                continue
+            print(f"| {r['input']} | {r['triangles']:,} | {r['cells']:,} | {r['peak_rss_mib']:.0f} / "
+                  f"{r['tree_peak_rss_mib']:.0f} | {r['field_mib']:.0f} | {r['field_B_per_voxel']:.1f} | "
+                  f"{r['field_B_per_tri']:.0f} | " + ' | '.join(f"{r.get('t_' + s, 0):.2f}" for s in STAGES) +
+                  f" | {r['cpu']:.1f} |")
+
+    table(rows + extra_rows)
+    sl = slopes(rows, [f't_{s}' for s in STAGES] + ['cpu', 'peak_rss_mib', 'tree_peak_rss_mib', 'field_mib',
+                                                      'active_voxels', 'cells'])
+    if sl:
+        print('\nlog-log slope against triangles (<= 1.1 is linear enough):')
+        for k, v in sl.items():
+            print(f'  {k}: {v:.2f}' + ('   <-- superlinear' if v > 1.1 else ''))
+    if sweep:
+        print('\nthread sweep:')
+        table(sweep)
+        base = sweep[0]
+        if base.get('status') == 'ok':
+            for r in sweep[1:]:
+                if r.get('status') == 'ok':
+                    print(f"  speed-up {base['threads']} -> {r['threads']} threads: " + ', '.join(
+                        f"{s} {base['t_' + s] / r['t_' + s]:.2f}x" for s in STAGES if r.get('t_' + s)))
+    if reads:
+        print('\nsurface stage phases (scale_read; MiB above the starting RSS):')
+        print('| input | faces | file MiB | raw Surface MiB | read: peak / after | weld: peak / after | '
+              'welded Surface MiB | read s | weld s | check s | self-int. check s |')
+        print('|---|' + '---:|' * 10)
+        for r in reads:
+            if 'error' in r:
+                print(f"| {r['input']} | error: {r['error']} |")
+                continue
+            print(f"| {r['input']} | {r['faces']:,} | {r['file_mib']:.0f} | {r['raw_surface_mib']:.0f} | "
+                  f"{r['read_peak_mib']:.0f} / {r['read_rss_after_mib']:.0f} | {r['weld_peak_mib']:.0f} / "
+                  f"{r['weld_rss_after_mib']:.0f} | {r['surface_mib']:.0f} | {r['read_s']:.2f} | {r['weld_s']:.2f} | "
+                  f"{r['check_s']:.2f} | {r.get('check_self_intersections_s', float('nan')):.2f} |")
+
+    ok = [r for r in rows if r.get('status') == 'ok']
     if len(ok) >= 2:
-        import numpy as np
-        x = np.log([r['triangles'] for r in ok])
-        print('\nlog-log slope of time against triangles (<= 1.1 is linear enough):')
-        for s in stages + ['peak_rss_mib']:
-            y = [r.get('t_' + s, r.get(s)) for r in ok]
-            if all(v and v > 0 for v in y):
-                print(f'  {s}: {np.polyfit(x, np.log(y), 1)[0]:.2f}')
         try:
             import matplotlib
             matplotlib.use('Agg')
             import matplotlib.pyplot as plt
-            fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-            tri = [r['triangles'] for r in ok]
-            for s in stages:
-                ax[0].loglog(tri, [max(r.get('t_' + s, 0), 1e-3) for r in ok], 'o-', label=s)
-            ax[0].set_xlabel('surface triangles'); ax[0].set_ylabel('time (s)'); ax[0].legend(fontsize=7)
-            ax[1].loglog(tri, [r['peak_rss_mib'] for r in ok], 'o-', label='peak RSS')
-            ax[1].loglog(tri, [r['field_mib'] for r in ok], 's-', label='distance field')
-            ax[1].set_xlabel('surface triangles'); ax[1].set_ylabel('MiB'); ax[1].legend(fontsize=7)
-            fig.tight_layout()
-            for ext in ('png', 'svg'):
-                fig.savefig(os.path.join(a.out, f'scale.{ext}'))
         except ImportError:
             print('matplotlib missing: no figure', file=sys.stderr)
+            return
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+        tri = [r['triangles'] for r in ok]
+        for s in STAGES:
+            ax[0].loglog(tri, [max(r.get('t_' + s, 0), 1e-3) for r in ok], 'o-', label=f"{s} ({sl.get('t_' + s, 0):.2f})")
+        ax[0].loglog(tri, [r['cpu'] for r in ok], 'k--', label=f"cpu total ({sl.get('cpu', 0):.2f})")
+        ax[0].loglog(tri, [ok[0]['t_total'] * t / tri[0] for t in tri], ':', color='gray', label='slope 1')
+        ax[0].set_xlabel('surface triangles'); ax[0].set_ylabel('wall time (s)')
+        ax[0].set_title('time per stage (log-log slope)'); ax[0].legend(fontsize=7)
+        ax[1].loglog(tri, [r['tree_peak_rss_mib'] for r in ok], 'o-', label='peak RSS incl. TetGen child')
+        ax[1].loglog(tri, [r['peak_rss_mib'] for r in ok], 'o-', label='peak RSS, CLI process')
+        ax[1].loglog(tri, [r['field_mib'] for r in ok], 's-', label='distance field')
+        ax[1].loglog(tri, [ok[0]['tree_peak_rss_mib'] * t / tri[0] for t in tri], ':', color='gray', label='slope 1')
+        ax[1].set_xlabel('surface triangles'); ax[1].set_ylabel('MiB'); ax[1].set_title('memory')
+        ax[1].legend(fontsize=7)
+        fig.tight_layout()
+        for ext in ('png', 'svg'):
+            fig.savefig(os.path.join(a.out, f'scale.{ext}'))
+        print(f"\nfigures: {os.path.join(a.out, 'scale.png')} (.svg)", file=sys.stderr)
 
 
 if __name__ == '__main__':

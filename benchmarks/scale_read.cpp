@@ -92,7 +92,6 @@ int main(int argc, char** argv)
     } catch (const std::exception& e) {
         j["error"] = e.what();
     }
-    j["peak_rss_total"] = eiko::peakRssBytes();
     std::cout << j.dump(1) << std::endl;
     return j.contains("error") ? 1 : 0;
 }
