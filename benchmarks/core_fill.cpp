@@ -2,6 +2,10 @@
 // the time per stage and TetGen's share. Used by the integration tests (tests/integration/) and as
 // the core stage's timing benchmark.
 //   core_fill SURFACE OUT [--farfield box|sphere] [--padding P] [--max-size H] [--format F] [--json]
+//             [--no-metric] [--extrude d1,d2,...]
+// --extrude: hand-made prism layers at the given distances along the area-weighted vertex normals
+// (valid for smooth convex bodies only, e.g. a sphere): prisms + tets without the layers stage, for
+// testing writers and checkers independently of it.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Error.h"
 #include "common/Log.h"
@@ -19,6 +23,51 @@
 
 using namespace eiko;
 
+namespace {
+
+/// Prism/hex layers by straight extrusion along vertex normals, into the fluid (see the header).
+LayerStack extrude(const Surface& s, const std::vector<double>& d, bool external)
+{
+    LayerStack L;
+    const std::size_t n = s.numPoints();
+    std::vector<Vec3> normal(n, Vec3::Zero());
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        for (int k = 0; k < Surface::arity(s.faces[f]); ++k) normal[s.faces[f][k]] += s.faceAreaVector(f);
+    for (auto& v : normal) v = (external ? 1.0 : -1.0) * v.normalized();
+    L.points = s.points;
+    for (double dk : d)
+        for (std::size_t i = 0; i < n; ++i) L.points.push_back(s.points[i] + dk * normal[i]);
+    L.numLayers = static_cast<int>(d.size());
+    L.layerDistance = d;
+    const auto N = static_cast<std::int32_t>(n);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const auto& F = s.faces[f];
+        const int m = Surface::arity(F);
+        std::int32_t base[4];
+        for (int k = 0; k < m; ++k) base[k] = F[external ? k : m - 1 - k]; // base normal into the cell
+        for (int l = 0; l < L.numLayers; ++l) {
+            std::int32_t c[8];
+            for (int k = 0; k < m; ++k) c[k] = base[k] + l * N, c[k + m] = base[k] + (l + 1) * N;
+            L.cells.addCell(m == 3 ? CellType::Wedge : CellType::Hex, c, static_cast<Region>(l + 1), s.facePatch[f]);
+        }
+        Surface::Face w = F, top = F;
+        if (external) std::reverse(w.begin(), w.begin() + m), std::reverse(top.begin(), top.begin() + m);
+        L.boundaryFaces.push_back(w); // out of the fluid
+        L.boundaryPatch.push_back(s.facePatch[f]);
+        L.core.faces.push_back(top);
+        L.core.facePatch.push_back(s.facePatch[f]);
+    }
+    L.core.patchNames = s.patchNames;
+    for (std::size_t i = 0; i < n; ++i) {
+        L.core.points.push_back(L.points[L.numLayers * n + i]);
+        L.corePointId.push_back(static_cast<std::int32_t>(L.numLayers * n + i));
+    }
+    L.coreFaceIsBoundary.assign(s.numFaces(), 0);
+    return L;
+}
+
+} // namespace
+
 int main(int argc, char** argv)
 {
     if (argc < 3) {
@@ -29,6 +78,7 @@ int main(int argc, char** argv)
     std::string surfacePath = argv[1], out = argv[2], format;
     CoreOptions co;
     bool json = false;
+    std::vector<double> extrusion;
     try {
         for (int i = 3; i < argc; ++i) {
             const std::string a = argv[i];
@@ -42,6 +92,15 @@ int main(int argc, char** argv)
             else if (a == "--format") format = next();
             else if (a == "--json") json = true;
             else if (a == "--no-metric") co.sizeMetric = false;
+            else if (a == "--extrude") {
+                std::string list = next();
+                for (std::size_t p = 0; p < list.size();) {
+                    std::size_t q = list.find(',', p);
+                    if (q == std::string::npos) q = list.size();
+                    extrusion.push_back(std::stod(list.substr(p, q - p)));
+                    p = q + 1;
+                }
+            }
             else throw std::invalid_argument("unknown option " + a);
         }
     } catch (const std::exception& e) {
@@ -54,7 +113,7 @@ int main(int argc, char** argv)
         const double tRead = sw.seconds();
         sw.reset();
         const bool external = co.farfield.kind != FarfieldOptions::Kind::None;
-        const LayerStack layers = noLayers(s, external);
+        const LayerStack layers = extrusion.empty() ? noLayers(s, external) : extrude(s, extrusion, external);
         double tTetgen = 0;
         const HybridMesh m = buildHybridMesh(s, layers, co, &tTetgen);
         const double tCore = sw.seconds();
@@ -73,6 +132,9 @@ int main(int argc, char** argv)
                                 {"cells", m.numCells()},
                                 {"tets", m.count(CellType::Tet)},
                                 {"pyramids", m.count(CellType::Pyramid)},
+                                {"prisms", m.count(CellType::Wedge)},
+                                {"hexes", m.count(CellType::Hex)},
+                                {"boundary_faces", m.boundaryFaces.size()},
                                 {"points", m.numPoints()},
                                 {"check_ok", r.ok()},
                                 {"timings", {{"read", tRead}, {"core", tCore}, {"tetgen", tTetgen}, {"check", tCheck},

@@ -7,6 +7,7 @@
 #include "field/NarrowBand.h"
 #include "field/SparseFastSweeping.h"
 
+#include "common/Error.h"
 #include "common/Log.h"
 
 #include <openvdb/io/File.h>
@@ -237,6 +238,10 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
         logWarning("distance field: sweeping stopped after " + std::to_string(st.iterations) +
                    " cycles with max change " + std::to_string(st.lastChange) + " voxels > tolerance");
     st.activeVoxels = impl->grid->activeVoxelCount();
+    if (st.activeVoxels == 0)
+        throw MeshingError("distance field: no voxel near the surface '" + surface.source + "' (voxel " +
+                           std::to_string(o.voxel) + " too large for a model of diagonal " +
+                           std::to_string(surface.diagonal()) + "?)");
     st.leafNodes = impl->grid->tree().leafCount();
     st.memoryBytes = impl->grid->memUsage();
     DistanceField f;

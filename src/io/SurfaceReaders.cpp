@@ -180,8 +180,11 @@ Surface readStlBinary(std::istream& in, const std::string& path, std::uint64_t c
     Surface s;
     s.patchNames = {kDefaultPatch};
     const std::size_t n = static_cast<std::size_t>(count);
-    s.points.reserve(3 * std::min(n, kMaxReserve));
-    s.faces.reserve(std::min(n, kMaxReserve));
+    // Exact reserves: readStl has checked that the file holds all n records, so the count is
+    // trustworthy here, and growth by doubling would hold up to 1.5x the arrays (2.3 GB more at 10 M).
+    s.points.reserve(3 * n);
+    s.faces.reserve(n);
+    s.facePatch.reserve(n);
     // One pass in chunks: the file is never held in memory as a whole.
     constexpr std::size_t kChunk = 8192;
     std::vector<char> buf(50 * kChunk);

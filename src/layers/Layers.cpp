@@ -5,7 +5,7 @@
 // x_t = F n with F = 1, prisms stitched layer by layer). Beyond the paper (which stops at 3 layers
 // to avoid the zero-volume prisms of its Fig. 11): paths that meet a medial axis are detected
 // (the path turns, or |∇φ| drops below 1 after having been 1), the local total thickness is
-// limited, smoothed over the surface (neighbour ratio ≤ maxThicknessRatio), and the stack is
+// limited, smoothed over the surface (Lipschitz rule: maxThicknessRatio / maxThicknessSlope), and the stack is
 // shrunk where a prism corner is invalid or the core surface self-intersects, until it is valid.
 #include "layers/Layers.h"
 
@@ -290,7 +290,8 @@ struct Work {
     std::vector<std::int32_t> patchOfNode; ///< no-layer interior node -> its patch
     int bandExits = 0, straightNodes = 0;
     // diagnostics of the last check (EIKO_LAYERS_DEBUG=1 logs them per round)
-    mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, midHits{0};
+    mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, midHits{0}, skewFaces{0};
+    mutable double worstSkew = 0;
     mutable Vec3 firstBadCell = Vec3::Zero();
 
     Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
@@ -447,11 +448,14 @@ std::vector<int> marchAll(Work& W, const std::vector<int>& which, bool detect)
     return f;
 }
 
-/// Limits α so that neighbouring wall nodes differ by at most maxThicknessRatio (Dijkstra on the
-/// multiplicative metric: α_j ≤ ratio · α_i over every edge). Returns the nodes it lowered.
+/// Limits α so that the total thickness t = α T is smooth over the surface: over every wall edge
+/// (i, j), t_j ≤ max(r t_i, t_i + s |x_i − x_j|) (r = maxThicknessRatio, s = maxThicknessSlope).
+/// The bound is monotone in t_i and ≥ t_i, so Dijkstra from the smallest α gives the largest α
+/// below the current one that satisfies it. Returns the nodes it lowered (and marks them in changed).
 std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
 {
     const double r = std::max(1.0 + 1e-9, W.opt.maxThicknessRatio);
+    const double sT = W.T > 0 ? std::max(0.0, W.opt.maxThicknessSlope) / W.T : 0.0; // slope in α per length
     using QE = std::pair<double, int>;
     std::priority_queue<QE, std::vector<QE>, std::greater<QE>> q;
     for (int w = 0; w < W.nW; ++w)
@@ -461,8 +465,10 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
         q.pop();
         if (a > W.alpha[w]) continue;
         for (int nb : W.topo.wallNbr[w]) {
-            if (W.alpha[nb] > a * r * (1 + 1e-12)) {
-                W.alpha[nb] = a * r;
+            const double l = (W.guide[nb].x0 - W.guide[w].x0).norm();
+            const double lim = std::max(a * r, a + sT * l);
+            if (W.alpha[nb] > lim * (1 + 1e-12)) {
+                W.alpha[nb] = lim;
                 changed[nb] = 1;
                 q.push({W.alpha[nb], nb});
             }
@@ -567,6 +573,62 @@ CoreBuild buildCore(const Work& W)
     return cb;
 }
 
+/// OpenFOAM face skewness (quality/CellGeometry.h, foamFaceSkewness) of every internal face of
+/// the layer cells: the side quads between neighbouring columns of the same layer and the faces
+/// between consecutive layers of a column. Flags in faceBad the base faces of both cells of a face
+/// above opt.maxSkewness; counts them in W.skewFaces and keeps the worst value in W.worstSkew.
+void markSkewFaces(const Work& W, std::vector<char>& faceBad)
+{
+    const Surface& s = W.s;
+    const std::size_t nf = s.numFaces();
+    const int N = W.N;
+    std::vector<Vec3> cc(nf * std::size_t(N), Vec3::Zero());
+    tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
+        if (!W.topo.faceLayered[f]) return;
+        const int m = Surface::arity(s.faces[f]);
+        const auto& co = W.cellOrder[f];
+        for (int k = 1; k <= N; ++k) {
+            auto pt = [&](int i) -> const Vec3& { return i < m ? W.at(k - 1, co[i]) : W.at(k, co[i - m]); };
+            cc[f * N + (k - 1)] = foamCellCentre(m == 3 ? CellType::Wedge : CellType::Hex, pt);
+        }
+    });
+    std::vector<char> skew(nf, 0);
+    std::atomic<std::size_t> count{0};
+    tbb::enumerable_thread_specific<double> worst(0.0);
+    const double lim = W.opt.maxSkewness;
+    tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
+        if (!W.topo.faceLayered[f]) return;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        double& wl = worst.local();
+        for (int k = 1; k < N; ++k) { // between layer k and k+1 of this column
+            const double sk = foamFaceSkewness(m, [&](int i) -> const Vec3& { return W.at(k, q[i]); },
+                                               cc[f * N + (k - 1)], cc[f * N + k]);
+            wl = std::max(wl, sk);
+            if (sk > lim) skew[f] = 1, ++count;
+        }
+        for (int e = 0; e < m; ++e) {
+            const std::int32_t g = W.topo.faceAcross[f][e];
+            if (g < 0 || std::size_t(g) <= f || !W.topo.faceLayered[g]) continue; // each pair once
+            const std::int32_t a = q[e], c = q[(e + 1) % m];
+            for (int k = 1; k <= N; ++k) {
+                auto pt = [&](int i) -> const Vec3& {
+                    return i == 0 ? W.at(k - 1, a) : i == 1 ? W.at(k - 1, c) : i == 2 ? W.at(k, c) : W.at(k, a);
+                };
+                const double sk = foamFaceSkewness(4, pt, cc[f * N + (k - 1)], cc[std::size_t(g) * N + (k - 1)]);
+                wl = std::max(wl, sk);
+                if (sk > lim) skew[f] = 1, skew[g] = 1, ++count;
+            }
+        }
+    });
+    double w = 0;
+    for (double x : worst) w = std::max(w, x);
+    W.worstSkew = w;
+    W.skewFaces = count.load();
+    for (std::size_t f = 0; f < nf; ++f)
+        if (skew[f]) faceBad[f] = 1;
+}
+
 /// Validity of the current stack. Marks in `bad` the wall nodes to shrink: those of cells with a
 /// corner below the corner-quality bound (or a non-positive Jacobian), of no-layer faces that flip
 /// or collapse, of core faces that intersect, and (midLayers) of intersecting faces within a layer.
@@ -634,6 +696,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             }
         }
     });
+    if (W.opt.maxSkewness > 0) markSkewFaces(W, faceBad);
     for (std::size_t f = 0; f < s.numFaces(); ++f)
         if (faceBad[f]) markFace(f);
     // core surface self-intersections
@@ -910,7 +973,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             logInfo("layers round " + std::to_string(it) + ": bad cells " + std::to_string(W.badCells) +
                     " (first " + fmtPoint(W.firstBadCell) + "), no-layer faces " + std::to_string(W.badNoLayer) +
                     ", core intersections " + std::to_string(W.coreHits) + ", mid-layer intersections " +
-                    std::to_string(W.midHits) + "; limited " + std::to_string(lim) + ", min ratio " +
+                    std::to_string(W.midHits) + ", skew faces " + std::to_string(W.skewFaces) + " (worst " +
+                    std::to_string(W.worstSkew) + "); limited " + std::to_string(lim) + ", min ratio " +
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
         }

@@ -28,7 +28,14 @@ struct LayerOptions {
     double thickness = 0;
     Side side = Side::In;      ///< In: fluid inside the surface (march along -∇φ); Out: outside (+∇φ)
     std::vector<std::string> noLayers; ///< patch names that get no layers (e.g. inlet, outlet)
-    double maxThicknessRatio = 1.3;    ///< neighbouring nodes' total thickness within this ratio
+    /// Smoothness of the total thickness t over the surface (a Lipschitz rule, not a per-edge ratio):
+    /// for every wall edge (i, j), t_j ≤ max(maxThicknessRatio · t_i, t_i + maxThicknessSlope · |x_i − x_j|).
+    /// The ratio term keeps the change between neighbours gradual where t is large compared to the
+    /// edges; the slope term lets a thin spot recover to the full thickness T within a distance of
+    /// about T / slope, whatever the edge count (a pure per-edge ratio needs log(1/α)/log(r) hops,
+    /// 30–50 on fine meshes). slope = 0 gives the pure ratio rule.
+    double maxThicknessRatio = 1.3;
+    double maxThicknessSlope = 0.5;    ///< see maxThicknessRatio (thickness per unit surface length)
     int threads = 0;
 
     // Additions (not in the first interface draft):
@@ -41,6 +48,11 @@ struct LayerOptions {
     /// A prism corner is accepted when its lateral edge is at least this far from tangent to the
     /// base (cos of the tilt, relative to the base face's own corner angle): 0 < minCornerQuality.
     double minCornerQuality = 0.01;
+    /// Internal faces between layer cells (the side quads shared by neighbouring columns, the
+    /// triangles between consecutive layers) must have OpenFOAM's face skewness (checkMesh's
+    /// "highly skew faces", limit 4) at most this; the nodes of offending cells are treated like
+    /// those of invalid cells. 0 = not checked.
+    double maxSkewness = 3.0;
     int maxIterations = 80;    ///< shrink–re-stitch–re-check rounds before giving up
     double minThicknessRatio = 1e-6; ///< below this share of T a node that is still invalid fails
     /// Where no valid prism fan exists (the node's faces see no common direction: a fold of the

@@ -128,4 +128,73 @@ double cellVolume(CellType t, const PointOf& pt)
     return v6 / 6.0;
 }
 
+/// Face centre and area vector as OpenFOAM computes them (primitiveMesh::makeFaceCentresAndAreas):
+/// a triangle's centroid; a polygon's area-weighted centroid of the triangles (p_i, p_i+1, mean).
+/// `pt(i)` returns the i-th of the m face nodes.
+template <class PointOf>
+void foamFaceCentre(int m, const PointOf& pt, Vec3& centre, Vec3& area)
+{
+    if (m == 3) {
+        centre = (pt(0) + pt(1) + pt(2)) / 3.0;
+        area = 0.5 * (pt(1) - pt(0)).cross(pt(2) - pt(0));
+        return;
+    }
+    Vec3 mean = Vec3::Zero();
+    for (int i = 0; i < m; ++i) mean += pt(i);
+    mean /= m;
+    Vec3 sumN = Vec3::Zero(), sumAc = Vec3::Zero();
+    double sumA = 0;
+    for (int i = 0; i < m; ++i) {
+        const Vec3 &a = pt(i), &b = pt((i + 1) % m);
+        const Vec3 n = (b - a).cross(mean - a);
+        const double l = n.norm();
+        sumN += n;
+        sumA += l;
+        sumAc += l * (a + b + mean);
+    }
+    centre = sumA > 0 ? Vec3(sumAc / (3.0 * sumA)) : mean;
+    area = 0.5 * sumN;
+}
+
+/// Cell centre as OpenFOAM computes it (primitiveMesh::makeCellCentresAndVols): pyramids from the
+/// mean of the face centres to each face, centroid weighted by their volumes.
+template <class PointOf>
+Vec3 foamCellCentre(CellType t, const PointOf& pt)
+{
+    std::array<std::int8_t, 4> fs[6];
+    const int nf = cellFaces(t, fs);
+    Vec3 fc[6], fa[6], est = Vec3::Zero();
+    for (int f = 0; f < nf; ++f) {
+        const int m = fs[f][3] >= 0 ? 4 : 3;
+        foamFaceCentre(m, [&](int i) { return Vec3(pt(fs[f][i])); }, fc[f], fa[f]);
+        est += fc[f];
+    }
+    est /= nf;
+    Vec3 acc = Vec3::Zero();
+    double vol = 0;
+    for (int f = 0; f < nf; ++f) {
+        const double v = std::max(fa[f].dot(fc[f] - est), 1e-300);
+        acc += v * (0.75 * fc[f] + 0.25 * est);
+        vol += v;
+    }
+    return vol > 0 ? Vec3(acc / vol) : est;
+}
+
+/// OpenFOAM's face skewness of an internal face (primitiveMeshTools::faceSkewness, the quantity
+/// checkMesh bounds by 4): distance from the face centre to where the owner–neighbour centre line
+/// crosses the face plane, over the face's extent in that direction (at least 0.2 |d|).
+template <class PointOf>
+double foamFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre, const Vec3& neiCentre)
+{
+    Vec3 fc, fa;
+    foamFaceCentre(m, pt, fc, fa);
+    const Vec3 cpf = fc - ownCentre, d = neiCentre - ownCentre;
+    const Vec3 sv = cpf - (fa.dot(cpf) / (fa.dot(d) + 1e-300)) * d;
+    const double ls = sv.norm();
+    const Vec3 svHat = sv / (ls + 1e-300);
+    double fd = 0.2 * d.norm() + 1e-300;
+    for (int i = 0; i < m; ++i) fd = std::max(fd, std::abs(svHat.dot(pt(i) - fc)));
+    return ls / fd;
+}
+
 } // namespace eiko

@@ -118,7 +118,7 @@ std::size_t weldPoints(Surface& s, double tol)
             used[f[k]] = 1;
         }
     std::vector<Vec3> pts;
-    pts.reserve(n);
+    pts.reserve(static_cast<std::size_t>(std::count(used.begin(), used.end(), char(1)))); // exact: a 10 M-triangle STL keeps 1/6 of its points
     for (std::size_t i = 0; i < n; ++i)
         if (used[i]) {
             newId[i] = static_cast<std::int32_t>(pts.size());

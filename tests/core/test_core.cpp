@@ -232,7 +232,8 @@ TEST(Core, ThinPlateInAFarfieldBox)
     // A plate 1e-3 thick: no hole point could be placed reliably inside it; the flood fill needs none.
     Surface s = test::quadCube(2, 1.0);
     for (auto& p : s.points) p.z() *= 1e-3;
-    for (std::size_t f = 0; f < s.faces.size(); ++f) { // split quads: triangles only
+    const std::size_t numQuads = s.faces.size();
+    for (std::size_t f = 0; f < numQuads; ++f) { // split quads: triangles only
         auto q = s.faces[f];
         s.faces[f] = {q[0], q[1], q[2], -1};
         s.faces.push_back({q[0], q[2], q[3], -1});

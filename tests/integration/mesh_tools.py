@@ -99,6 +99,19 @@ def model(args, name):
     return p
 
 
+def extruded(args, out, fmt, external=False):
+    """Prisms + tets without the layers stage: core_fill --extrude on an icosphere."""
+    sphere = os.path.join(args.work, "sphere_l2.off")
+    if not os.path.exists(sphere):
+        icosphere(sphere, levels=2)
+    cmd = [args.core_fill, sphere, out, "--format", fmt, "--extrude", "0.02,0.045,0.075", "--json"]
+    if external:
+        cmd += ["--farfield", "box", "--padding", "1"]
+    p = run(cmd)
+    j = json.loads(p.stdout[p.stdout.index("{"):])
+    return {"cells": {"prism": j["prisms"], "tet": j["tets"], "total": j["cells"]}, "points": j["points"]}
+
+
 def mesh_json(args, surface, out, *extra):
     p = run([args.eikomesh, "mesh", surface, "-o", out, "--json", "-q"] + list(extra))
     return json.loads(p.stdout[p.stdout.index("{"):])
@@ -168,11 +181,11 @@ def write_system(case):
 
 def foam_gmsh(args):
     ok = True
-    for name in ["fichera_netgen.stl", "cube-meshed.off"]:
-        case = os.path.join(args.work, "gmsh_" + name.split(".")[0])
+    for name in ["sphere-extruded", "sphere-in-box-extruded"]:
+        case = os.path.join(args.work, "gmsh_" + name)
         os.makedirs(os.path.join(case, "system"), exist_ok=True)
         msh = os.path.join(case, "mesh.msh")
-        j = mesh_json(args, model(args, name), msh, "--layers", "2", "--format", "msh2")
+        j = extruded(args, msh, "msh2", external="box" in name)
         write_system(case)
         rc, out = foam(["gmshToFoam", "'%s'" % msh], case)
         if rc != 0:
@@ -202,11 +215,11 @@ def meshio_check(args):
     except ImportError:
         skip("python3-meshio not installed")
     ok = True
-    for name in ["fichera_netgen.stl", "cube-meshed.off"]:
-        base = os.path.join(args.work, "meshio_" + name.split(".")[0])
+    for name in ["sphere-internal", "sphere-external"]:
+        base = os.path.join(args.work, "meshio_" + name)
         for ext, fmt in [("vtu", "vtu"), ("msh", "msh"), ("msh", "msh2"), ("su2", "su2")]:
             out = "%s_%s.%s" % (base, fmt, ext)
-            j = mesh_json(args, model(args, name), out, "--layers", "2", "--format", fmt)
+            j = extruded(args, out, fmt, external=name.endswith("external"))
             counts, npts = meshio_counts(out)
             want = {"wedge": j["cells"]["prism"], "tetra": j["cells"]["tet"]}
             got = {k: counts.get(k, 0) for k in want}
@@ -225,7 +238,7 @@ def gmsh_check(args):
     ok = True
     for fmt in ["msh", "msh2"]:
         out = os.path.join(args.work, "gmsh_read_%s.msh" % fmt)
-        j = mesh_json(args, model(args, "fichera_netgen.stl"), out, "--layers", "2", "--format", fmt)
+        j = extruded(args, out, fmt)
         p = run([gmsh, "-check", out])
         nodes = re.search(r"(\d+) nodes", p.stdout)
         elems = re.search(r"(\d+) elements", p.stdout)
@@ -241,9 +254,9 @@ def gmsh_check(args):
 
 def check_cli(args):
     ok = True
-    surf = model(args, "fichera_netgen.stl")
+    surf = os.path.join(args.work, "sphere_l2.off")
     good = os.path.join(args.work, "good.su2")
-    mesh_json(args, surf, good, "--layers", "2")
+    extruded(args, good, "su2")
     p = run([args.eikomesh, "check", good, "--surface", surf, "--json"], ok=(0, 3))
     ok &= p.returncode == 0
     lines = open(good).read().split("\n")

@@ -199,7 +199,7 @@ TEST(Layers, BoxInsideThickLayersLimitedAtEdgesOnly)
     expectValid(st, 1.0, Side::In);
     EXPECT_LT(st.minThicknessRatio, 1.0);
     // face centres (0.5 from every edge, no collision within T) are limited only through the
-    // neighbour ratio 1.3 from the edge region 4 hops away: they keep ≥ 90% of T
+    // smoothness rule (ratio 1.3 / slope 0.5) from the edge region 0.4 away: they keep ≥ 90% of T
     for (std::size_t i = 0; i < s.numPoints(); ++i) {
         const Vec3& p = s.points[i];
         int onFace = 0;
@@ -332,4 +332,82 @@ TEST(Layers, DegenerateWallFaceIsAnInputError)
     s.points[s.faces[0][1]] = s.points[s.faces[0][0]];
     const GridField g([](const Vec3& p) { return p.norm() - 1.0; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.1);
     EXPECT_THROW(growLayers(s, g.sampler(), opts(3, 0.01, 1.2, Side::In)), InputError);
+}
+
+// OpenFOAM face skewness (checkMesh's "highly skew faces", limit 4) against its closed form: a unit
+// square face between cell centres (−0.5, 0, 0) and (0.5, 2δ, 0) is crossed by their line at y = δ,
+// so skewness = δ / max(0.5, 0.2 |d|).
+TEST(CellGeometry, FoamFaceSkewnessClosedForm)
+{
+    const Vec3 q[4] = {{0, -0.5, -0.5}, {0, 0.5, -0.5}, {0, 0.5, 0.5}, {0, -0.5, 0.5}};
+    auto pt = [&](int i) -> const Vec3& { return q[i]; };
+    for (double delta : {0.0, 0.1, 1.0, 3.0}) {
+        const Vec3 own(-0.5, 0, 0), nei(0.5, 2 * delta, 0);
+        const double want = delta / std::max(0.5, 0.2 * (nei - own).norm());
+        EXPECT_NEAR(foamFaceSkewness(4, pt, own, nei), want, 1e-12) << delta;
+        EXPECT_NEAR(foamFaceSkewness(4, pt, nei, own), want, 1e-12) << delta; // owner/neighbour symmetric
+    }
+    // a unit cube's OpenFOAM centre is its centroid
+    const Vec3 c[8] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const Vec3 cc = foamCellCentre(CellType::Hex, [&](int i) -> const Vec3& { return c[i]; });
+    EXPECT_NEAR((cc - Vec3(0.5, 0.5, 0.5)).norm(), 0.0, 1e-12);
+}
+
+namespace {
+
+/// Worst OpenFOAM face skewness over the internal faces of the layer cells, found independently of
+/// the stage: faces matched between cells by their sorted node ids.
+double worstInternalSkewness(const LayerStack& st)
+{
+    std::map<std::array<std::int32_t, 4>, std::pair<std::size_t, std::array<std::int8_t, 4>>> open;
+    double worst = 0;
+    auto centre = [&](std::size_t c) {
+        const std::int32_t* n = st.cells.cell(c);
+        return foamCellCentre(st.cells.cellType[c], [&](int i) -> const Vec3& { return st.points[n[i]]; });
+    };
+    for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
+        std::array<std::int8_t, 4> fs[6];
+        const int nf = cellFaces(st.cells.cellType[c], fs);
+        const std::int32_t* n = st.cells.cell(c);
+        for (int f = 0; f < nf; ++f) {
+            const int m = fs[f][3] >= 0 ? 4 : 3;
+            std::array<std::int32_t, 4> key{-1, -1, -1, -1};
+            for (int i = 0; i < m; ++i) key[i] = n[fs[f][i]];
+            std::sort(key.begin(), key.begin() + m);
+            auto it = open.find(key);
+            if (it == open.end()) {
+                open.emplace(key, std::make_pair(c, fs[f]));
+                continue;
+            }
+            const std::size_t o = it->second.first;
+            const std::int32_t* on = st.cells.cell(o);
+            const auto lf = it->second.second;
+            const double sk = foamFaceSkewness(m, [&](int i) -> const Vec3& { return st.points[on[lf[i]]]; },
+                                               centre(o), centre(c));
+            worst = std::max(worst, sk);
+            open.erase(it);
+        }
+    }
+    return worst;
+}
+
+} // namespace
+
+// Thick layers inside a box: at the sharp edges the paths converge on the bisector planes and the
+// columns shear; every internal face between layer cells must stay within the skewness bound, and
+// without the bound the same input does exceed it (so the bound is what acts).
+TEST(Layers, InternalFacesWithinSkewnessBound)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
+    const Surface s = voxelSurface(10, 10, 10, 0.1, lo, all(), true);
+    for (Side side : {Side::In, Side::Out}) {
+        LayerOptions o = opts(5, 0.0, 1.2, side);
+        o.thickness = 0.15;
+        o.maxSkewness = 1.0;
+        const LayerStack st = growLayers(s, g.sampler(), o);
+        expectValid(st, 1.0, side);
+        EXPECT_LE(worstInternalSkewness(st), 1.0 + 1e-9) << sideName(side);
+        EXPECT_GT(st.thicknessReached, 0.3) << sideName(side);
+    }
 }
