@@ -257,7 +257,7 @@ int main(int argc, char** argv)
         }
     }
     if (quick) {
-        if (sizes.size() == 4 && sizes[3] == 1024) sizes = {64, 128, 256};
+        if (sizes.size() == 4 && sizes[3] == 1024) sizes = {64, 128};
         big = false;
         models = {"fandisk.off"};
         bandVox = 12;

@@ -51,8 +51,8 @@ int main(int argc, char** argv)
         std::sort(models.begin(), models.end());
     }
     setQuiet(std::getenv("EIKO_LAYERS_DEBUG") == nullptr);
-    std::printf("| model | side | nodes | prisms | invalid prisms | core self-int. | full-thickness faces | thickness reached | min ratio | limited nodes | rounds | field s | layers s |\n");
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| model | side | nodes | prisms | invalid prisms | core self-int. | full-thickness faces | thickness reached | min ratio | limited nodes | rounds | skew>4 faces | worst skew | field s | layers s |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const std::string& m : models) {
         const std::string path = std::filesystem::exists(m) ? m : dir + "/" + m;
         for (Side side : sides) {
@@ -86,10 +86,10 @@ int main(int argc, char** argv)
                     invalid += !ok;
                 }
                 const std::size_t si = findSelfIntersections(st.core).pairs.size();
-                std::printf("| %s | %s | %zu | %zu | %zu | %zu | %.1f%% | %.1f%% | %.3g | %d | %d | %.2f | %.2f |\n",
+                std::printf("| %s | %s | %zu | %zu | %zu | %zu | %.1f%% | %.1f%% | %.3g | %d | %d | %zu | %.2f | %.2f | %.2f |\n",
                             m.c_str(), sideName(side), s.numPoints(), st.cells.numCells(), invalid, si,
                             100 * st.wallFacesFullThickness, 100 * st.thicknessReached, st.minThicknessRatio,
-                            st.limitedNodes, st.iterations, tField, tLayers);
+                            st.limitedNodes, st.iterations, st.skewFaces, st.worstSkewness, tField, tLayers);
             } catch (const std::exception& e) {
                 std::string msg = e.what();
                 std::replace(msg.begin(), msg.end(), '|', '/');

@@ -126,6 +126,90 @@ def read_row(a, surf):
     return r
 
 
+def stages_row(a, surf, threads, tag):
+    """benchmarks/scale_stages: surface -> field -> layers (-> core with --stages-core) with CPU seconds and
+    the own peak RSS per stage; CPU is what scales on a loaded machine, where wall time is mostly waiting."""
+    cmd = [a.stages_bench, surf, '--layers', str(a.layers)] + ([] if a.self_intersections else
+                                                               ['--no-self-intersections'])
+    if threads:
+        cmd += ['--threads', str(threads)]
+    if a.stages_core:
+        cmd += ['--core', f'{a.max_size if a.max_size > 0 else a.max_size_frac * stl_diagonal(surf):.6g}']
+    print('running', ' '.join(cmd), file=sys.stderr, flush=True)
+    rc, so, se, wall, cpu, rss = run_measured(cmd, a.as_limit)
+    r = {'input': os.path.basename(surf), 'tag': tag, 'threads': threads, 'wall': wall, 'cpu': cpu,
+         'tree_peak_rss_mib': rss / 2**20}
+    try:
+        j = json.loads(so)
+    except ValueError:
+        r.update({'status': f'exit {rc}', 'error': (se.strip().splitlines() or [''])[-1]})
+        return r
+    r['status'] = 'ok' if rc == 0 else f"exit {rc}: {j.get('error', '')}"
+    r['triangles'] = j.get('triangles')
+    for k, v in j.get('stages', {}).items():
+        r[f't_{k}'] = v['seconds']
+        r[f'cpu_{k}'] = v['cpu'] + v.get('child_cpu', 0)
+        r[f'peak_{k}_mib'] = max(v['peak'], v.get('child_peak', 0)) / 2**20
+    f = j.get('field', {})
+    if f:
+        r.update({'active_voxels': f['active_voxels'], 'field_mib': f['memory_bytes'] / 2**20, 'voxel': f['voxel'],
+                  'field_B_per_voxel': f['memory_bytes'] / max(1, f['active_voxels']),
+                  'field_B_per_tri': f['memory_bytes'] / max(1, j['triangles'])})
+    r['layer_cells'] = j.get('layer_cells')
+    r['tets'] = j.get('tets')
+    return r
+
+
+def stages_table(rs):
+    st = ['surface', 'field', 'layers', 'core']
+    print('| input | threads | triangles | ' + ' | '.join(f'{s} wall / cpu s' for s in st) + ' | ' +
+          ' | '.join(f'{s} peak MiB' for s in st) + ' | field MiB | B/voxel | B/tri | prisms | tets |')
+    print('|---|' + '---:|' * (4 + 2 * len(st) + 4))
+    for r in rs:
+        if r.get('status') != 'ok':
+            print(f"| {r['input']} | {r['threads']} | {r.get('triangles')} | {r['status']} {r.get('error', '')} "
+                  f"(peak {r['tree_peak_rss_mib']:.0f} MiB, {r['wall']:.0f} s) |")
+            continue
+        cell = lambda s: (f"{r['t_' + s]:.1f} / {r['cpu_' + s]:.1f}" if 't_' + s in r else '-')
+        peak = lambda s: (f"{r['peak_' + s + '_mib']:.0f}" if 'peak_' + s + '_mib' in r else '-')
+        print(f"| {r['input']} | {r['threads'] or 'all'} | {r['triangles']:,} | " + ' | '.join(cell(s) for s in st) +
+              ' | ' + ' | '.join(peak(s) for s in st) + f" | {r['field_mib']:.1f} | {r['field_B_per_voxel']:.1f} | "
+              f"{r['field_B_per_tri']:.1f} | {r['layer_cells'] or 0:,} | {r['tets'] or 0:,} |")
+
+
+def plot_stages(a, stage_rows):
+    """scale_stages.png/.svg: CPU seconds and own peak RSS per stage against triangles (log-log)."""
+    base = os.path.splitext(a.model)[0]
+    ok = [r for r in stage_rows if r.get('triangles') and r['input'].startswith(base) and 'cpu_surface' in r]
+    if len(ok) < 2:
+        return
+    try:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for s in ('surface', 'field', 'layers', 'core'):
+        pts = [(r['triangles'], r['cpu_' + s], r['peak_' + s + '_mib']) for r in ok if 'cpu_' + s in r]
+        if len(pts) < 1:
+            continue
+        x = [p[0] for p in pts]
+        ax[0].loglog(x, [max(p[1], 1e-3) for p in pts], 'o-', label=s)
+        ax[1].loglog(x, [p[2] for p in pts], 'o-', label=s)
+    x = [r['triangles'] for r in ok]
+    for k in range(2):
+        y0 = ok[0]['cpu_layers'] if k == 0 else ok[0]['peak_layers_mib']
+        ax[k].loglog(x, [y0 * t / x[0] for t in x], ':', color='gray', label='slope 1')
+        ax[k].set_xlabel('surface triangles')
+        ax[k].legend(fontsize=7)
+    ax[0].set_ylabel('CPU s (all threads, + TetGen child)'); ax[0].set_title('CPU time per stage')
+    ax[1].set_ylabel('MiB'); ax[1].set_title('peak RSS per stage')
+    fig.tight_layout()
+    for ext in ('png', 'svg'):
+        fig.savefig(os.path.join(a.out, f'scale_stages.{ext}'))
+
+
 def slopes(rows, keys):
     import numpy as np
     ok = [r for r in rows if r.get('status') == 'ok']
@@ -144,6 +228,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
     ap.add_argument('--read-bench', default='', help='path of the scale_read benchmark binary (optional)')
+    ap.add_argument('--stages-bench', default='', help='path of the scale_stages benchmark binary (optional)')
+    ap.add_argument('--stages-core', action='store_true', help='scale_stages also runs the TetGen core')
+    ap.add_argument('--stages-levels', default='', help='levels for scale_stages (default: --levels)')
+    ap.add_argument('--no-mesh', action='store_true', help='skip the full `eikomesh mesh` runs')
     ap.add_argument('--shared', default=os.path.join(root, '..', 'shared', 'data'))
     ap.add_argument('--model', default='homer.off')
     ap.add_argument('--levels', default='2,3,4')
@@ -165,27 +253,36 @@ def main():
         sys.exit(f'scale.py: {a.model} not found in {a.shared} (the public sample set lives in ../shared/data)')
     levels = [int(x) for x in a.levels.split(',') if x]
     surfs = [make_input(a.shared, a.model, lv, a.out) for lv in levels]
-    rows, extra_rows, sweep, reads = [], [], [], []
-    for s in surfs:
-        rows.append(mesh_row(a, s, a.threads, 'scale'))
-    for s in a.input:
-        extra_rows.append(mesh_row(a, s, a.threads, 'extra'))
+    rows, extra_rows, sweep, reads, stage_rows, stage_sweep = [], [], [], [], [], []
+    if not a.no_mesh:
+        for s in surfs:
+            rows.append(mesh_row(a, s, a.threads, 'scale'))
+        for s in a.input:
+            extra_rows.append(mesh_row(a, s, a.threads, 'extra'))
+    if a.stages_bench:
+        slv = [int(x) for x in (a.stages_levels or a.levels).split(',') if x]
+        for s in [make_input(a.shared, a.model, lv, a.out) for lv in slv] + a.input:
+            stage_rows.append(stages_row(a, s, a.threads, 'stages'))
     if a.threads_sweep:
         s = make_input(a.shared, a.model, a.sweep_level, a.out)
         for t in [int(x) for x in a.threads_sweep.split(',')]:
-            sweep.append(mesh_row(a, s, t, f't{t}'))
+            if not a.no_mesh:
+                sweep.append(mesh_row(a, s, t, f't{t}'))
+            if a.stages_bench:
+                stage_sweep.append(stages_row(a, s, t, f'stages_t{t}'))
     if a.read_bench:
         for s in surfs + a.input:
             reads.append(read_row(a, s))
 
-    allrows = rows + extra_rows + sweep
+    allrows = rows + extra_rows + sweep + stage_rows + stage_sweep
     keys = sorted({k for r in allrows for k in r})
     with open(os.path.join(a.out, 'scale.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(allrows)
     with open(os.path.join(a.out, 'scale.json'), 'w') as f:
-        json.dump({'scale': rows, 'extra': extra_rows, 'threads': sweep, 'read': reads}, f, indent=1)
+        json.dump({'scale': rows, 'extra': extra_rows, 'threads': sweep, 'read': reads, 'stages': stage_rows,
+                   'stages_threads': stage_sweep}, f, indent=1)
 
     def table(rs):
         print('| input | triangles | cells | peak RSS MiB (CLI / +TetGen child) | field MiB | B/voxel | B/tri | ' +
@@ -201,7 +298,8 @@ def main():
                   f"{r['field_B_per_tri']:.0f} | " + ' | '.join(f"{r.get('t_' + s, 0):.2f}" for s in STAGES) +
                   f" | {r['cpu']:.1f} |")
 
-    table(rows + extra_rows)
+    if rows or extra_rows:
+        table(rows + extra_rows)
     sl = slopes(rows, [f't_{s}' for s in STAGES] + ['cpu', 'peak_rss_mib', 'tree_peak_rss_mib', 'field_mib',
                                                       'active_voxels', 'cells'])
     if sl:
@@ -217,6 +315,25 @@ def main():
                 if r.get('status') == 'ok':
                     print(f"  speed-up {base['threads']} -> {r['threads']} threads: " + ', '.join(
                         f"{s} {base['t_' + s] / r['t_' + s]:.2f}x" for s in STAGES if r.get('t_' + s)))
+    if stage_rows:
+        print('\nstages (scale_stages: wall / CPU seconds of all threads and TetGen child, own peak RSS):')
+        stages_table(stage_rows)
+        hom = [r for r in stage_rows if r.get('status') == 'ok' and r['input'].startswith(os.path.splitext(a.model)[0])]
+        ssl = slopes(hom, [f'{m}_{s}' for s in ('surface', 'field', 'layers', 'core') for m in ('cpu', 't')] +
+                     [f'peak_{s}_mib' for s in ('surface', 'field', 'layers', 'core')] + ['active_voxels', 'field_mib'])
+        if ssl:
+            print('log-log slope against triangles (scale_stages, one model family):')
+            for k, v in ssl.items():
+                print(f'  {k}: {v:.2f}' + ('   <-- superlinear' if v > 1.1 else ''))
+    if stage_sweep:
+        print('\nthread sweep (scale_stages):')
+        stages_table(stage_sweep)
+        b = stage_sweep[0]
+        for r in stage_sweep[1:]:
+            if b.get('status') == 'ok' and r.get('status') == 'ok':
+                print(f"  wall speed-up {b['threads']} -> {r['threads']} threads: " + ', '.join(
+                    f"{s} {b['t_' + s] / r['t_' + s]:.2f}x" for s in ('surface', 'field', 'layers', 'core')
+                    if r.get('t_' + s)))
     if reads:
         print('\nsurface stage phases (scale_read; MiB above the starting RSS):')
         print('| input | faces | file MiB | raw Surface MiB | read: peak / after | weld: peak / after | '
@@ -231,6 +348,7 @@ def main():
                   f"{r['weld_rss_after_mib']:.0f} | {r['surface_mib']:.0f} | {r['read_s']:.2f} | {r['weld_s']:.2f} | "
                   f"{r['check_s']:.2f} | {r.get('check_self_intersections_s', float('nan')):.2f} |")
 
+    plot_stages(a, stage_rows)
     ok = [r for r in rows if r.get('status') == 'ok']
     if len(ok) >= 2:
         try:

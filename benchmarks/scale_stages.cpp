@@ -97,6 +97,8 @@ int main(int argc, char** argv)
                              {"peak", statusBytes("VmHWM")},
                              {"child_peak", childPeakBytes()},
                              {"rss_after", statusBytes("VmRSS")}};
+        // Progress on stderr as each stage ends: a run stopped by a memory cap or a deadline still tells.
+        std::cerr << "scale_stages: " << name << " " << j["stages"][name].dump() << std::endl;
     };
     try {
         eiko::PrepareOptions prep;

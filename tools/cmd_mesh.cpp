@@ -176,8 +176,10 @@ int runMesh(const MeshArgs& a)
     co.maxSize = a.maxSize;
     co.farfield = far;
     logInfo("core: TetGen");
-    HybridMesh mesh = buildHybridMesh(surface, stack, co);
+    double tetgenSeconds = 0;
+    HybridMesh mesh = buildHybridMesh(surface, stack, co, &tetgenSeconds);
     timings.emplace_back("core", sw.seconds());
+    timings.emplace_back("core (TetGen alone)", tetgenSeconds);
     logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
 
     // 6. Quality.
@@ -214,8 +216,8 @@ int runMesh(const MeshArgs& a)
         {"layers", std::to_string(lo.layers)},
         {"first height", fmt(d.empty() ? 0.0 : d.front())},
         {"total thickness requested", fmt(T)},
-        {"wall faces with full thickness", fmt(100 * stack.wallFacesFullThickness, 4) + " %"},
-        {"thickness reached (area-weighted)", fmt(100 * stack.thicknessReached, 4) + " %"},
+        {"wall faces with full thickness", lo.layers ? fmt(100 * stack.wallFacesFullThickness, 4) + " %" : "-"},
+        {"thickness reached (area-weighted)", lo.layers ? fmt(100 * stack.thicknessReached, 4) + " %" : "-"},
         {"side", sideName(side)},
         {"voxel", fmt(voxel)},
         {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},

@@ -28,6 +28,20 @@ namespace {
 
 // --- streaming helpers --------------------------------------------------------------------------
 
+/// The whole file as one string, read straight into it: one copy of the file in memory (a
+/// stringstream + str() held two at the peak).
+std::string readWholeFile(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) throw InputError(path, "cannot open");
+    const std::streamoff size = in.tellg();
+    if (size < 0) throw InputError(path, "cannot determine the file size");
+    std::string data(static_cast<std::size_t>(size), '\0');
+    in.seekg(0);
+    if (!in.read(data.data(), size)) throw InputError(path, "read error");
+    return data;
+}
+
 /// Appends numbers to a line buffer with std::to_chars (shortest round-trip form for doubles).
 struct Line {
     char buf[512];
@@ -210,11 +224,7 @@ void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<
 /// Minimal reader for the ascii VTU files writeVtu produces (and ascii VTU in general).
 HybridMesh readVtu(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string s = ss.str();
+    const std::string s = readWholeFile(path);
     auto attr = [&](std::size_t tagStart, std::size_t tagEnd, const std::string& name) -> std::string {
         const std::string key = " " + name + "=\"";
         const std::size_t a = s.find(key, tagStart);
@@ -382,11 +392,7 @@ struct Tokens {
     std::size_t pos = 0;
     explicit Tokens(const std::string& p) : path(p)
     {
-        std::ifstream in(p, std::ios::binary);
-        if (!in) throw InputError(p, "cannot open");
-        std::stringstream ss;
-        ss << in.rdbuf();
-        data = ss.str();
+        data = readWholeFile(p);
     }
     bool eof()
     {

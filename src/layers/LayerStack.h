@@ -49,6 +49,10 @@ struct LayerStack {
     int limitedNodes = 0;              ///< wall nodes whose thickness was limited (< 100% of T)
     int iterations = 0;                ///< shrink / re-check rounds the limiter needed
     std::size_t droppedFaces = 0;      ///< wall faces left without layers (no valid prism possible)
+    /// OpenFOAM face skewness (checkMesh's "highly skew faces") of the internal faces between
+    /// layer cells: the worst value and how many exceed checkMesh's bound 4.
+    double worstSkewness = 0;
+    std::size_t skewFaces = 0;
 };
 
 } // namespace eiko

@@ -280,6 +280,7 @@ struct Work {
     int N = 0, nW = 0, nP = 0;
     std::vector<Guide> guide;
     std::vector<double> alpha;     ///< per wall node: share of T
+    std::vector<char> strict;      ///< per wall node: smoothed by the ratio alone (found invalid ≥ 3 times)
     std::vector<Vec3> pos;         ///< [k * nW + w], layer k+1
     std::vector<std::array<std::int32_t, 4>> cellOrder; ///< per face: nodes in cell order (base normal into fluid)
     std::vector<std::array<double, 4>> cornerSin;       ///< sin of the face angle at each cell-order corner
@@ -465,7 +466,9 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
         q.pop();
         if (a > W.alpha[w]) continue;
         for (int nb : W.topo.wallNbr[w]) {
-            const double l = (W.guide[nb].x0 - W.guide[w].x0).norm();
+            // nodes found invalid repeatedly propagate by the ratio alone: their neighbours are
+            // usually in the same collision (a thin trailing edge), shrinking them together converges
+            const double l = W.strict[w] ? 0.0 : (W.guide[nb].x0 - W.guide[w].x0).norm();
             const double lim = std::max(a * r, a + sT * l);
             if (W.alpha[nb] > lim * (1 + 1e-12)) {
                 W.alpha[nb] = lim;
@@ -576,8 +579,8 @@ CoreBuild buildCore(const Work& W)
 /// OpenFOAM face skewness (quality/CellGeometry.h, foamFaceSkewness) of every internal face of
 /// the layer cells: the side quads between neighbouring columns of the same layer and the faces
 /// between consecutive layers of a column. Flags in faceBad the base faces of both cells of a face
-/// above opt.maxSkewness; counts them in W.skewFaces and keeps the worst value in W.worstSkew.
-void markSkewFaces(const Work& W, std::vector<char>& faceBad)
+/// above lim; counts them in W.skewFaces and keeps the worst value in W.worstSkew.
+void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim)
 {
     const Surface& s = W.s;
     const std::size_t nf = s.numFaces();
@@ -595,7 +598,6 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad)
     std::vector<char> skew(nf, 0);
     std::atomic<std::size_t> count{0};
     tbb::enumerable_thread_specific<double> worst(0.0);
-    const double lim = W.opt.maxSkewness;
     tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
         if (!W.topo.faceLayered[f]) return;
         const Face& q = s.faces[f];
@@ -696,7 +698,19 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             }
         }
     });
-    if (W.opt.maxSkewness > 0) markSkewFaces(W, faceBad);
+    if (W.opt.maxSkewness > 0) {
+        // skewness alone never shrinks a node below skewFloor: for thin cells it is scale-invariant
+        std::vector<char> skewBad(s.numFaces(), 0);
+        markSkewFaces(W, skewBad, W.opt.maxSkewness);
+        for (std::size_t f = 0; f < s.numFaces(); ++f) {
+            if (!skewBad[f] || faceBad[f]) continue;
+            const Face& q = s.faces[f];
+            bool shrinkable = false;
+            for (int i = 0; i < Surface::arity(q); ++i)
+                shrinkable = shrinkable || W.alpha[W.topo.wallId[q[i]]] > W.opt.skewFloor * (1 + 1e-9);
+            faceBad[f] = shrinkable;
+        }
+    }
     for (std::size_t f = 0; f < s.numFaces(); ++f)
         if (faceBad[f]) markFace(f);
     // core surface self-intersections
@@ -912,6 +926,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     }
 
     W.alpha.assign(W.nW, 1.0);
+    W.strict.assign(W.nW, 0);
     W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
     setupGuides(W);
     {
@@ -947,7 +962,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     Vec3 where = Vec3::Zero();
     int wherePatch = 0;
     std::vector<char> bad;
-    std::vector<int> smoothed(W.nW, 0);
+    std::vector<int> smoothed(W.nW, 0), badCount(W.nW, 0);
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
         for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
@@ -1032,6 +1047,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                                    " (folded or self-intersecting surface there?)");
             W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
             changed[w] = 1;
+            if (++badCount[w] >= 3) W.strict[w] = 1;
         }
         redo = smoothRatio(W, changed);
     }
@@ -1040,6 +1056,21 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                    " marching paths left the distance band; their thickness was limited (enlarge the band)");
     LayerStack st = assemble(W);
     st.iterations = it;
+    {
+        // OpenFOAM's checkMesh bound (4) on the internal faces of the layer cells, reported
+        std::vector<char> skew(s.numFaces(), 0);
+        markSkewFaces(W, skew, 4.0);
+        st.skewFaces = W.skewFaces;
+        st.worstSkewness = W.worstSkew;
+        for (std::size_t f = 0; f < s.numFaces(); ++f)
+            if (skew[f]) {
+                logWarning("layers: " + std::to_string(st.skewFaces) + " internal layer faces have OpenFOAM skewness > 4 "
+                           "(worst " + std::to_string(st.worstSkewness) + "), first by the wall face at " +
+                           fmtPoint(s.faceCentroid(f)) + " (sharp concave edge? thin cells in a fluid wedge "
+                           "below ~64 degrees exceed it whatever their thickness)");
+                break;
+            }
+    }
     logInfo("layers: " + std::to_string(W.N) + " layers on " + std::to_string(W.nW) + " nodes, " +
             std::to_string(st.limitedNodes) + " limited, " + std::to_string(W.straightNodes) +
             " straight, " + std::to_string(it) + " rounds; thickness reached " +
@@ -1085,6 +1116,7 @@ MarchResult marchLayers(const Surface& surface, const FieldSampler& field, const
     MarchResult r;
     if (W.N == 0) return r;
     W.alpha.assign(W.nW, 1.0);
+    W.strict.assign(W.nW, 0);
     W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
     auto run = [&] {
         setupGuides(W);

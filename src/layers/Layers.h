@@ -48,11 +48,15 @@ struct LayerOptions {
     /// A prism corner is accepted when its lateral edge is at least this far from tangent to the
     /// base (cos of the tilt, relative to the base face's own corner angle): 0 < minCornerQuality.
     double minCornerQuality = 0.01;
-    /// Internal faces between layer cells (the side quads shared by neighbouring columns, the
-    /// triangles between consecutive layers) must have OpenFOAM's face skewness (checkMesh's
-    /// "highly skew faces", limit 4) at most this; the nodes of offending cells are treated like
-    /// those of invalid cells. 0 = not checked.
-    double maxSkewness = 3.0;
+    /// > 0: internal faces between layer cells (the side quads shared by neighbouring columns, the
+    /// triangles between consecutive layers) should have OpenFOAM's face skewness (checkMesh's
+    /// "highly skew faces", limit 4) at most this; the nodes of offending cells are shrunk like
+    /// those of invalid cells, but skewness alone never shrinks a node below skewFloor · T and
+    /// never fails (for cells much thinner than the wall faces the skewness does not depend on
+    /// the thickness: at a concave edge of fluid angle θ between similar triangles it tends to
+    /// 2.5 cot(θ/2), > 4 below θ ≈ 64°). 0 = not in the loop (always reported in the LayerStack).
+    double maxSkewness = 0;
+    double skewFloor = 0.25;
     int maxIterations = 80;    ///< shrink–re-stitch–re-check rounds before giving up
     double minThicknessRatio = 1e-6; ///< below this share of T a node that is still invalid fails
     /// Where no valid prism fan exists (the node's faces see no common direction: a fold of the

@@ -213,6 +213,17 @@ TEST(Layers, BoxInsideThickLayersLimitedAtEdgesOnly)
             EXPECT_GE(st.nodeThicknessRatio[i], 0.9) << p.transpose();
         }
     }
+    // the smoothness rule holds over every surface edge: t_j ≤ max(r t_i, t_i + s |x_i − x_j|)
+    for (const auto& f : s.faces)
+        for (int e = 0; e < Surface::arity(f); ++e) {
+            const int i = f[e], j = f[(e + 1) % Surface::arity(f)];
+            for (auto [a, b] : {std::pair<int, int>{i, j}, std::pair<int, int>{j, i}}) {
+                const double ta = st.nodeThicknessRatio[a] * o.thickness, tb = st.nodeThicknessRatio[b] * o.thickness;
+                const double bound = std::max(o.maxThicknessRatio * ta,
+                                              ta + o.maxThicknessSlope * (s.points[a] - s.points[b]).norm());
+                EXPECT_LE(tb, bound * (1 + 1e-9)) << s.points[a].transpose() << " -> " << s.points[b].transpose();
+            }
+        }
     // a node next to an edge (0.1 away) cannot keep 0.15 of thickness without meeting the bisector
     bool limitedNearEdge = false;
     for (std::size_t i = 0; i < s.numPoints(); ++i)
@@ -270,7 +281,8 @@ TEST(Layers, SlotNarrowerThanTwiceTheThicknessIsLimited)
     EXPECT_EQ(outerFull, outer);
 }
 
-// A thin plate 0.1 thick, fluid inside: facing walls 0.1 apart, T = 0.08 — limited everywhere.
+// A thin plate 0.1 thick, fluid inside: facing walls 0.1 apart, T = 0.08 — limited everywhere, the
+// tops of facing walls do not cross the mid-plane.
 TEST(Layers, ThinPlateInsideIsLimited)
 {
     const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
@@ -280,8 +292,14 @@ TEST(Layers, ThinPlateInsideIsLimited)
     o.thickness = 0.08;
     const LayerStack st = growLayers(s, g.sampler(), o);
     expectValid(st, 0.1, Side::In);
-    for (std::size_t i = 0; i < s.numPoints(); ++i)
-        EXPECT_LT(st.nodeThicknessRatio[i] * o.thickness, 0.05) << s.points[i].transpose();
+    // every node is limited, and the tops of the two facing walls stay on their side of z = 0.05
+    const std::size_t np = s.numPoints();
+    for (std::size_t i = 0; i < np; ++i) {
+        EXPECT_LT(st.nodeThicknessRatio[i], 1.0) << s.points[i].transpose();
+        const double z = s.points[i].z(), zt = st.points[5 * np + i].z();
+        if (z < 1e-12) EXPECT_LT(zt, 0.05) << s.points[i].transpose();
+        if (z > 0.1 - 1e-12) EXPECT_GT(zt, 0.05) << s.points[i].transpose();
+    }
 }
 
 // No-layer patch (the top of a box as an outlet): rim nodes slide on it, its faces stay on z = 1,
@@ -393,21 +411,37 @@ double worstInternalSkewness(const LayerStack& st)
 
 } // namespace
 
-// Thick layers inside a box: at the sharp edges the paths converge on the bisector planes and the
-// columns shear; every internal face between layer cells must stay within the skewness bound, and
-// without the bound the same input does exceed it (so the bound is what acts).
-TEST(Layers, InternalFacesWithinSkewnessBound)
+// Skewness of thin layers at a sharp edge does not depend on the layers: in the limit of cells much
+// thinner than the wall faces, the side quad on the edge (height ~t) is crossed by the line between
+// the two columns' centres (a third of the triangles' height H from the edge) at H/3 · |cos(θ/2)|
+// from the edge, and checkMesh normalises by 0.2 |d| = 0.2 · 2H/3 · sin(θ/2): for centres facing
+// each other across the edge skewness → 2.5 |cot(θ/2)| (less when they are staggered along it).
+// So a box's edges give at most 2.5, and the same inside (θ = 90°) as outside (θ = 270°). The
+// stage's reported worst value must equal an independent evaluation over the cells. With a bound
+// in the check loop that shrinking cannot reach, skewness alone shrinks no node below skewFloor
+// and never fails.
+TEST(Layers, InternalFaceSkewnessReportedAndBounded)
 {
     const Vec3 lo(0, 0, 0), hi(1, 1, 1);
     const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3::Constant(-0.3), Vec3::Constant(1.3), 0.02);
     const Surface s = voxelSurface(10, 10, 10, 0.1, lo, all(), true);
-    for (Side side : {Side::In, Side::Out}) {
-        LayerOptions o = opts(5, 0.0, 1.2, side);
-        o.thickness = 0.15;
-        o.maxSkewness = 1.0;
-        const LayerStack st = growLayers(s, g.sampler(), o);
-        expectValid(st, 1.0, side);
-        EXPECT_LE(worstInternalSkewness(st), 1.0 + 1e-9) << sideName(side);
-        EXPECT_GT(st.thicknessReached, 0.3) << sideName(side);
-    }
+    LayerOptions o = opts(5, 1e-4, 1.2, Side::In);
+    const LayerStack in = growLayers(s, g.sampler(), o);
+    expectValid(in, 1.0, Side::In);
+    const double wIn = worstInternalSkewness(in);
+    EXPECT_NEAR(in.worstSkewness, wIn, 1e-9 * wIn);
+    EXPECT_LE(wIn, 2.5 * 1.02);
+    EXPECT_EQ(in.skewFaces, 0u);
+    o.side = Side::Out;
+    const LayerStack out = growLayers(s, g.sampler(), o);
+    expectValid(out, 1.0, Side::Out);
+    EXPECT_NEAR(out.worstSkewness, worstInternalSkewness(out), 1e-9 * out.worstSkewness);
+    EXPECT_NEAR(out.worstSkewness, wIn, 0.05 * wIn); // |cot(θ/2)| equal for 90° and 270°
+    // the bound in the loop: 0.8 · the thin limit cannot be reached by shrinking; stops at skewFloor
+    o.side = Side::In;
+    o.maxSkewness = 0.8 * wIn;
+    const LayerStack b = growLayers(s, g.sampler(), o);
+    expectValid(b, 1.0, Side::In);
+    EXPECT_LT(b.minThicknessRatio, 1.0);
+    EXPECT_GE(b.minThicknessRatio, o.skewFloor - 1e-12);
 }
