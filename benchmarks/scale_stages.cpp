@@ -7,7 +7,7 @@
 // benchmarks/scale.py (issue #7) to get slopes of the field and layer stages up to 10 M triangles
 // without waiting for the core.
 //
-// usage: scale_stages SURFACE [--layers N] [--threads T] [--core MAXSIZE] [--no-self-intersections]
+// usage: scale_stages SURFACE [--layers N] [--threads T] [--core MAXSIZE [--no-size-metric]] [--no-self-intersections]
 // Prints one JSON object on stdout.
 #include "common/Log.h"
 #include "core/Core.h"
@@ -64,19 +64,20 @@ double cpuSeconds(int who)
 int main(int argc, char** argv)
 {
     if (argc < 2) {
-        std::cerr << "usage: scale_stages SURFACE [--layers N] [--threads T] [--core MAXSIZE] [--no-self-intersections]\n";
+        std::cerr << "usage: scale_stages SURFACE [--layers N] [--threads T] [--core MAXSIZE [--no-size-metric]] [--no-self-intersections]\n";
         return 2;
     }
     const std::string path = argv[1];
     int layers = 3, threads = 0;
     double coreMaxSize = 0;
-    bool selfIntersections = true;
+    bool selfIntersections = true, sizeMetric = true;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--layers" && i + 1 < argc) layers = std::stoi(argv[++i]);
         else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
         else if (a == "--core" && i + 1 < argc) coreMaxSize = std::stod(argv[++i]);
         else if (a == "--no-self-intersections") selfIntersections = false;
+        else if (a == "--no-size-metric") sizeMetric = false; // CoreOptions::sizeMetric: TetGen -q/-a only
         else {
             std::cerr << "scale_stages: unknown option " << a << "\n";
             return 2;
@@ -136,6 +137,7 @@ int main(int argc, char** argv)
         if (coreMaxSize > 0) {
             eiko::CoreOptions co;
             co.maxSize = coreMaxSize;
+            co.sizeMetric = sizeMetric;
             eiko::HybridMesh mesh;
             stage("core", [&] { mesh = eiko::buildHybridMesh(surface, stack, co); });
             j["cells"] = mesh.numCells();

@@ -10,6 +10,7 @@
 
 #include "common/Error.h"
 #include "common/Log.h"
+#include "surface/Primitives.h"
 
 #include <tetgen.h>
 
@@ -127,41 +128,14 @@ Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, doub
         }
         return blo + Vec3::Constant(0.5 * pad);
     }
-    // Sphere: subdivided icosahedron projected onto radius R.
+    // Sphere: an icosphere of radius R, subdivided until its edges are no longer than `size`.
     const double R = (0.5 + ff.padding) * diag;
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (auto& p : v) p.normalize();
-    auto edgeLen = [&]() { return R * (v[f[0][0]] - v[f[0][1]]).norm(); };
-    while (edgeLen() > size && f.size() < 2000000) {
-        std::unordered_map<std::uint64_t, int> mid;
-        auto midpoint = [&](int a, int b) {
-            const std::uint64_t k = (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
-            auto it = mid.find(k);
-            if (it != mid.end()) return it->second;
-            v.push_back((v[a] + v[b]).normalized());
-            mid.emplace(k, int(v.size()) - 1);
-            return int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> g;
-        g.reserve(f.size() * 4);
-        for (auto& tr : f) {
-            int ab = midpoint(tr[0], tr[1]), bc = midpoint(tr[1], tr[2]), ca = midpoint(tr[2], tr[0]);
-            g.push_back({tr[0], ab, ca});
-            g.push_back({tr[1], bc, ab});
-            g.push_back({tr[2], ca, bc});
-            g.push_back({ab, bc, ca});
-        }
-        f.swap(g);
-    }
+    Surface sphere = icosphere(0, R, c);
+    auto edgeLen = [&]() { return (sphere.points[sphere.faces[0][0]] - sphere.points[sphere.faces[0][1]]).norm(); };
+    for (int level = 1; edgeLen() > size && sphere.faces.size() < 2000000; ++level) sphere = icosphere(level, R, c);
     const auto base = static_cast<std::int32_t>(pts.size());
-    for (auto& p : v) pts.push_back(c + R * p);
-    for (auto& tr : f) tris.push_back({base + tr[0], base + tr[1], base + tr[2]});
+    pts.insert(pts.end(), sphere.points.begin(), sphere.points.end());
+    for (const auto& tr : sphere.faces) tris.push_back({base + tr[0], base + tr[1], base + tr[2]});
     // midway between the body's bounding sphere and the far field
     return c + Vec3(0.5 * (0.5 * diag + R * std::cos(std::asin(std::min(1.0, edgeLen() / R)))), 0, 0);
 }

@@ -4,6 +4,7 @@
 // angle of a triangle by Van Oosterom & Strackee 1983), self-intersections by exact predicates.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/SurfaceCheck.h"
+#include "surface/UnionFind.h"
 
 #include "common/Error.h"
 #include "surface/Predicates.h"
@@ -21,22 +22,6 @@ namespace {
 
 constexpr std::size_t kMaxWhere = 5; // locations quoted per problem
 constexpr double kPi = 3.14159265358979323846;
-
-struct UnionFind {
-    std::vector<std::int32_t> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    std::int32_t find(std::int32_t x)
-    {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    }
-    void unite(std::int32_t a, std::int32_t b)
-    {
-        a = find(a);
-        b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-};
 
 std::string fmt(const Vec3& p)
 {

@@ -1,6 +1,7 @@
 // eikomesh — point welding by a sorted cell grid and union-find.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Weld.h"
+#include "surface/UnionFind.h"
 
 #include <algorithm>
 #include <array>
@@ -10,25 +11,6 @@
 #include <vector>
 
 namespace eiko {
-namespace {
-
-struct UnionFind {
-    std::vector<std::int32_t> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    std::int32_t find(std::int32_t x)
-    {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    }
-    void unite(std::int32_t a, std::int32_t b)
-    {
-        a = find(a);
-        b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b); // root = lowest index
-    }
-};
-
-} // namespace
 
 std::size_t weldPoints(Surface& s, double tol)
 {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "surface/Surface.h"
+#include "surface/Primitives.h"
 
 #include <cmath>
 #include <map>
@@ -13,40 +14,7 @@ namespace eiko::test {
 /// Sphere of radius r about c: a subdivided icosahedron (20·4^level triangles), outward.
 inline Surface icosphere(double r, int level, const Vec3& c = Vec3::Zero())
 {
-    Surface s;
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    for (auto& p : P) p.normalize();
-    std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (int l = 0; l < level; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        auto m = [&](int a, int b) {
-            auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            P.push_back((P[std::size_t(a)] + P[std::size_t(b)]).normalized());
-            return mid[key] = int(P.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> G;
-        for (const auto& f : F) {
-            const int a = m(f[0], f[1]), b = m(f[1], f[2]), cc = m(f[2], f[0]);
-            G.push_back({f[0], a, cc});
-            G.push_back({f[1], b, a});
-            G.push_back({f[2], cc, b});
-            G.push_back({a, b, cc});
-        }
-        F.swap(G);
-    }
-    for (const auto& p : P) s.points.push_back(c + r * p);
-    for (const auto& f : F) s.faces.push_back({f[0], f[1], f[2], -1});
-    s.facePatch.assign(s.faces.size(), 0);
-    s.patchNames = {"sphere"};
-    s.source = "icosphere";
-    return s;
+    return eiko::icosphere(level, r, c, "sphere");
 }
 
 inline double sphereDistance(const Vec3& p, double r, const Vec3& c = Vec3::Zero()) { return (p - c).norm() - r; }

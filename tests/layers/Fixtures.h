@@ -6,6 +6,7 @@
 
 #include "layers/Layers.h"
 #include "surface/Surface.h"
+#include "surface/Primitives.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,43 +74,7 @@ struct GridField {
 };
 
 /// Icosphere of radius r (outward), `levels` midpoint subdivisions projected onto the sphere.
-inline Surface icosphere(double r, int levels)
-{
-    Surface s;
-    const double t = (1 + std::sqrt(5.0)) / 2;
-    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
-                                         {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-    for (auto& p : v) p.normalize();
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        auto m = [&](int a, int b) {
-            auto key = std::make_pair(std::min(a, b), std::max(a, b));
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back((v[a] + v[b]).normalized());
-            return mid[key] = int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> nf;
-        for (auto& q : f) {
-            const int a = m(q[0], q[1]), b = m(q[1], q[2]), c = m(q[2], q[0]);
-            nf.push_back({q[0], a, c});
-            nf.push_back({q[1], b, a});
-            nf.push_back({q[2], c, b});
-            nf.push_back({a, b, c});
-        }
-        f = nf;
-    }
-    for (auto& p : v) s.points.push_back(r * p);
-    for (auto& q : f) s.faces.push_back({q[0], q[1], q[2], -1});
-    s.facePatch.assign(s.faces.size(), 0);
-    s.patchNames = {"wall"};
-    s.source = "icosphere";
-    return s;
-}
+inline Surface icosphere(double r, int levels) { return eiko::icosphere(levels, r); }
 
 /// Boundary of a union of grid cells (cell (i,j,k) of size h at lo + h (i,j,k) is solid when
 /// solid(i,j,k)); outward quads, or triangles (each quad split along alternating diagonals).

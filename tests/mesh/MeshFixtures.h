@@ -5,6 +5,7 @@
 
 #include "layers/LayerStack.h"
 #include "surface/Surface.h"
+#include "surface/Primitives.h"
 
 #include <array>
 #include <cmath>
@@ -17,40 +18,7 @@ namespace eiko::test {
 /// Icosahedron subdivided `levels` times, projected on a sphere of radius r, outward triangles.
 inline Surface icosphere(int levels, double r = 1.0, const Vec3& centre = Vec3::Zero())
 {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (auto& p : v) p.normalize();
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        auto m = [&](int a, int b) {
-            auto k = std::minmax(a, b);
-            auto it = mid.find(k);
-            if (it != mid.end()) return it->second;
-            v.push_back((v[a] + v[b]).normalized());
-            return mid[k] = int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> g;
-        for (auto& tr : f) {
-            int ab = m(tr[0], tr[1]), bc = m(tr[1], tr[2]), ca = m(tr[2], tr[0]);
-            g.push_back({tr[0], ab, ca});
-            g.push_back({tr[1], bc, ab});
-            g.push_back({tr[2], ca, bc});
-            g.push_back({ab, bc, ca});
-        }
-        f.swap(g);
-    }
-    Surface s;
-    for (auto& p : v) s.points.push_back(centre + r * p);
-    for (auto& tr : f) s.faces.push_back({tr[0], tr[1], tr[2], -1});
-    s.facePatch.assign(s.faces.size(), 0);
-    s.patchNames = {"wall"};
-    s.source = "icosphere";
-    return s;
+    return eiko::icosphere(levels, r, centre);
 }
 
 /// Cube [0,a]^3 with n×n quads per side, outward; patch per side when `sixPatches`.

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/Primitives.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace eiko {
+
+Surface icosphere(int levels, double radius, const Vec3& centre, const std::string& patch)
+{
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (auto& p : v) p.normalize();
+    for (int l = 0; l < levels; ++l) {
+        std::unordered_map<std::uint64_t, int> mid;
+        auto midpoint = [&](int a, int b) {
+            const std::uint64_t k = (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
+            auto it = mid.find(k);
+            if (it != mid.end()) return it->second;
+            v.push_back((v[a] + v[b]).normalized());
+            mid.emplace(k, int(v.size()) - 1);
+            return int(v.size()) - 1;
+        };
+        std::vector<std::array<int, 3>> g;
+        g.reserve(f.size() * 4);
+        for (const auto& tr : f) {
+            const int ab = midpoint(tr[0], tr[1]), bc = midpoint(tr[1], tr[2]), ca = midpoint(tr[2], tr[0]);
+            g.push_back({tr[0], ab, ca});
+            g.push_back({tr[1], bc, ab});
+            g.push_back({tr[2], ca, bc});
+            g.push_back({ab, bc, ca});
+        }
+        f.swap(g);
+    }
+    Surface s;
+    s.points.reserve(v.size());
+    for (const auto& p : v) s.points.push_back(centre + radius * p);
+    s.faces.reserve(f.size());
+    for (const auto& tr : f) s.faces.push_back({tr[0], tr[1], tr[2], -1});
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {patch};
+    s.source = "icosphere";
+    return s;
+}
+
+} // namespace eiko

@@ -1,0 +1,19 @@
+// eikomesh — analytic primitive surfaces: the farfield sphere of the core stage, and the fixtures of
+// tests and benchmarks (one implementation for all of them).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "surface/Surface.h"
+
+#include <string>
+
+namespace eiko {
+
+/// Sphere of radius `radius` about `centre`: an icosahedron whose faces are split into four at the edge
+/// midpoints `levels` times, the new points projected onto the sphere (20·4^levels triangles), outward.
+/// One patch named `patch`. The first face's first edge shrinks by about half per level, so callers that
+/// need an edge length can read it off faces[0].
+Surface icosphere(int levels, double radius = 1.0, const Vec3& centre = Vec3::Zero(),
+                  const std::string& patch = "wall");
+
+} // namespace eiko
