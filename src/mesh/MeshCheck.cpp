@@ -115,6 +115,40 @@ std::string cellWhere(const HybridMesh& m, std::size_t c)
     return "cell " + std::to_string(c) + " (" + cellTypeName(m.cellType[c]) + ") at " + fmtPoint(cellCentroid(m, c));
 }
 
+/// Distance from p to the faces of `patch` of S (all faces when patch < 0); quads as two triangles.
+double distanceToSurface(const Surface& S, int patch, const Vec3& p)
+{
+    auto triDist = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+        // Ericson, Real-Time Collision Detection §5.1.5: closest point on a triangle.
+        const Vec3 ab = b - a, ac = c - a, ap = p - a;
+        const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+        if (d1 <= 0 && d2 <= 0) return (p - a).norm();
+        const Vec3 bp = p - b;
+        const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+        if (d3 >= 0 && d4 <= d3) return (p - b).norm();
+        const double vc = d1 * d4 - d3 * d2;
+        if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+        const Vec3 cp = p - c;
+        const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+        if (d6 >= 0 && d5 <= d6) return (p - c).norm();
+        const double vb = d5 * d2 - d1 * d6;
+        if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+        const double va = d3 * d6 - d5 * d4;
+        if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+            return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+        const double denom = 1.0 / (va + vb + vc);
+        return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+    };
+    double best = INFINITY;
+    for (std::size_t f = 0; f < S.numFaces(); ++f) {
+        if (patch >= 0 && S.facePatch[f] != patch) continue;
+        const auto& F = S.faces[f];
+        best = std::min(best, triDist(S.points[F[0]], S.points[F[1]], S.points[F[2]]));
+        if (Surface::isQuad(F)) best = std::min(best, triDist(S.points[F[0]], S.points[F[2]], S.points[F[3]]));
+    }
+    return best;
+}
+
 std::string faceWhere(const HybridMesh& m, const std::int32_t* v, int n)
 {
     Vec3 s = Vec3::Zero();
@@ -422,7 +456,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
     r.volumeError = r.expectedVolume != 0 ? std::abs(r.cellVolume - r.expectedVolume) / std::abs(r.expectedVolume)
                                           : (r.cellVolume == 0 ? 0.0 : INFINITY);
 
-    // --- boundary (without the far field) == input surface, vertex for vertex ----------------------
+    // --- boundary (without the far field) == input surface ------------------------------------------
     if (options.surface) {
         const Surface& S = *options.surface;
         struct VecHash {
@@ -438,6 +472,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
         for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
         std::unordered_map<FaceKey, int, FaceKeyHash> sfaces;
         for (const auto& F : S.faces) ++sfaces[sortedKey(F.data(), Surface::arity(F))];
+        std::vector<std::size_t> restitched; // boundary faces that are not input faces
         for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b) {
             if (b < mesh.boundaryPatch.size() && mesh.boundaryPatch[b] == farfield && farfield >= 0) continue;
             const auto& F = mesh.boundaryFaces[b];
@@ -451,22 +486,51 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
                 if (found) s[i] = it->second;
             }
             auto it = found ? sfaces.find(sortedKey(s, n)) : sfaces.end();
-            if (it == sfaces.end() || it->second <= 0) {
-                const bool okIdx = std::all_of(F.begin(), F.begin() + n, [&](std::int32_t x) { return x >= 0 && x < np; });
-                record(r.surfaceMismatch, "boundary face " + std::to_string(b) + " not on the surface" +
-                                              (okIdx ? ", at " + faceWhere(mesh, F.data(), n) : std::string()));
-            } else {
+            if (it != sfaces.end() && it->second > 0)
                 --it->second;
-            }
+            else
+                restitched.push_back(b);
         }
+        // Faces the layers re-stitched (prism side faces and shifted faces on patches without layers)
+        // are not input faces, but every one of their points must lie on the input surface (of the patch
+        // with the same name, when there is one), and together they must cover exactly the input faces
+        // left unmatched: equal area to a relative 1e-6 of the surface area.
+        const double tol = 1e-6 * S.diagonal();
+        double leftArea = 0, restitchedArea = 0;
+        std::size_t firstLeft = S.numFaces();
         for (std::size_t f = 0; f < S.numFaces(); ++f) {
             auto it = sfaces.find(sortedKey(S.faces[f].data(), Surface::arity(S.faces[f])));
             if (it != sfaces.end() && it->second > 0) {
                 --it->second;
-                record(r.surfaceMismatch, "surface face " + std::to_string(f) + " missing from the boundary, at " +
-                                              fmtPoint(S.faceCentroid(f)));
+                leftArea += S.faceArea(f);
+                firstLeft = std::min(firstLeft, f);
             }
         }
+        for (std::size_t b : restitched) {
+            const auto& F = mesh.boundaryFaces[b];
+            const int n = Surface::arity(F);
+            const bool okIdx = std::all_of(F.begin(), F.begin() + n, [&](std::int32_t x) { return x >= 0 && x < np; });
+            const int patch = b < mesh.boundaryPatch.size() && mesh.boundaryPatch[b] >= 0 &&
+                                      std::size_t(mesh.boundaryPatch[b]) < mesh.patchNames.size()
+                                  ? S.patchIndex(mesh.patchNames[mesh.boundaryPatch[b]])
+                                  : -1;
+            bool onSurface = okIdx;
+            for (int i = 0; i < n && onSurface; ++i) onSurface = distanceToSurface(S, patch, P[F[i]]) <= tol;
+            if (!onSurface) {
+                record(r.surfaceMismatch, "boundary face " + std::to_string(b) + " not on the surface" +
+                                              (okIdx ? ", at " + faceWhere(mesh, F.data(), n) : std::string()));
+                continue;
+            }
+            Vec3 a = Vec3::Zero();
+            for (int i = 1; i + 1 < n; ++i) a += (P[F[i]] - P[F[0]]).cross(P[F[i + 1]] - P[F[0]]);
+            restitchedArea += 0.5 * a.norm();
+        }
+        double area = 0;
+        for (std::size_t f = 0; f < S.numFaces(); ++f) area += S.faceArea(f);
+        if (std::abs(leftArea - restitchedArea) > 1e-6 * area)
+            record(r.surfaceMismatch, "the boundary covers " + std::to_string(restitchedArea) + " of the " + std::to_string(leftArea) +
+                                          " surface area not matched face for face (first such surface face " +
+                                          std::to_string(firstLeft) + ")");
     }
     return r;
 }

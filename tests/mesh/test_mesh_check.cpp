@@ -155,7 +155,37 @@ TEST(MeshCheck, SurfaceComparison)
     o.surface = &other;
     const MeshCheckReport r = checkMesh(m, o);
     EXPECT_FALSE(r.ok());
-    EXPECT_EQ(r.surfaceMismatch.count, 2 * s.numFaces());
+    // every boundary face is off the surface, and the area left unmatched is reported once
+    EXPECT_EQ(r.surfaceMismatch.count, s.numFaces() + 1);
+}
+
+// A boundary triangulated differently from the input surface (as the layers re-stitch the patches that
+// get no layers) is still "the input surface" when every point lies on it and the areas agree.
+TEST(MeshCheck, SurfaceComparisonAcceptsARetriangulatedPatch)
+{
+    const Surface quads = test::quadCube(2);
+    Surface tris = quads;
+    tris.faces.clear();
+    tris.facePatch.clear();
+    for (std::size_t f = 0; f < quads.numFaces(); ++f) {
+        const auto& q = quads.faces[f];
+        tris.faces.push_back({q[0], q[1], q[2], -1});
+        tris.faces.push_back({q[0], q[2], q[3], -1});
+        tris.facePatch.insert(tris.facePatch.end(), 2, quads.facePatch[f]);
+    }
+    const HybridMesh m = buildHybridMesh(tris, noLayers(tris, false), CoreOptions{});
+    MeshCheckOptions o;
+    o.surface = &quads;
+    const MeshCheckReport ok = checkMesh(m, o);
+    EXPECT_TRUE(ok.ok()) << ok.text();
+
+    // the same mesh against a surface with one point pushed out: the faces around it are off the surface
+    Surface moved = quads;
+    moved.points[0] += Vec3(-0.01, -0.01, -0.01);
+    o.surface = &moved;
+    const MeshCheckReport bad = checkMesh(m, o);
+    EXPECT_FALSE(bad.ok());
+    EXPECT_GT(bad.surfaceMismatch.count, 0u);
 }
 
 TEST(MeshCheck, JsonAndTextNameTheFailures)
