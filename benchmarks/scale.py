@@ -164,7 +164,7 @@ def stages_table(rs):
     st = ['surface', 'field', 'layers', 'core']
     print('| input | threads | triangles | ' + ' | '.join(f'{s} wall / cpu s' for s in st) + ' | ' +
           ' | '.join(f'{s} peak MiB' for s in st) + ' | field MiB | B/voxel | B/tri | prisms | tets |')
-    print('|---|' + '---:|' * (4 + 2 * len(st) + 4))
+    print('|---|' + '---:|' * (2 + 2 * len(st) + 5))
     for r in rs:
         if r.get('status') != 'ok':
             print(f"| {r['input']} | {r['threads']} | {r.get('triangles')} | {r['status']} {r.get('error', '')} "

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Log.h"
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include <sys/resource.h>
 
 namespace eiko {
 
@@ -24,6 +27,7 @@ void logWarning(const std::string& msg) { std::cerr << "eikomesh: warning: " << 
 
 std::size_t peakRssBytes()
 {
+    std::size_t self = 0;
     std::ifstream in("/proc/self/status");
     std::string line;
     while (std::getline(in, line)) {
@@ -31,10 +35,14 @@ std::size_t peakRssBytes()
             std::istringstream s(line.substr(6));
             std::size_t kb = 0;
             s >> kb;
-            return kb * 1024;
+            self = kb * 1024;
+            break;
         }
     }
-    return 0;
+    // TetGen runs in a child process (src/core): its peak counts too.
+    rusage children{};
+    getrusage(RUSAGE_CHILDREN, &children);
+    return std::max(self, static_cast<std::size_t>(children.ru_maxrss) * 1024);
 }
 
 } // namespace eiko

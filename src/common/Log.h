@@ -14,7 +14,8 @@ void logInfo(const std::string& msg);
 /// Always printed.
 void logWarning(const std::string& msg);
 
-/// Peak resident set size of this process so far, bytes (from /proc/self/status VmHWM).
+/// Peak resident set size so far, bytes: this process (/proc/self/status VmHWM) or, if larger, the
+/// largest of its finished child processes (getrusage RUSAGE_CHILDREN).
 std::size_t peakRssBytes();
 
 class Stopwatch {
