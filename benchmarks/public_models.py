@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""Issue #5's table: `eikomesh mesh` with its defaults on every watertight model of ../shared/data, then
+`eikomesh check` and OpenFOAM's checkMesh on the polyMesh it wrote. Prints a Markdown table.
+
+usage: benchmarks/public_models.py [--eikomesh build/eikomesh] [--shared ../shared/data] [--work DIR]
+                                   [--timeout 600] [--extra "--layers 5"] [--only a.off,b.stl]
+"""
+import argparse, glob, json, os, re, shutil, subprocess, sys, tempfile, time
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(here)
+SYSTEM = {
+    'controlDict': 'application simpleFoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\nendTime 1;\n'
+                   'deltaT 1;\nwriteControl timeStep;\nwriteInterval 1;\n',
+    'fvSchemes': 'ddtSchemes{default steadyState;}\ngradSchemes{default Gauss linear;}\ndivSchemes{default none;}\n'
+                 'laplacianSchemes{default Gauss linear corrected;}\ninterpolationSchemes{default linear;}\n'
+                 'snGradSchemes{default corrected;}\n',
+    'fvSolution': '',
+}
+HEADER = 'FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object %s;\n}\n'
+
+
+def checkmesh(case):
+    sysdir = os.path.join(case, 'system')
+    os.makedirs(sysdir, exist_ok=True)
+    for name, body in SYSTEM.items():
+        path = os.path.join(sysdir, name)
+        if not os.path.exists(path):
+            with open(path, 'w') as f:
+                f.write(HEADER % name + body)
+    rc = 'source /usr/share/openfoam/etc/bashrc >/dev/null 2>&1; checkMesh -case ' + case
+    p = subprocess.run(['bash', '-c', rc], capture_output=True, text=True)
+    out = p.stdout
+    if 'Mesh OK' in out:
+        return 'Mesh OK'
+    failed = re.findall(r'\*\*\*([^\n]*)', out)
+    m = re.search(r'Failed (\d+) mesh checks', out)
+    return ('Failed %s: ' % (m.group(1) if m else '?')) + '; '.join(x.strip()[:70] for x in failed[:2])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
+    ap.add_argument('--shared', default=os.path.join(root, '..', 'shared', 'data'))
+    ap.add_argument('--work', default=None)
+    ap.add_argument('--timeout', type=float, default=600)
+    ap.add_argument('--extra', default='')
+    ap.add_argument('--only', default='')
+    a = ap.parse_args()
+    work = a.work or tempfile.mkdtemp(prefix='eiko_models_')
+    models = sorted(glob.glob(os.path.join(a.shared, '*.*')))
+    models = [m for m in models if os.path.splitext(m)[1].lower() in ('.stl', '.off', '.obj', '.ply')]
+    if a.only:
+        models = [m for m in models if os.path.basename(m) in a.only.split(',')]
+    print('| model | cells | prisms | tets | pyramids | wall faces at full thickness / thickness reached '
+          '| time (s), TetGen share | eikomesh check | checkMesh |')
+    print('|---|---:|---:|---:|---:|---|---|---|---|')
+    for m in models:
+        name = os.path.splitext(os.path.basename(m))[0]
+        case = os.path.join(work, name)
+        shutil.rmtree(case, ignore_errors=True)
+        t0 = time.time()
+        try:
+            p = subprocess.run([a.eikomesh, 'mesh', m, '-o', case, '--json', '-q'] + a.extra.split(),
+                               capture_output=True, text=True, timeout=a.timeout)
+        except subprocess.TimeoutExpired:
+            print(f'| {name} | timed out after {a.timeout:.0f} s | | | | | | | |', flush=True)
+            continue
+        if p.returncode:
+            err = p.stderr.strip().splitlines()
+            err = [l for l in err if 'error' in l or 'failed' in l] or err
+            print(f'| {name} | exit {p.returncode}: {err[-1][:160] if err else ""} | | | | | | | |', flush=True)
+            continue
+        j = json.loads(p.stdout)
+        c = j['cells']
+        t = j['timings']
+        share = t.get('core (TetGen alone)', 0) / max(t['total'], 1e-9)
+        vtu = os.path.join(work, name + '.vtu')
+        subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + a.extra.split(), capture_output=True)
+        chk = subprocess.run([a.eikomesh, 'check', vtu, '--surface', m, '-q'], capture_output=True, text=True)
+        verdict = 'ok' if chk.returncode == 0 else 'FAIL: ' + ' '.join(
+            l.strip() for l in chk.stdout.splitlines() if l.strip().startswith('FAIL'))[:100]
+        lay = j['layers']
+        print(f"| {name} | {c['total']} | {c['prism']} | {c['tet']} | {c['pyramid']} | "
+              f"{100 * lay['wall_faces_full_thickness']:.1f} % / {100 * lay['thickness_reached']:.1f} % | "
+              f"{t['total']:.1f}, {100 * share:.0f} % | {verdict} | {checkmesh(case)} |", flush=True)
+    print(f'\n(work directory: {work})', file=sys.stderr)
+
+
+if __name__ == '__main__':
+    main()
