@@ -46,12 +46,14 @@ def main():
     ap.add_argument('--timeout', type=float, default=600)
     ap.add_argument('--extra', default='')
     ap.add_argument('--only', default='')
+    ap.add_argument('--skip', default='', help='models to leave out, e.g. NACA0012.obj (TetGen needs ~9 min)')
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix='eiko_models_')
     models = sorted(glob.glob(os.path.join(a.shared, '*.*')))
     models = [m for m in models if os.path.splitext(m)[1].lower() in ('.stl', '.off', '.obj', '.ply')]
     if a.only:
         models = [m for m in models if os.path.basename(m) in a.only.split(',')]
+    models = [m for m in models if os.path.basename(m) not in a.skip.split(',')]
     print('| model | cells | prisms | tets | pyramids | wall faces at full thickness / thickness reached '
           '| time (s), TetGen share | eikomesh check | checkMesh |')
     print('|---|---:|---:|---:|---:|---|---|---|---|')
@@ -76,7 +78,11 @@ def main():
         t = j['timings']
         share = t.get('core (TetGen alone)', 0) / max(t['total'], 1e-9)
         vtu = os.path.join(work, name + '.vtu')
-        subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + a.extra.split(), capture_output=True)
+        try:
+            subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + a.extra.split(), capture_output=True,
+                           timeout=a.timeout)
+        except subprocess.TimeoutExpired:
+            pass
         chk = subprocess.run([a.eikomesh, 'check', vtu, '--surface', m, '-q'], capture_output=True, text=True)
         verdict = 'ok' if chk.returncode == 0 else 'FAIL: ' + ' '.join(
             l.strip() for l in chk.stdout.splitlines() if l.strip().startswith('FAIL'))[:100]
