@@ -65,21 +65,6 @@ std::string num(double v)
     return b;
 }
 
-std::string xmlEscape(const std::string& s)
-{
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-        case '&': o += "&amp;"; break;
-        case '<': o += "&lt;"; break;
-        case '>': o += "&gt;"; break;
-        case '"': o += "&quot;"; break;
-        default: o += c;
-        }
-    }
-    return o;
-}
-
 /// Round "nice" length (1, 2 or 5 times a power of ten) not above x.
 double niceLength(double x)
 {
@@ -91,6 +76,22 @@ double niceLength(double x)
 }
 
 } // namespace
+
+std::string xmlEscape(const std::string& s)
+{
+    std::string o;
+    o.reserve(s.size());
+    for (char c : s) {
+        switch (c) {
+        case '&': o += "&amp;"; break;
+        case '<': o += "&lt;"; break;
+        case '>': o += "&gt;"; break;
+        case '"': o += "&quot;"; break;
+        default: o += c;
+        }
+    }
+    return o;
+}
 
 void cutPlaneBasis(const Vec3& normal, const Vec3& horizontal, Vec3& u, Vec3& v)
 {

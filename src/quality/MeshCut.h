@@ -65,4 +65,7 @@ std::string meshCutSvg(const HybridMesh& mesh, const Vec3& point, const Vec3& no
 /// yellow-green; the core is light grey. `layers` = number of layers in the mesh.
 std::string regionColour(Region region, int layers);
 
+/// `s` with & < > " escaped for XML text and attribute values (SVG, XHTML).
+std::string xmlEscape(const std::string& s);
+
 } // namespace eiko

@@ -19,22 +19,6 @@ namespace eiko {
 
 namespace {
 
-std::string esc(const std::string& s)
-{
-    std::string o;
-    o.reserve(s.size());
-    for (char c : s) {
-        switch (c) {
-        case '&': o += "&amp;"; break;
-        case '<': o += "&lt;"; break;
-        case '>': o += "&gt;"; break;
-        case '"': o += "&quot;"; break;
-        default: o += c;
-        }
-    }
-    return o;
-}
-
 std::string fmtg(double v, int prec = 5)
 {
     if (!std::isfinite(v)) return "-";
@@ -90,7 +74,7 @@ std::string barChart(const std::vector<std::string>& labels, const std::vector<s
             const double x = left + g * gw + 0.1 * gw + k * bw;
             s << "<rect x=\"" << fmtf(x, 1) << "\" y=\"" << fmtf(top + plotH - h, 1) << "\" width=\""
               << fmtf(std::max(1.0, bw - 1), 1) << "\" height=\"" << fmtf(h, 1) << "\" fill=\"" << colours[k % colours.size()]
-              << "\"><title>" << esc(seriesNames[k]) << ", " << esc(labels[g]) << ": " << fmtg(v, 10)
+              << "\"><title>" << xmlEscape(seriesNames[k]) << ", " << xmlEscape(labels[g]) << ": " << fmtg(v, 10)
               << "</title></rect>\n";
             if (v > 0)
                 s << "<text x=\"" << fmtf(x + 0.5 * bw, 1) << "\" y=\"" << fmtf(top + plotH - h - 3, 1)
@@ -101,22 +85,22 @@ std::string barChart(const std::vector<std::string>& labels, const std::vector<s
         const std::size_t nl = lab.find('\n');
         const double cx = left + (g + 0.5) * gw;
         s << "<text x=\"" << fmtf(cx, 1) << "\" y=\"" << top + plotH + 14 << "\" text-anchor=\"middle\">"
-          << esc(lab.substr(0, nl)) << "</text>\n";
+          << xmlEscape(lab.substr(0, nl)) << "</text>\n";
         if (nl != std::string::npos)
             s << "<text x=\"" << fmtf(cx, 1) << "\" y=\"" << top + plotH + 27
-              << "\" text-anchor=\"middle\" font-size=\"9\">" << esc(lab.substr(nl + 1)) << "</text>\n";
+              << "\" text-anchor=\"middle\" font-size=\"9\">" << xmlEscape(lab.substr(nl + 1)) << "</text>\n";
     }
     s << "<line x1=\"" << left << "\" y1=\"" << top + plotH << "\" x2=\"" << W - right << "\" y2=\"" << top + plotH
       << "\" stroke=\"black\"/>\n";
     s << "<text x=\"" << left + plotW / 2 << "\" y=\"" << H - 22 << "\" text-anchor=\"middle\" font-size=\"12\">"
-      << esc(xTitle) << "</text>\n";
+      << xmlEscape(xTitle) << "</text>\n";
     s << "<text x=\"14\" y=\"" << top + plotH / 2 << "\" transform=\"rotate(-90 14 " << top + plotH / 2
       << ")\" text-anchor=\"middle\" font-size=\"12\">cells</text>\n";
     int lx = left;
     for (std::size_t k = 0; k < ns; ++k) {
         s << "<rect x=\"" << lx << "\" y=\"" << H - 14 << "\" width=\"10\" height=\"10\" fill=\""
           << colours[k % colours.size()] << "\"/><text x=\"" << lx + 14 << "\" y=\"" << H - 5 << "\">"
-          << esc(seriesNames[k]) << "</text>\n";
+          << xmlEscape(seriesNames[k]) << "</text>\n";
         lx += 24 + 7 * int(seriesNames[k].size());
     }
     s << "<text x=\"" << left << "\" y=\"16\" font-size=\"12\">cells per bin</text>\n";
@@ -181,21 +165,21 @@ std::string reportHtml(const ReportInput& in)
 
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n"
-      << "<title>" << esc(in.title) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n";
-    h << "<h1>" << esc(in.title.empty() ? "eikomesh report" : in.title) << "</h1>\n";
+      << "<title>" << xmlEscape(in.title) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n";
+    h << "<h1>" << xmlEscape(in.title.empty() ? "eikomesh report" : in.title) << "</h1>\n";
     h << "<p class=\"note\">eikomesh " << EIKO_VERSION
       << " hybrid prism/tetrahedral mesh. Quality measures as in Wang &amp; Murgie, <i>Hybrid Mesh Generation for "
          "Viscous Flow Simulation</i>, IMR 2006 (Tables 1-4).</p>\n";
 
     // --- summary --------------------------------------------------------------------------------
     h << "<h2>Summary</h2>\n<table>\n";
-    for (const auto& [k, v] : in.summary) h << "<tr><td class=\"k\">" << esc(k) << "</td><td class=\"k\">" << esc(v) << "</td></tr>\n";
+    for (const auto& [k, v] : in.summary) h << "<tr><td class=\"k\">" << xmlEscape(k) << "</td><td class=\"k\">" << xmlEscape(v) << "</td></tr>\n";
     if (m) {
         std::map<CellType, std::size_t> types;
         for (CellType t : m->cellType) ++types[t];
         std::string s;
         for (const auto& [t, n] : types) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + cellTypeName(t);
-        h << "<tr><td class=\"k\">cells by type</td><td class=\"k\">" << esc(s.empty() ? "none" : s) << "</td></tr>\n";
+        h << "<tr><td class=\"k\">cells by type</td><td class=\"k\">" << xmlEscape(s.empty() ? "none" : s) << "</td></tr>\n";
     }
     h << "</table>\n";
 
@@ -272,7 +256,7 @@ std::string reportHtml(const ReportInput& in)
         h << "<table>\n<tr><th>region</th><th>cells</th><th>min volume</th><th>max volume</th><th>mean</th>"
              "<th>non-positive</th></tr>\n";
         auto row = [&](const std::string& name, const Stats& s) {
-            h << "<tr><td class=\"k\">" << esc(name) << "</td><td>" << s.n << "</td><td>" << fmtg(s.min) << "</td><td>"
+            h << "<tr><td class=\"k\">" << xmlEscape(name) << "</td><td>" << s.n << "</td><td>" << fmtg(s.min) << "</td><td>"
               << fmtg(s.max) << "</td><td>" << fmtg(s.mean()) << "</td><td" << (s.nonPositive ? " class=\"bad\"" : "")
               << ">" << s.nonPositive << "</td></tr>\n";
         };
@@ -364,7 +348,7 @@ std::string reportHtml(const ReportInput& in)
 
     // --- paper's tables, timings --------------------------------------------------------------------------
     if (!in.tablesText.empty())
-        h << "<h2>Tables 1-4 (as printed by eikomesh)</h2>\n<pre>" << esc(in.tablesText) << "</pre>\n";
+        h << "<h2>Tables 1-4 (as printed by eikomesh)</h2>\n<pre>" << xmlEscape(in.tablesText) << "</pre>\n";
     if (!in.timings.empty()) {
         double total = 0, mx = 0;
         for (const auto& t : in.timings) {
@@ -373,7 +357,7 @@ std::string reportHtml(const ReportInput& in)
         }
         h << "<h2>Timings</h2>\n<table>\n<tr><th>stage</th><th>seconds</th><th>%</th><th></th></tr>\n";
         for (const auto& [k, v] : in.timings)
-            h << "<tr><td class=\"k\">" << esc(k) << "</td><td>" << fmtf(v, 3) << "</td><td>"
+            h << "<tr><td class=\"k\">" << xmlEscape(k) << "</td><td>" << fmtf(v, 3) << "</td><td>"
               << (total > 0 ? fmtf(100 * v / total, 1) : "-") << "</td><td class=\"k\" style=\"width:220px\"><div class=\"bar\" style=\"width:"
               << (mx > 0 ? fmtf(100 * v / mx, 1) : "0") << "%\"></div></td></tr>\n";
         h << "<tr><th class=\"k\">total</th><th>" << fmtf(total, 3) << "</th><th></th><th></th></tr>\n</table>\n";
