@@ -53,7 +53,7 @@ void applyConfig(CLI::App* cmd, const std::string& path)
     for (auto it = j.begin(); it != j.end(); ++it) {
         CLI::Option* opt = nullptr;
         try {
-            opt = cmd->get_option(it.key() == "surface" || it.key() == "output" ? it.key() : "--" + it.key());
+            opt = cmd->get_option(it.key() == "surface" ? it.key() : "--" + it.key());
         } catch (const CLI::OptionNotFound&) {
             throw InputError(path, "unknown option '" + it.key() + "' (see eikomesh mesh --help)");
         }

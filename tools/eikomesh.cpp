@@ -26,7 +26,8 @@ CLI::App* addCommand(CLI::App& app, const std::string& name, const std::string& 
                      std::function<int()> run)
 {
     CLI::App* sub = app.add_subcommand(name, description);
-    sub->add_flag("-q,--quiet", globals().quiet, "no progress messages on stderr");
+    sub->add_flag_callback("-q,--quiet", []() { globals().quiet = true; setQuiet(true); },
+                           "no progress messages on stderr");
     sub->callback([run]() { gExit = run(); });
     return sub;
 }
@@ -41,8 +42,8 @@ int main(int argc, char** argv)
                  "(Wang & Murgie, IMR 2006: fast-sweeping distance field, RK4 marching, TetGen core)"};
     app.set_version_flag("--version", "eikomesh " EIKO_VERSION);
     app.require_subcommand(1);
-    app.add_flag("-q,--quiet", cli::globals().quiet, "no progress messages on stderr");
-    app.parse_complete_callback([]() { setQuiet(cli::globals().quiet); });
+    app.add_flag_callback("-q,--quiet", []() { cli::globals().quiet = true; setQuiet(true); },
+                          "no progress messages on stderr");
     app.footer("Exit codes: 0 ok, 1 bad input, 2 usage error, 3 meshing failed.");
 
     cli::registerInfo(app);
