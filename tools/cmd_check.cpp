@@ -6,6 +6,7 @@
 #include "io/MeshIO.h"
 #include "io/SurfaceIO.h"
 #include "mesh/MeshCheck.h"
+#include "surface/SurfaceCheck.h"
 
 namespace eiko::cli {
 
@@ -28,6 +29,9 @@ void registerCheck(CLI::App& app)
                                    o.volumeTolerance = a->tolerance;
                                    if (!a->surface.empty()) {
                                        surface = readSurface(a->surface);
+                                       // a shell stored inside out (simpleCar.stl's body) still
+                                       // encloses its volume: orient every shell outward first
+                                       fixOrientation(surface);
                                        o.surface = &surface;
                                    }
                                    const MeshCheckReport r = checkMesh(mesh, o);
