@@ -11,6 +11,7 @@
 #include "quality/Report.h"
 #include "surface/SurfaceCheck.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -127,7 +128,18 @@ int runMesh(const MeshArgs& a)
     lo.growth = a.growth;
     lo.thickness = a.thickness;
     lo.firstHeight = a.firstHeight;
-    if (lo.firstHeight <= 0 && lo.thickness <= 0) lo.firstHeight = 5e-4 * diag;
+    if (lo.firstHeight <= 0 && lo.thickness <= 0) {
+        // Without a first height from y+, take 5e-4 of the diagonal, but no thinner than 1/500 of the
+        // longest surface edge: OpenFOAM's checkMesh fails cells whose aspect ratio (~ edge / 2 h) > 1000.
+        double longest = 0;
+        for (std::size_t f = 0; f < surface.numFaces(); ++f) {
+            const Surface::Face& q = surface.faces[f];
+            const int n = Surface::arity(q);
+            for (int i = 0; i < n; ++i)
+                longest = std::max(longest, (surface.points[q[i]] - surface.points[q[(i + 1) % n]]).norm());
+        }
+        lo.firstHeight = std::max(5e-4 * diag, longest / 500);
+    }
     lo.side = side;
     lo.noLayers = a.noLayers;
     lo.threads = a.threads;
@@ -305,7 +317,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--first-height", a->firstHeight,
-                    "first layer height h1 (default 5e-4 x bounding-box diagonal)")
+                    "first layer height h1 (default: 5e-4 x bounding-box diagonal, at least 1/500 of the longest surface edge)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
         ->check(CLI::Range(0.5, 10.0))
