@@ -2,7 +2,8 @@
 // the time per stage and TetGen's share. Used by the integration tests (tests/integration/) and as
 // the core stage's timing benchmark.
 //   core_fill SURFACE OUT [--farfield box|sphere] [--padding P] [--max-size H] [--format F] [--json]
-//             [--no-metric] [--extrude d1,d2,...]
+//             [--no-metric] [--growth G] [--verbose] [--extrude d1,d2,...]
+// --growth: the core size field's growth rate (CoreOptions::growthRate); --verbose: TetGen's own output.
 // --extrude: hand-made prism layers at the given distances along the area-weighted vertex normals
 // (valid for smooth convex bodies only, e.g. a sphere): prisms + tets without the layers stage, for
 // testing writers and checkers independently of it.
@@ -92,6 +93,8 @@ int main(int argc, char** argv)
             else if (a == "--format") format = next();
             else if (a == "--json") json = true;
             else if (a == "--no-metric") co.sizeMetric = false;
+            else if (a == "--growth") co.growthRate = std::stod(next());
+            else if (a == "--verbose") co.verbose = true;
             else if (a == "--extrude") {
                 std::string list = next();
                 for (std::size_t p = 0; p < list.size();) {

@@ -9,6 +9,7 @@
 #include "core/Core.h"
 
 #include "common/Error.h"
+#include "core/SizeField.h"
 #include "common/Log.h"
 #include "surface/Primitives.h"
 
@@ -206,11 +207,45 @@ template <class T> bool readAll(int fd, T* data, std::size_t n)
     return true;
 }
 
-/// Runs tetrahedralize(switches, in) in a forked child process and brings the result back through
-/// a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error paths
-/// then crash in its destructor (a double free), which must not take eikomesh down. Falls back to
-/// an in-process call when fork() is unavailable.
-TetOutput runTetgen(const std::string& switches, tetgenio& in)
+/// tetrahedralize(switches, in, out), with a background mesh for -m when `bg` is given: the
+/// Delaunay tetrahedralization of bg's points (TetGen without -p), carrying bg's sizes as its
+/// pointmtrlist. TetGen then locates every point of the mesh in it (the PLC points are vertices of
+/// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
+/// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
+/// insertpoint() with assignmeshsize). Throws int like TetGen.
+void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
+{
+    if (!bg) {
+        tetrahedralize(&switches[0], &in, &out);
+        return;
+    }
+    const std::size_t n = bg->points.size();
+    tetgenio bgIn, bgMesh;
+    bgIn.firstnumber = 0;
+    bgIn.numberofpoints = static_cast<int>(n);
+    bgIn.pointlist = new REAL[3 * n];
+    for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) bgIn.pointlist[3 * i + k] = bg->points[i][k];
+    char delaunay[] = "Q";
+    tetrahedralize(delaunay, &bgIn, &bgMesh);
+    if (bgMesh.numberofpoints != static_cast<int>(n) || bgMesh.numberoftetrahedra <= 0) throw 2;
+    // Only the tets are needed; hull faces would become subfaces of the background mesh.
+    delete[] bgMesh.trifacelist;
+    bgMesh.trifacelist = nullptr;
+    delete[] bgMesh.trifacemarkerlist;
+    bgMesh.trifacemarkerlist = nullptr;
+    bgMesh.numberoftrifaces = 0;
+    bgMesh.numberofpointmtrs = 1;
+    bgMesh.pointmtrlist = new REAL[n];
+    for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
+    tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
+}
+
+/// Runs tetrahedralizeWith(switches, in, bg) in a forked child process and brings the result back
+/// through a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error
+/// paths then crash in its destructor (a double free), which must not take eikomesh down. Falls
+/// back to an in-process call when fork() is unavailable.
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
 {
     TetOutput r;
     std::string sw = switches;
@@ -221,7 +256,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in)
     if (pid < 0) {
         tetgenio out;
         try {
-            tetrahedralize(&sw[0], &in, &out);
+            tetrahedralizeWith(sw, in, out, bg);
             copyOut(out, r);
         } catch (int code) {
             r.status = code > 0 ? code : 2;
@@ -234,7 +269,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in)
         std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
-            tetrahedralize(&sw[0], &in, &out);
+            tetrahedralizeWith(sw, in, out, bg);
             copyOut(out, r);
         } catch (int code) {
             head[0] = code > 0 ? code : 2;
@@ -433,17 +468,41 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
         addFarfield(options.farfield, lo, hi, ffSize, pts, tris);
         farfieldPatch = patchOf("farfield");
-        // Far-field size limited by the growth rate from the nearest body sizes (h + (g-1)·d),
-        // so that the size field grows smoothly rather than jumping.
-        const double g = std::max(1.0, options.growthRate);
-        for (std::size_t i = numBodyPoints; i < pts.size(); ++i) {
-            double h = ffSize;
-            for (std::size_t j = 0; j < numBodyPoints; j += std::max<std::size_t>(1, numBodyPoints / 4096))
-                h = std::min(h, size[j] + (g - 1.0) * (pts[i] - pts[j]).norm());
-            size.push_back(std::max(h, 1e-12));
-        }
     }
     for (auto& s : size) s = std::min(std::max(s, 1e-300), maxSize);
+
+    // Sizing (-m): the graded field h(x) = min(maxSize, min_s h_s + (g − 1)·|x − s|) over the body's
+    // core-surface points s (SizeField.h), given to TetGen as a background mesh. Without one TetGen
+    // interpolates the sizes of the PLC points linearly over tets that span the core from wall to
+    // wall, so the whole interior gets the walls' edge length and never grows towards maxSize.
+    // The far-field points take the field (at most their own triangle size) and are sources too.
+    // The cap: TetGen splits a tet whose circumradius exceeds the size at any of its vertices
+    // (tetgen.cxx checktet4split()) and no edge is longer than the circumdiameter, so a cap of
+    // 0.75 maxSize keeps every refined tet's edges within 1.5 maxSize; the volume bound (-a, a
+    // regular tet of edge maxSize) keeps the typical edge there near maxSize.
+    BackgroundPoints background;
+    if (options.sizeMetric) {
+        Stopwatch sizing;
+        const double cap = 0.75 * maxSize;
+        for (auto& s : size) s = std::min(s, cap);
+        Vec3 plo = pts[0], phi = pts[0];
+        for (const auto& p : pts) plo = plo.cwiseMin(p), phi = phi.cwiseMax(p);
+        if (external) {
+            const GradedSizeField bodyField(std::vector<Vec3>(pts.begin(), pts.begin() + numBodyPoints), size,
+                                            options.growthRate, cap);
+            const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
+            for (std::size_t i = numBodyPoints; i < pts.size(); ++i)
+                size.push_back(std::max(std::min(ffSize, bodyField(pts[i])), 1e-300));
+        }
+        background = backgroundPoints(GradedSizeField(pts, size, options.growthRate, cap), plo, phi);
+        for (std::size_t i = 0; i < pts.size(); ++i) size[i] = background.size[i];
+        if (options.verbose)
+            logInfo("core fill: graded size field, " + std::to_string(background.points.size() - pts.size()) +
+                    " octree points + " + std::to_string(pts.size()) + " surface points in the background mesh (" +
+                    std::to_string(sizing.seconds()) + " s)");
+    } else {
+        size.resize(pts.size(), maxSize);
+    }
 
     tetgenio in;
     in.firstnumber = 0;
@@ -478,7 +537,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    const TetOutput out = runTetgen(switches, in);
+    const TetOutput out = runTetgen(switches, in, options.sizeMetric ? &background : nullptr);
     if (out.status != 0) {
         const int code = out.status;
         std::string msg = "core fill (TetGen) failed: " +

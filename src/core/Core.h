@@ -32,10 +32,11 @@ struct CoreOptions {
     double maxSize = 0;        ///< max tet edge length in the core; 0 = derived from the surface
     double radiusEdge = 1.5;   ///< TetGen -q radius-edge bound
     double minDihedral = 10;   ///< TetGen -q dihedral bound (degrees)
-    double growthRate = 1.3;   ///< size grows from the top layer's local edge length to maxSize
+    double growthRate = 1.3;   ///< size grows from the top layer's local edge length to maxSize (≥ 1.05)
     FarfieldOptions farfield;
-    /// TetGen -m: target size at each core-surface point = its mean edge length (far field: grown from
-    /// the body by growthRate); TetGen interpolates it linearly. false: quality + maxSize bound only.
+    /// TetGen -m with a background mesh: the graded size field h(x) = min(maxSize, min over core-surface
+    /// points s of h_s + (growthRate − 1)·|x − s|), h_s = mean edge length at s (core/SizeField.h).
+    /// false: quality + maxSize volume bound only.
     bool sizeMetric = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
@@ -50,8 +51,10 @@ LayerStack noLayers(const Surface& surface, bool external);
 /// size bounds, and assemble ONE conforming HybridMesh: layer cells + tets, shared node numbering,
 /// boundary faces with patch names (walls, no-layer patches, "farfield"), regions (layer k / core).
 /// Quad faces of the core surface (tops of hex layers) get a pyramid each, whose four triangles
-/// face TetGen. Sizing: TetGen -m metric = local edge length at the surface points and maxSize at
-/// the far field, with a volume bound from maxSize. External flow: the far field is added and
+/// face TetGen. Sizing: TetGen -m over a background mesh (Delaunay of the core-surface points and
+/// an adaptive octree) carrying the graded field, capped at 0.75 maxSize (TetGen bounds circumradii
+/// by it, so tet edges stay within ~1.5 maxSize), with a volume bound from maxSize; the background
+/// is built in TetGen's child process too. External flow: the far field is added and
 /// only tets in the fluid region (TetGen -A region point next to the far field) are kept.
 /// TetGen failures are caught and rethrown as MeshingError with where (exit 3).
 /// `tetgenSeconds` (optional) receives the wall time spent inside tetrahedralize().

@@ -1,0 +1,193 @@
+// eikomesh — graded size field (gradient-limited point sources) and its background mesh points.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/SizeField.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace eiko {
+
+namespace {
+constexpr int kLeafSize = 8;
+
+double boxDistance(const Vec3& x, const Vec3& lo, const Vec3& hi)
+{
+    return (x.cwiseMax(lo).cwiseMin(hi) - x).norm();
+}
+} // namespace
+
+GradedSizeField::GradedSizeField(std::vector<Vec3> sources, std::vector<double> sourceSize, double growth,
+                                 double maxSize)
+    : pts_(std::move(sources)), size_(std::move(sourceSize)), rate_(std::max(growth, 1.05) - 1.0), maxSize_(maxSize)
+{
+    if (pts_.size() != size_.size()) throw std::invalid_argument("GradedSizeField: one size per source");
+    if (pts_.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        throw std::invalid_argument("GradedSizeField: too many sources");
+    order_.resize(pts_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<std::int32_t>(i);
+    minSize_ = maxSize_;
+    for (double h : size_) minSize_ = std::min(minSize_, h);
+    nodes_.reserve(2 * pts_.size() / kLeafSize + 2);
+    if (!pts_.empty()) build(0, static_cast<std::int32_t>(pts_.size()), 0);
+}
+
+std::int32_t GradedSizeField::build(std::int32_t begin, std::int32_t end, int depth)
+{
+    Node n;
+    n.lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    n.hi = -n.lo;
+    n.minSize = std::numeric_limits<double>::infinity();
+    for (std::int32_t i = begin; i < end; ++i) {
+        n.lo = n.lo.cwiseMin(pts_[order_[i]]);
+        n.hi = n.hi.cwiseMax(pts_[order_[i]]);
+        n.minSize = std::min(n.minSize, size_[order_[i]]);
+    }
+    n.begin = begin, n.end = end;
+    const auto id = static_cast<std::int32_t>(nodes_.size());
+    nodes_.push_back(n);
+    if (end - begin <= kLeafSize || depth > 60) return id;
+    int axis = 0; // split the widest extent at the median
+    (n.hi - n.lo).maxCoeff(&axis);
+    const std::int32_t mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](std::int32_t a, std::int32_t b) { return pts_[a][axis] < pts_[b][axis]; });
+    const std::int32_t l = build(begin, mid, depth + 1);
+    const std::int32_t r = build(mid, end, depth + 1);
+    nodes_[id].left = l, nodes_[id].right = r;
+    return id;
+}
+
+double GradedSizeField::operator()(const Vec3& x, std::int64_t* argmin, double cap) const
+{
+    double best = std::max(cap, maxSize_);
+    std::int64_t arg = -1;
+    if (!nodes_.empty()) {
+        std::int32_t stack[128];
+        int top = 0;
+        stack[top++] = 0;
+        while (top) {
+            const Node& n = nodes_[stack[--top]];
+            if (n.minSize + rate_ * boxDistance(x, n.lo, n.hi) >= best) continue;
+            if (n.left < 0) {
+                for (std::int32_t i = n.begin; i < n.end; ++i) {
+                    const std::int32_t s = order_[i];
+                    const double h = size_[s] + rate_ * (x - pts_[s]).norm();
+                    if (h < best) best = h, arg = s;
+                }
+                continue;
+            }
+            // nearer child last, so that it is searched first and tightens `best`
+            const Node& L = nodes_[n.left];
+            const Node& R = nodes_[n.right];
+            const double dl = L.minSize + rate_ * boxDistance(x, L.lo, L.hi);
+            const double dr = R.minSize + rate_ * boxDistance(x, R.lo, R.hi);
+            if (top + 2 > 128) throw std::logic_error("GradedSizeField: k-d tree too deep");
+            if (dl < dr) stack[top++] = n.right, stack[top++] = n.left;
+            else stack[top++] = n.left, stack[top++] = n.right;
+        }
+    }
+    if (argmin) *argmin = arg;
+    return best;
+}
+
+BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0, const Vec3& hi0, double cellFactor)
+{
+    BackgroundPoints bg;
+    const auto& src = field.sources();
+    bg.numSources = src.size();
+    bg.points = src;
+    bg.size.resize(src.size());
+    tbb::parallel_for(std::size_t(0), src.size(), [&](std::size_t i) { bg.size[i] = field(src[i]); });
+
+    // Root cube: the box grown by 5 % (so that no PLC point lies on the background mesh's hull).
+    const Vec3 ext = hi0 - lo0;
+    const double edge0 = std::max(ext.maxCoeff(), 1e-300);
+    const Vec3 centre = 0.5 * (lo0 + hi0);
+    const double rootEdge = 1.1 * edge0;
+    const Vec3 origin = centre - Vec3::Constant(0.5 * rootEdge);
+    constexpr int kMaxDepth = 20; // 2^20 cells per axis: far below any size the field asks for
+    const double slope = field.rate() * std::sqrt(3.0) / 2.0; // h varies by ≤ this × cell edge from the centre
+    const double hmax = field.maxSize();
+
+    // Level by level (each level's tests in parallel).
+    struct Cell {
+        std::uint32_t i, j, k;
+    };
+    struct Leaf {
+        std::uint32_t i, j, k, edge; ///< lowest corner and edge, in finest-level units
+    };
+    std::vector<Cell> level{{0, 0, 0}}, next;
+    std::vector<Leaf> leaves;
+    std::vector<std::uint8_t> split;
+    for (int depth = 0; !level.empty(); ++depth) {
+        const double c = rootEdge / double(1u << depth);
+        split.assign(level.size(), 0);
+        if (depth < kMaxDepth)
+            tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t n) {
+                const Vec3 x = origin + c * Vec3(level[n].i + 0.5, level[n].j + 0.5, level[n].k + 0.5);
+                if (c > 4 * hmax) {
+                    split[n] = 1;
+                    return;
+                }
+                // uncapped field ≥ maxSize all over the cell: h is the constant maxSize there
+                const bool constant = field(x, nullptr, hmax + slope * c) - slope * c >= hmax;
+                split[n] = !constant && c > cellFactor * field(x);
+            });
+        next.clear();
+        for (std::size_t n = 0; n < level.size(); ++n) {
+            const Cell& C = level[n];
+            if (!split[n]) {
+                const std::uint32_t s = 1u << (kMaxDepth - depth);
+                leaves.push_back({C.i * s, C.j * s, C.k * s, s});
+                continue;
+            }
+            for (std::uint32_t d = 0; d < 8; ++d)
+                next.push_back({2 * C.i + (d & 1), 2 * C.j + ((d >> 1) & 1), 2 * C.k + ((d >> 2) & 1)});
+        }
+        level.swap(next);
+    }
+
+    // Corners, shared between cells, as 63-bit keys (21 bits per axis) sorted and made unique.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(leaves.size() * 2);
+    for (const Leaf& C : leaves) {
+        const std::uint32_t s = C.edge;
+        for (std::uint32_t d = 0; d < 8; ++d) {
+            const std::uint64_t i = C.i + (d & 1) * s, j = C.j + ((d >> 1) & 1) * s, k = C.k + ((d >> 2) & 1) * s;
+            keys.push_back((i << 42) | (j << 21) | k);
+        }
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+
+    const double unit = rootEdge / double(1u << kMaxDepth);
+    std::vector<Vec3> corner(keys.size());
+    std::vector<double> h(keys.size());
+    std::vector<std::uint8_t> keep(keys.size(), 0);
+    const std::uint64_t mask = (1u << 21) - 1;
+    tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t n) {
+        const std::uint64_t K = keys[n];
+        corner[n] = origin + unit * Vec3(double(K >> 42), double((K >> 21) & mask), double(K & mask));
+        std::int64_t s = -1;
+        h[n] = field(corner[n], &s);
+        // a corner next to the source that sets its size adds nothing but a sliver
+        keep[n] = s < 0 || (corner[n] - src[s]).norm() >= 0.5 * field.sourceSize()[s];
+    });
+    for (std::size_t n = 0; n < keys.size(); ++n)
+        if (keep[n]) bg.points.push_back(corner[n]), bg.size.push_back(h[n]);
+    // A far hull: TetGen looks up the size of every point it tries to insert, including circumcentres
+    // of slivers far outside the domain, and a point outside the background mesh costs a search
+    // through all of its tets (tetgen.cxx scoutpoint()).
+    for (int d = 0; d < 8; ++d) {
+        const Vec3 corner8((d & 1) ? 1.0 : -1.0, (d & 2) ? 1.0 : -1.0, (d & 4) ? 1.0 : -1.0);
+        bg.points.push_back(centre + 100.0 * edge0 * corner8);
+        bg.size.push_back(hmax);
+    }
+    return bg;
+}
+
+} // namespace eiko

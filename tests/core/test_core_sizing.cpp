@@ -1,0 +1,205 @@
+// The core's graded size field (src/core/SizeField.h) and what TetGen makes of it: the size grows
+// from the wall's edge length towards maxSize at the growth rate, the surface stays exactly the
+// tets' faces, volumes balance.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Core.h"
+#include "core/SizeField.h"
+#include "mesh/MeshCheck.h"
+#include "mesh/MeshFixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <random>
+#include <set>
+
+using namespace eiko;
+
+namespace {
+
+double bruteForce(const std::vector<Vec3>& p, const std::vector<double>& h, double g, double maxSize, const Vec3& x)
+{
+    double best = maxSize;
+    for (std::size_t i = 0; i < p.size(); ++i) best = std::min(best, h[i] + (g - 1) * (x - p[i]).norm());
+    return best;
+}
+
+struct EdgeStats {
+    double longest = 0, longestMiddle = 0, meanMiddle = 0;
+    std::size_t middleTets = 0;
+};
+
+/// Longest tet edge overall, and longest / mean edge of the tets whose centroid is within `rMiddle`
+/// of the origin.
+EdgeStats edgeStats(const HybridMesh& m, double rMiddle)
+{
+    EdgeStats s;
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        if (m.cellType[c] != CellType::Tet) continue;
+        const auto* v = m.cell(c);
+        Vec3 g = Vec3::Zero();
+        double longest = 0;
+        for (int a = 0; a < 4; ++a) {
+            g += 0.25 * m.points[v[a]];
+            for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (m.points[v[a]] - m.points[v[b]]).norm());
+        }
+        s.longest = std::max(s.longest, longest);
+        if (g.norm() < rMiddle) {
+            s.longestMiddle = std::max(s.longestMiddle, longest);
+            for (int a = 0; a < 4; ++a)
+                for (int b = a + 1; b < 4; ++b) sum += (m.points[v[a]] - m.points[v[b]]).norm(), ++n;
+            ++s.middleTets;
+        }
+    }
+    s.meanMiddle = n ? sum / n : 0;
+    return s;
+}
+
+double meanEdge(const Surface& s)
+{
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& F : s.faces)
+        for (int k = 0; k < 3; ++k) sum += (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm(), ++n;
+    return sum / n;
+}
+
+std::set<std::array<std::int32_t, 4>> sortedFaces(const std::vector<Surface::Face>& faces)
+{
+    std::set<std::array<std::int32_t, 4>> s;
+    for (auto f : faces) {
+        std::sort(f.begin(), f.begin() + Surface::arity(f));
+        s.insert(f);
+    }
+    return s;
+}
+
+} // namespace
+
+TEST(CoreSizing, FieldIsTheExactGradedMinimum)
+{
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1), hs(0.01, 0.1);
+    std::vector<Vec3> p(3000);
+    std::vector<double> h(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = Vec3(u(rng), u(rng), 0.2 * u(rng)).normalized(), h[i] = hs(rng);
+    const double g = 1.3, maxSize = 0.4;
+    const GradedSizeField f(p, h, g, maxSize);
+    for (int t = 0; t < 500; ++t) {
+        const Vec3 x(2 * u(rng), 2 * u(rng), 2 * u(rng));
+        const double e = f(x);
+        ASSERT_NEAR(e, bruteForce(p, h, g, maxSize, x), 1e-12) << "at " << x.transpose();
+        ASSERT_LE(e, maxSize);
+    }
+    EXPECT_DOUBLE_EQ(f(p[5]), std::min(h[5], bruteForce(p, h, g, maxSize, p[5])));
+}
+
+TEST(CoreSizing, BackgroundPointsCarryTheFieldAndNeverExceedMaxSize)
+{
+    const Surface s = test::icosphere(3);
+    std::vector<double> h(s.numPoints(), meanEdge(s));
+    const double maxSize = 0.5;
+    const GradedSizeField f(s.points, h, 1.3, maxSize);
+    Vec3 lo, hi;
+    s.bounds(lo, hi);
+    const BackgroundPoints bg = backgroundPoints(f, lo, hi);
+    ASSERT_EQ(bg.numSources, s.numPoints());
+    ASSERT_EQ(bg.points.size(), bg.size.size());
+    EXPECT_GT(bg.points.size(), s.numPoints());
+    for (std::size_t i = 0; i < s.numPoints(); ++i) EXPECT_EQ(bg.points[i], s.points[i]);
+    for (std::size_t i = 0; i < bg.points.size(); ++i) {
+        EXPECT_GT(bg.size[i], 0);
+        EXPECT_LE(bg.size[i], maxSize);
+        if (i < bg.points.size() - 8) EXPECT_NEAR(bg.size[i], f(bg.points[i]), 1e-12); // (the far hull: maxSize)
+    }
+}
+
+// The property the graded field exists for: a large sphere with walls ~6x finer than maxSize.
+TEST(CoreSizing, LargeSphereCoreGrowsTowardsMaxSize)
+{
+    const Surface s = test::icosphere(5); // R = 1, mean edge ~0.033
+    const double h = meanEdge(s);
+    CoreOptions o;
+    o.maxSize = 6 * h;  // reached (1.3 growth) ~17 h = 0.55 R from the wall
+    o.growthRate = 1.3;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
+    const std::size_t tets = m.count(CellType::Tet);
+    const EdgeStats e = edgeStats(m, 0.3);
+    // Ungraded reference: regular tets of the wall's edge length filling the volume (659 k here; the
+    // metric interpolated over the PLC points alone, as before the graded field, gave 393,573 tets =
+    // 0.60 x, with no middle edge longer than 0.35 maxSize; graded: ~118 k = 0.18 x).
+    const double vReg = h * h * h / (6 * std::sqrt(2.0));
+    const double ungraded = s.signedVolume() / vReg;
+    std::cout << "sphere R=1, wall edge " << h << ", maxSize " << o.maxSize << ": " << tets << " tets ("
+              << tets / ungraded << " x the ungraded estimate " << ungraded << "); middle (r < 0.3): "
+              << e.middleTets << " tets, longest edge " << e.longestMiddle / o.maxSize << " maxSize, mean edge "
+              << e.meanMiddle / o.maxSize << " maxSize; longest edge anywhere " << e.longest / o.maxSize << " maxSize\n";
+    EXPECT_GE(e.longestMiddle, 0.8 * o.maxSize);
+    EXPECT_GE(e.meanMiddle, 0.5 * o.maxSize);
+    EXPECT_LE(e.longest, 1.5 * o.maxSize);
+    EXPECT_LT(static_cast<double>(tets), 0.3 * ungraded);
+    // -Y held: the boundary is exactly the input triangles, each one tet face (checkMesh: conformity).
+    EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
+    MeshCheckOptions co;
+    co.surface = &s;
+    const MeshCheckReport r = checkMesh(m, co);
+    EXPECT_TRUE(r.ok()) << r.text();
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * s.signedVolume());
+}
+
+TEST(CoreSizing, ExternalFlowGradesToMaxSizeInTheFarField)
+{
+    const Surface s = test::icosphere(3); // mean edge ~0.13
+    CoreOptions o;
+    o.maxSize = 1.0;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 2.0;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    // Tets on the far-field box's edges keep an edge across the box edge of √3 × its grid spacing
+    // (= maxSize): TetGen cannot split them under -Y, their circumcentres lie outside (1.72 maxSize,
+    // the same before the graded field). Every other tet has edges within ~1.5 maxSize (a few next
+    // to the far field, whose circumcentres encroach it, reach 1.53), and those more than 4 from the
+    // body (h = maxSize there) reach maxSize.
+    const std::int32_t ff = static_cast<std::int32_t>(
+        std::find(m.patchNames.begin(), m.patchNames.end(), "farfield") - m.patchNames.begin());
+    std::vector<char> onFarfield(m.points.size(), 0);
+    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f)
+        if (m.boundaryPatch[f] == ff)
+            for (int k = 0; k < 3; ++k) onFarfield[m.boundaryFaces[f][k]] = 1;
+    double longest = 0, longestFar = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        const auto* v = m.cell(c);
+        if (onFarfield[v[0]] || onFarfield[v[1]] || onFarfield[v[2]] || onFarfield[v[3]]) continue;
+        Vec3 g = Vec3::Zero();
+        double l = 0;
+        for (int a = 0; a < 4; ++a) {
+            g += 0.25 * m.points[v[a]];
+            for (int b = a + 1; b < 4; ++b) l = std::max(l, (m.points[v[a]] - m.points[v[b]]).norm());
+        }
+        longest = std::max(longest, l);
+        if (g.norm() > 4) longestFar = std::max(longestFar, l);
+    }
+    EXPECT_LE(longest, 1.6 * o.maxSize);
+    EXPECT_GE(longestFar, 0.8 * o.maxSize);
+    MeshCheckOptions co;
+    co.surface = &s;
+    co.volumeTolerance = 1e-9;
+    const MeshCheckReport r = checkMesh(m, co);
+    EXPECT_TRUE(r.ok()) << r.text();
+}
+
+TEST(CoreSizing, NoMetricIgnoresTheField)
+{
+    const Surface s = test::icosphere(3);
+    CoreOptions a, b;
+    a.sizeMetric = b.sizeMetric = false;
+    a.maxSize = b.maxSize = 0.4;
+    b.growthRate = 2.5;
+    const HybridMesh ma = buildHybridMesh(s, noLayers(s, false), a), mb = buildHybridMesh(s, noLayers(s, false), b);
+    EXPECT_EQ(ma.count(CellType::Tet), mb.count(CellType::Tet));
+}
