@@ -26,7 +26,8 @@ struct MeshArgs {
     std::vector<std::string> noLayers;
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
-    double padding = 0;
+    double padding = 0, collapseAngle = 110, collapseRatio = 0.1;
+    bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false;
 };
 
@@ -142,6 +143,9 @@ int runMesh(const MeshArgs& a)
     }
     lo.side = side;
     lo.noLayers = a.noLayers;
+    lo.collapseAngle = a.collapseAngle;
+    lo.collapseRatio = a.collapseRatio;
+    lo.keepFirstHeight = !a.scaleLayers;
     lo.threads = a.threads;
     std::vector<double> d;
     try {
@@ -327,6 +331,17 @@ void registerMesh(CLI::App& app)
     cmd->add_option("--side", a->side, "in: fluid inside the surface; out: external flow (default: in, or out with --farfield)")
         ->check(CLI::IsMember({"auto", "in", "out"}));
     cmd->add_option("--no-layers", a->noLayers, "patches without layers, e.g. inlet,outlet")->delimiter(',');
+    cmd->add_option("--collapse-angle", a->collapseAngle,
+                    "end the layers at wall edges where the surface normal turns by more than this (degrees; "
+                    "0: never). Thin prisms across sharper edges fail checkMesh's skewness")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
+    cmd->add_option("--collapse-ratio", a->collapseRatio,
+                    "end the layers where collisions would leave less than this share of the thickness (0: never)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->add_flag("--scale-layers", a->scaleLayers,
+                  "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
     cmd->add_option("--voxel", a->voxel, "distance-field voxel size (default: from the surface)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--max-size", a->maxSize, "largest tetrahedron edge in the core (default: from the surface)")

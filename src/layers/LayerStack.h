@@ -13,8 +13,9 @@ namespace eiko {
 /// Output of the layers stage (Wang & Murgie 2006 §3 steps 2–4).
 ///
 /// `points` begins with the input surface's points, same ids (those on no-layer patches may have
-/// been slid along their patch); layer nodes follow. `cells` are wedges (from triangles) and hexes
-/// (from quads) in HybridMesh node order, region = layer index 1..N, patch = base face's patch.
+/// been slid along their patch); layer nodes follow (none for collapsed nodes, where the layers
+/// end). `cells` are wedges (from triangles) and hexes (from quads) in HybridMesh node order —
+/// pyramids and tetrahedra next to collapsed nodes — region = layer index 1..N, patch = base face's patch.
 ///
 /// `core` is the closed surface that bounds what is left to fill: the top of the last layer on the
 /// layered patches plus the (adjusted) no-layer patches, compact (only the points it uses);
@@ -49,6 +50,7 @@ struct LayerStack {
     int limitedNodes = 0;              ///< wall nodes whose thickness was limited (< 100% of T)
     int iterations = 0;                ///< shrink / re-check rounds the limiter needed
     std::size_t droppedFaces = 0;      ///< wall faces left without layers (no valid prism possible)
+    int collapsedNodes = 0;            ///< wall nodes where the layers end (LayerOptions::collapseAngle/Ratio)
     /// OpenFOAM face skewness (checkMesh's "highly skew faces") of the internal faces between
     /// layer cells: the worst value and how many exceed checkMesh's bound 4.
     double worstSkewness = 0;

@@ -289,6 +289,11 @@ struct Work {
     std::vector<char> fixedNoLayer; ///< no-layer node on ≥ 2 no-layer patches (kept in place)
     std::vector<std::vector<std::int32_t>> noLayerNbr; ///< per point: neighbours along no-layer faces
     std::vector<std::int32_t> patchOfNode; ///< no-layer interior node -> its patch
+    std::vector<char> collapsed;   ///< per wall node: the layers end here (α = 0, no layer points)
+    std::vector<char> onQuad;      ///< per wall node: on a layered quad (never collapses)
+    std::vector<double> nodeEdge;  ///< per wall node: longest edge of its wall faces
+    std::vector<std::int32_t> liveIdx; ///< per wall node: index among the live (uncollapsed) ones
+    int nLive = 0;
     int bandExits = 0, straightNodes = 0;
     // diagnostics of the last check (EIKO_LAYERS_DEBUG=1 logs them per round)
     mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, midHits{0}, skewFaces{0};
@@ -297,13 +302,95 @@ struct Work {
 
     Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
 
-    std::int32_t layerId(int k, int w) const { return nP + k * nW + w; } ///< k = 0..N-1 -> layer k+1
+    /// Point id of layer k+1 (k = 0..N-1) of live wall node w, valid after renumber().
+    std::int32_t layerId(int k, int w) const { return nP + k * nLive + liveIdx[w]; }
+    bool isCollapsed(std::int32_t p) const { const int w = topo.wallId[p]; return w >= 0 && collapsed[w]; }
+    /// Point id of point p's node on layer k (0 = wall; collapsed nodes are their wall point).
+    std::int32_t idAt(int k, std::int32_t p) const { return k == 0 || isCollapsed(p) ? p : layerId(k - 1, topo.wallId[p]); }
+    void renumber()
+    {
+        liveIdx.assign(nW, -1);
+        nLive = 0;
+        for (int w = 0; w < nW; ++w)
+            if (!collapsed[w]) liveIdx[w] = nLive++;
+    }
+    /// Ends the layers at wall node w (all its layer positions on the wall). False on quads.
+    bool collapse(int w)
+    {
+        if (onQuad[w]) return false;
+        collapsed[w] = 1;
+        alpha[w] = 0;
+        for (int k = 0; k < N; ++k) pos[std::size_t(k) * nW + w] = guide[w].x0;
+        return true;
+    }
     const Vec3& at(int k, std::int32_t p) const ///< position of point p's node on layer k (0 = wall)
     {
         if (k == 0 || topo.wallId[p] < 0) return points[p];
         return pos[std::size_t(k - 1) * nW + topo.wallId[p]];
     }
 };
+
+/// The layer cell over wall face f between layers k-1 and k (k = 1..N), node i = (level[i], pt[i]).
+/// Collapsed nodes merge their lateral edge: the wedge becomes a pyramid (one collapsed node: apex
+/// on the wall, base = the opposite side quad), a tetrahedron (two) or nothing (three); orientation
+/// as HybridMesh.h (the base's right-hand normal into the cell). sinIdx[c] = the base corner whose
+/// face angle bounds corner c's quality (cellCorners order), −1 = positive Jacobian only (corners at
+/// a collapsed node, whose lateral edge is the layer height: as thin as the cell, valid if > 0).
+struct LayerCell {
+    CellType type = CellType::Wedge;
+    int n = 0; ///< node count, 0 = no cell
+    std::array<int, 8> level{};
+    std::array<std::int32_t, 8> pt{};
+    std::array<signed char, 8> sinIdx{};
+};
+
+LayerCell layerCell(const Work& W, std::size_t f, int k)
+{
+    LayerCell c;
+    const int m = Surface::arity(W.s.faces[f]);
+    const auto& co = W.cellOrder[f];
+    auto put = [&](int lv, std::int32_t p) {
+        c.level[c.n] = lv;
+        c.pt[c.n] = p;
+        ++c.n;
+    };
+    int nz = 0, iz = -1, il = -1;
+    for (int i = 0; i < m; ++i) {
+        if (W.isCollapsed(co[i])) ++nz, iz = i;
+        else il = i;
+    }
+    if (nz == 0) {
+        for (int i = 0; i < m; ++i) put(k - 1, co[i]);
+        for (int i = 0; i < m; ++i) put(k, co[i]);
+        c.type = m == 3 ? CellType::Wedge : CellType::Hex;
+        for (int i = 0; i < 2 * m; ++i) c.sinIdx[i] = static_cast<signed char>(i % m);
+    } else if (m == 3 && nz == 1) {
+        const int ib = (iz + 1) % 3, ic = (iz + 2) % 3;
+        put(k - 1, co[ib]), put(k, co[ib]), put(k, co[ic]), put(k - 1, co[ic]), put(0, co[iz]);
+        c.type = CellType::Pyramid;
+        c.sinIdx = {static_cast<signed char>(ib), static_cast<signed char>(ib), static_cast<signed char>(ic),
+                    static_cast<signed char>(ic), -1, -1, -1, -1};
+    } else if (m == 3 && nz == 2) {
+        put(0, co[(il + 1) % 3]), put(0, co[(il + 2) % 3]), put(k - 1, co[il]), put(k, co[il]);
+        c.type = CellType::Tet;
+        c.sinIdx = {-1, -1, static_cast<signed char>(il), static_cast<signed char>(il), -1, -1, -1, -1};
+    } else if (m == 4) {
+        throw std::logic_error("layers: a collapsed node on a quad face");
+    }
+    return c;
+}
+
+/// The side face of the layer-k cells along wall edge (a, c): (a, c) on layer k-1, then on layer k,
+/// without the repeated nodes of collapsed ends. Returns the node count (2: no face).
+int sideFace(const Work& W, int k, std::int32_t a, std::int32_t c, std::array<std::pair<int, std::int32_t>, 4>& out)
+{
+    int n = 0;
+    out[n++] = {k - 1, a};
+    out[n++] = {k - 1, c};
+    if (!W.isCollapsed(c)) out[n++] = {k, c};
+    if (!W.isCollapsed(a)) out[n++] = {k, a};
+    return n;
+}
 
 /// Projects q onto the faces of `patch` near point `start` (local search over faces sharing nodes,
 /// expanding while the faces are about as close as the best one).
@@ -414,6 +501,37 @@ void setupGuides(Work& W)
     W.straightNodes = straight;
 }
 
+/// Layer distances of a node whose total thickness is α T: α d_k, or with keepFirstHeight the same
+/// first height d_1 and the growth ratio re-solved (bisection) so that the last one is α T — uniform
+/// layers once α T < N d_1.
+void nodeTargets(const Work& W, double alpha, double* out)
+{
+    const int N = W.N;
+    const double h1 = W.d[0], t = alpha * W.T;
+    if (alpha >= 1.0 || !W.opt.keepFirstHeight || N < 2) {
+        for (int k = 0; k < N; ++k) out[k] = alpha * W.d[k];
+        return;
+    }
+    if (t <= N * h1) {
+        for (int k = 0; k < N; ++k) out[k] = t * (k + 1) / N;
+        return;
+    }
+    auto sum = [&](double r) { // h1 (1 + r + ... + r^(N-1))
+        double acc = 0, p = h1;
+        for (int k = 0; k < N; ++k) acc += p, p *= r;
+        return acc;
+    };
+    double lo = 1.0, hi = 2.0;
+    while (sum(hi) < t && hi < 1e6) hi *= 2;
+    for (int it = 0; it < 100 && hi - lo > 1e-15 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (sum(mid) < t ? lo : hi) = mid;
+    }
+    double acc = 0, p = h1;
+    for (int k = 0; k < N; ++k) acc += p, p *= lo, out[k] = acc;
+    out[N - 1] = t;
+}
+
 /// Marches the wall nodes in `which` (all when empty) to their scaled targets α_w d_k. With detect,
 /// lowers α where a path meets a medial axis (gapFraction · s) or leaves the band (0.95 · s).
 /// Returns nodes that could not reach their targets (without detect).
@@ -424,9 +542,10 @@ std::vector<int> marchAll(Work& W, const std::vector<int>& which, bool detect)
     std::atomic<int> exits{0};
     tbb::parallel_for(0, cnt, [&](int i) {
         const int w = which.empty() ? i : which[i];
+        if (W.collapsed[w]) return; // positions stay on the wall
         std::vector<double> tg(W.N);
         std::vector<Vec3> out(W.N);
-        for (int k = 0; k < W.N; ++k) tg[k] = W.alpha[w] * W.d[k];
+        nodeTargets(W, W.alpha[w], tg.data());
         double sStop;
         bool bandExit;
         const int got = marchNode(W.field, W.sign, W.guide[w], tg.data(), W.N, W.hmax, out.data(), detect,
@@ -468,7 +587,7 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
         for (int nb : W.topo.wallNbr[w]) {
             // nodes found invalid repeatedly propagate by the ratio alone: their neighbours are
             // usually in the same collision (a thin trailing edge), shrinking them together converges
-            const double l = W.strict[w] ? 0.0 : (W.guide[nb].x0 - W.guide[w].x0).norm();
+            const double l = W.strict[w] && !W.collapsed[w] ? 0.0 : (W.guide[nb].x0 - W.guide[w].x0).norm();
             const double lim = std::max(a * r, a + sT * l);
             if (W.alpha[nb] > lim * (1 + 1e-12)) {
                 W.alpha[nb] = lim;
@@ -481,6 +600,28 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
     for (int w = 0; w < W.nW; ++w)
         if (changed[w]) out.push_back(w);
     return out;
+}
+
+/// Collapses the limited nodes whose thinnest layer is below nodeEdge / collapseAspect (when the
+/// unlimited first layer was not: see LayerOptions::collapseAspect), then re-smooths around them.
+/// Returns the nodes to re-march (smoothRatio's list).
+std::vector<int> smoothAndEnd(Work& W, std::vector<char>& changed)
+{
+    std::vector<int> redo = smoothRatio(W, changed);
+    const double A = W.opt.collapseAspect;
+    if (!(A > 0) || !(W.opt.collapseRatio > 0) || W.N == 0) return redo;
+    std::vector<double> t(W.N);
+    bool any = false;
+    for (int w = 0; w < W.nW; ++w) {
+        if (W.collapsed[w] || W.alpha[w] >= 1.0) continue;
+        const double lim = W.nodeEdge[w] / A;
+        if (W.d[0] < lim) continue; // thinner than that at full thickness: the user's choice
+        nodeTargets(W, W.alpha[w], t.data());
+        double thin = t[0];
+        for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
+        if (thin < lim && W.collapse(w)) changed[w] = 1, any = true;
+    }
+    return any ? smoothRatio(W, changed) : redo;
 }
 
 /// Rim nodes: every layer position projected back onto its no-layer patch(es) (alternating
@@ -542,7 +683,7 @@ CoreBuild buildCore(const Work& W)
 {
     CoreBuild cb;
     const Surface& s = W.s;
-    std::vector<std::int32_t> map(std::size_t(W.nP) + std::size_t(W.N) * W.nW, -1);
+    std::vector<std::int32_t> map(std::size_t(W.nP) + std::size_t(W.N) * W.nLive, -1);
     auto use = [&](std::int32_t gid, const Vec3& x) {
         if (map[gid] < 0) {
             map[gid] = std::int32_t(cb.core.points.size());
@@ -553,7 +694,7 @@ CoreBuild buildCore(const Work& W)
     };
     auto nodeOf = [&](std::int32_t p) -> std::int32_t {
         const int w = W.topo.wallId[p];
-        if (W.N == 0 || w < 0) return use(p, W.points[p]);
+        if (W.N == 0 || w < 0 || W.collapsed[w]) return use(p, W.points[p]);
         return use(W.layerId(W.N - 1, w), W.pos[std::size_t(W.N - 1) * W.nW + w]);
     };
     cb.core.patchNames = s.patchNames;
@@ -571,7 +712,9 @@ CoreBuild buildCore(const Work& W)
         cb.core.faces.push_back(out);
         cb.core.facePatch.push_back(s.facePatch[f]);
         cb.src.push_back(std::int32_t(f));
-        cb.isBoundary.push_back(W.N == 0 || !W.topo.faceLayered[f] ? 1 : 0);
+        bool ended = true; // every node collapsed: the wall face itself bounds the core
+        for (int i = 0; i < m && ended; ++i) ended = W.N > 0 && W.isCollapsed(q[i]);
+        cb.isBoundary.push_back(W.N == 0 || !W.topo.faceLayered[f] || ended ? 1 : 0);
     }
     return cb;
 }
@@ -579,8 +722,10 @@ CoreBuild buildCore(const Work& W)
 /// OpenFOAM face skewness (quality/CellGeometry.h, foamFaceSkewness) of every internal face of
 /// the layer cells: the side quads between neighbouring columns of the same layer and the faces
 /// between consecutive layers of a column. Flags in faceBad the base faces of both cells of a face
-/// above lim; counts them in W.skewFaces and keeps the worst value in W.worstSkew.
-void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim)
+/// above lim; counts them in W.skewFaces and keeps the worst value in W.worstSkew. nodeBad (per
+/// wall node, optional) gets the wall nodes whose collapse removes such a face: the edge's two for
+/// a side face, the column's for a face between layers.
+void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr)
 {
     const Surface& s = W.s;
     const std::size_t nf = s.numFaces();
@@ -588,14 +733,14 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim)
     std::vector<Vec3> cc(nf * std::size_t(N), Vec3::Zero());
     tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
         if (!W.topo.faceLayered[f]) return;
-        const int m = Surface::arity(s.faces[f]);
-        const auto& co = W.cellOrder[f];
         for (int k = 1; k <= N; ++k) {
-            auto pt = [&](int i) -> const Vec3& { return i < m ? W.at(k - 1, co[i]) : W.at(k, co[i - m]); };
-            cc[f * N + (k - 1)] = foamCellCentre(m == 3 ? CellType::Wedge : CellType::Hex, pt);
+            const LayerCell c = layerCell(W, f, k);
+            if (c.n == 0) return;
+            cc[f * N + (k - 1)] = foamCellCentre(c.type, [&](int i) -> const Vec3& { return W.at(c.level[i], c.pt[i]); });
         }
     });
     std::vector<char> skew(nf, 0);
+    std::vector<std::uint8_t> edgeSkew(nodeBad ? nf : 0, 0); // bit e: side face on edge e, bit 4: between layers
     std::atomic<std::size_t> count{0};
     tbb::enumerable_thread_specific<double> worst(0.0);
     tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
@@ -603,23 +748,33 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim)
         const Face& q = s.faces[f];
         const int m = Surface::arity(q);
         double& wl = worst.local();
+        bool ended = true;
+        for (int i = 0; i < m && ended; ++i) ended = W.isCollapsed(q[i]);
+        if (ended) return;
         for (int k = 1; k < N; ++k) { // between layer k and k+1 of this column
             const double sk = foamFaceSkewness(m, [&](int i) -> const Vec3& { return W.at(k, q[i]); },
                                                cc[f * N + (k - 1)], cc[f * N + k]);
             wl = std::max(wl, sk);
-            if (sk > lim) skew[f] = 1, ++count;
+            if (sk > lim) {
+                skew[f] = 1, ++count;
+                if (nodeBad) edgeSkew[f] |= 16;
+            }
         }
         for (int e = 0; e < m; ++e) {
             const std::int32_t g = W.topo.faceAcross[f][e];
             if (g < 0 || std::size_t(g) <= f || !W.topo.faceLayered[g]) continue; // each pair once
             const std::int32_t a = q[e], c = q[(e + 1) % m];
             for (int k = 1; k <= N; ++k) {
-                auto pt = [&](int i) -> const Vec3& {
-                    return i == 0 ? W.at(k - 1, a) : i == 1 ? W.at(k - 1, c) : i == 2 ? W.at(k, c) : W.at(k, a);
-                };
-                const double sk = foamFaceSkewness(4, pt, cc[f * N + (k - 1)], cc[std::size_t(g) * N + (k - 1)]);
+                std::array<std::pair<int, std::int32_t>, 4> sf;
+                const int n = sideFace(W, k, a, c, sf);
+                if (n < 3) break;
+                auto pt = [&](int i) -> const Vec3& { return W.at(sf[i].first, sf[i].second); };
+                const double sk = foamFaceSkewness(n, pt, cc[f * N + (k - 1)], cc[std::size_t(g) * N + (k - 1)]);
                 wl = std::max(wl, sk);
-                if (sk > lim) skew[f] = 1, skew[g] = 1, ++count;
+                if (sk > lim) {
+                    skew[f] = 1, skew[g] = 1, ++count;
+                    if (nodeBad) edgeSkew[f] |= std::uint8_t(1u << e);
+                }
             }
         }
     });
@@ -629,6 +784,17 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim)
     W.skewFaces = count.load();
     for (std::size_t f = 0; f < nf; ++f)
         if (skew[f]) faceBad[f] = 1;
+    if (!nodeBad) return;
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (!edgeSkew[f]) continue;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        for (int e = 0; e < m; ++e)
+            if (edgeSkew[f] & (16u | (1u << e))) {
+                (*nodeBad)[W.topo.wallId[q[e]]] = 1;
+                (*nodeBad)[W.topo.wallId[q[(e + 1) % m]]] = 1;
+            }
+    }
 }
 
 /// Validity of the current stack. Marks in `bad` the wall nodes to shrink: those of cells with a
@@ -648,9 +814,17 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
         bool marked = false;
         for (int i = 0; i < Surface::arity(q); ++i) {
             const int w = W.topo.wallId[q[i]];
-            if (w >= 0) bad[w] = 1, marked = true;
+            if (w >= 0 && !W.collapsed[w]) bad[w] = 1, marked = true;
         }
-        if (!marked) { // a no-layer face away from the rim: shrink that patch's rim
+        if (!marked && W.topo.faceLayered[f]) { // layers ended on the face: shrink the ring around it
+            for (int i = 0; i < Surface::arity(q); ++i)
+                for (auto g : W.topo.nodeFaces[q[i]])
+                    for (int j = 0; j < Surface::arity(s.faces[g]); ++j) {
+                        const int w = W.topo.wallId[s.faces[g][j]];
+                        if (w >= 0 && !W.collapsed[w]) bad[w] = 1, marked = true;
+                    }
+        }
+        if (!marked && !W.topo.faceLayered[f]) { // a no-layer face away from the rim: shrink that patch's rim
             for (int w = 0; w < W.nW; ++w)
                 for (auto pp : W.guide[w].slidePatches)
                     if (pp == s.facePatch[f]) bad[w] = 1;
@@ -680,16 +854,16 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             if (!okf) ++W.badNoLayer, faceBad[f] = 1;
             return;
         }
-        const auto& co = W.cellOrder[f];
-        const CellType t = m == 3 ? CellType::Wedge : CellType::Hex;
         for (int k = 1; k <= W.N; ++k) {
-            auto pt = [&](int i) -> const Vec3& { return i < m ? W.at(k - 1, co[i]) : W.at(k, co[i - m]); };
+            const LayerCell lc = layerCell(W, f, k);
+            if (lc.n == 0) break;
+            auto pt = [&](int i) -> const Vec3& { return W.at(lc.level[i], lc.pt[i]); };
             double det[8], sc[8];
-            const int nc = cornerJacobians(t, pt, det, sc);
+            const int nc = cornerJacobians(lc.type, pt, det, sc);
             bool ok = true;
             for (int c = 0; c < nc && ok; ++c) {
-                const double sb = W.cornerSin[f][c % m];
-                ok = det[c] > 0 && sc[c] >= kq * sb;
+                const int si = lc.sinIdx[c];
+                ok = det[c] > 0 && (si < 0 || sc[c] >= kq * W.cornerSin[f][si]);
             }
             if (!ok) {
                 if (W.badCells++ == 0) W.firstBadCell = s.faceCentroid(f);
@@ -757,22 +931,22 @@ LayerStack assemble(const Work& W)
     st.numLayers = W.N;
     st.layerDistance = W.d;
     st.points = W.points;
-    st.points.reserve(std::size_t(W.nP) + std::size_t(W.N) * W.nW);
-    for (const Vec3& x : W.pos) st.points.push_back(x);
+    st.points.reserve(std::size_t(W.nP) + std::size_t(W.N) * W.nLive);
+    for (int k = 0; k < W.N; ++k)
+        for (int w = 0; w < W.nW; ++w)
+            if (!W.collapsed[w]) st.points.push_back(W.pos[std::size_t(k) * W.nW + w]);
     st.cells.patchNames = s.patchNames;
     for (std::size_t f = 0; f < s.numFaces(); ++f) {
         if (!W.topo.faceLayered[f] || W.N == 0) continue;
         const Face& q = s.faces[f];
         const int m = Surface::arity(q);
         const auto& co = W.cellOrder[f];
-        auto id = [&](int k, std::int32_t p) { return k == 0 ? p : W.layerId(k - 1, W.topo.wallId[p]); };
+        if (layerCell(W, f, 1).n == 0) continue; // layers ended on this face: it bounds the core
         for (int k = 1; k <= W.N; ++k) {
+            const LayerCell lc = layerCell(W, f, k);
             std::int32_t nodes[8];
-            for (int i = 0; i < m; ++i) {
-                nodes[i] = id(k - 1, co[i]);
-                nodes[m + i] = id(k, co[i]);
-            }
-            st.cells.addCell(m == 3 ? CellType::Wedge : CellType::Hex, nodes, Region(k), s.facePatch[f]);
+            for (int i = 0; i < lc.n; ++i) nodes[i] = W.idAt(lc.level[i], lc.pt[i]);
+            st.cells.addCell(lc.type, nodes, Region(k), s.facePatch[f]);
         }
         // wall base face, out of the fluid = reverse of the cell order
         Face b{-1, -1, -1, -1};
@@ -790,7 +964,12 @@ LayerStack assemble(const Work& W)
             }
             if (g < 0 || W.topo.faceLayered[g]) continue;
             for (int k = 1; k <= W.N; ++k) {
-                st.boundaryFaces.push_back({id(k - 1, a), id(k - 1, c), id(k, c), id(k, a)});
+                std::array<std::pair<int, std::int32_t>, 4> sf;
+                const int n = sideFace(W, k, a, c, sf);
+                if (n < 3) break;
+                Face bf{-1, -1, -1, -1};
+                for (int i = 0; i < n; ++i) bf[i] = W.idAt(sf[i].first, sf[i].second);
+                st.boundaryFaces.push_back(bf);
                 st.boundaryPatch.push_back(s.facePatch[g]);
             }
         }
@@ -810,6 +989,7 @@ LayerStack assemble(const Work& W)
     }
     st.limitedNodes = limited;
     st.minThicknessRatio = minA;
+    for (char c : W.collapsed) st.collapsedNodes += c != 0;
     double area = 0, reached = 0;
     std::size_t wallFaces = 0, full = 0;
     for (std::size_t f = 0; f < s.numFaces(); ++f) {
@@ -929,12 +1109,32 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     W.strict.assign(W.nW, 0);
     W.pos.assign(std::size_t(W.N) * W.nW, Vec3::Zero());
     setupGuides(W);
+    const bool canCollapse = opt.collapseRatio > 0;
     {
-        // a node whose faces see no common direction cannot carry a valid prism fan
+        // a node whose faces see no common direction cannot carry a valid prism fan: the layers end
+        // there (or, on quads, its faces get none)
         std::vector<int> blind;
         for (int w = 0; w < W.nW; ++w)
-            if (W.guide[w].visibility < 2 * opt.minCornerQuality) blind.push_back(w);
+            if (W.guide[w].visibility < 2 * opt.minCornerQuality && !(canCollapse && W.collapse(w)))
+                blind.push_back(w);
         dropAround(blind);
+    }
+    if (opt.collapseAngle > 0) {
+        // wall edges where the fluid-side normals turn by more than collapseAngle (see Layers.h)
+        const double ct = std::cos(opt.collapseAngle * 3.14159265358979323846 / 180.0);
+        for (std::size_t f = 0; f < s.numFaces(); ++f) {
+            if (!W.topo.faceLayered[f]) continue;
+            const Face& q = s.faces[f];
+            const int m = Surface::arity(q);
+            const Vec3 nf = s.faceAreaVector(f).normalized();
+            for (int e = 0; e < m; ++e) {
+                const std::int32_t g = W.topo.faceAcross[f][e];
+                if (g < 0 || std::size_t(g) < f || !W.topo.faceLayered[g]) continue;
+                if (nf.dot(s.faceAreaVector(std::size_t(g)).normalized()) >= ct) continue;
+                W.collapse(W.topo.wallId[q[e]]);
+                W.collapse(W.topo.wallId[q[(e + 1) % m]]);
+            }
+        }
     }
     // first march at full thickness with collision detection; re-march the limited ones
     const bool debug = std::getenv("EIKO_LAYERS_DEBUG") != nullptr;
@@ -948,6 +1148,9 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         logInfo("layers: visibility < 0.01 at " + std::to_string(lo1) + " nodes, <= 0 at " + std::to_string(lo0));
     }
     std::vector<int> lim = marchAll(W, {}, true);
+    if (canCollapse)
+        for (int w : lim)
+            if (W.alpha[w] < opt.collapseRatio) W.collapse(w);
     if (debug) {
         int n = 0;
         double amin = 1;
@@ -957,12 +1160,13 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     }
     std::vector<char> changed(W.nW, 0);
     for (int w : lim) changed[w] = 1;
-    std::vector<int> redo = smoothRatio(W, changed);
+    std::vector<int> redo = smoothAndEnd(W, changed);
     int it = 0;
     Vec3 where = Vec3::Zero();
     int wherePatch = 0;
     std::vector<char> bad;
     std::vector<int> smoothed(W.nW, 0), badCount(W.nW, 0);
+    int skewRounds = 0;
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
         for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
@@ -970,6 +1174,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             if (fail.empty()) break;
             std::fill(changed.begin(), changed.end(), 0);
             for (int w : fail) {
+                if (canCollapse && 0.5 * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
+                    changed[w] = 1;
+                    continue;
+                }
                 if (W.alpha[w] <= opt.minThicknessRatio)
                     throw MeshingError("layers: the field does not cover the marching path at " +
                                        fmtPoint(W.guide[w].x0) + " even at " + std::to_string(W.alpha[w] * W.T) +
@@ -977,9 +1185,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
                 changed[w] = 1;
             }
-            redo = smoothRatio(W, changed);
+            redo = smoothAndEnd(W, changed);
         }
         slideNoLayerPatches(W);
+        W.renumber();
         const std::size_t nb = checkStack(W, bad, true, where, wherePatch);
         if (debug) {
             double amin = 1;
@@ -992,6 +1201,21 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     std::to_string(W.worstSkew) + "); limited " + std::to_string(lim) + ", min ratio " +
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
+        }
+        if (nb == 0 && canCollapse && opt.collapseSkewness > 0 && skewRounds < 8) {
+            // valid: now end the layers where checkMesh's face skewness would still exceed its bound
+            std::vector<char> faceSkew(s.numFaces(), 0), nodeSkew(W.nW, 0);
+            markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew);
+            std::fill(changed.begin(), changed.end(), 0);
+            int ended = 0;
+            for (int w = 0; w < W.nW; ++w)
+                if (nodeSkew[w] && !W.collapsed[w] && W.collapse(w)) changed[w] = 1, ++ended;
+            if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + ": " + std::to_string(W.skewFaces) + " faces, " + std::to_string(ended) + " nodes end their layers");
+            if (ended > 0) {
+                ++skewRounds;
+                redo = smoothAndEnd(W, changed);
+                continue;
+            }
         }
         if (nb == 0) break;
         if (it >= opt.maxIterations)
@@ -1014,7 +1238,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             tbb::parallel_for(0, W.nW, [&](int w) {
                 // only once shrinking has not helped (slivers, creases): parallel straight paths
                 // are harmless for collisions at that thickness
-                if (!bad[w] || smoothed[w] >= 2 || W.alpha[w] > 0.07) return;
+                if (!bad[w] || smoothed[w] >= 2) return;
+                if (canCollapse ? 0.5 * W.alpha[w] >= opt.collapseRatio : W.alpha[w] > 0.07) return;
                 Vec3 a = W.guide[w].dir;
                 for (int nb : W.topo.wallNbr[w]) a += W.guide[nb].dir;
                 const Guide& g = W.guide[w];
@@ -1040,6 +1265,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         }
         for (int w = 0; w < W.nW; ++w) {
             if (!bad[w]) continue;
+            if (canCollapse && 0.5 * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
+                changed[w] = 1;
+                continue;
+            }
             if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))
                 throw MeshingError("layers: prisms stay invalid near " + fmtPoint(W.guide[w].x0) + " on patch '" +
                                    s.patchNames[wherePatch] + "' even with the thickness reduced to " +
@@ -1049,11 +1278,12 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             changed[w] = 1;
             if (++badCount[w] >= 3) W.strict[w] = 1;
         }
-        redo = smoothRatio(W, changed);
+        redo = smoothAndEnd(W, changed);
     }
     if (W.bandExits > 0)
         logWarning("layers: " + std::to_string(W.bandExits) +
                    " marching paths left the distance band; their thickness was limited (enlarge the band)");
+    W.renumber();
     LayerStack st = assemble(W);
     st.iterations = it;
     {
@@ -1072,7 +1302,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             }
     }
     logInfo("layers: " + std::to_string(W.N) + " layers on " + std::to_string(W.nW) + " nodes, " +
-            std::to_string(st.limitedNodes) + " limited, " + std::to_string(W.straightNodes) +
+            std::to_string(st.limitedNodes) + " limited (" + std::to_string(st.collapsedNodes) +
+            " where the layers end), " + std::to_string(W.straightNodes) +
             " straight, " + std::to_string(it) + " rounds; thickness reached " +
             std::to_string(100.0 * st.thicknessReached) + "%");
     return st;
@@ -1103,6 +1334,19 @@ void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vecto
     W.points = s.points;
     W.topo = buildTopology(s, noLay, dropped);
     W.nW = W.N ? int(W.topo.wallNodes.size()) : 0;
+    W.collapsed.assign(W.nW, 0);
+    W.onQuad.assign(W.nW, 0);
+    for (int w = 0; w < W.nW; ++w)
+        for (auto f : W.topo.nodeFaces[W.topo.wallNodes[w]])
+            if (W.topo.faceLayered[f] && Surface::isQuad(s.faces[f])) W.onQuad[w] = 1;
+    W.nodeEdge.assign(W.nW, 0.0);
+    for (int w = 0; w < W.nW; ++w)
+        for (auto f : W.topo.nodeFaces[W.topo.wallNodes[w]]) {
+            const Face& q = s.faces[f];
+            for (int i = 0; i < Surface::arity(q); ++i)
+                W.nodeEdge[w] = std::max(W.nodeEdge[w], (s.points[q[i]] - s.points[q[(i + 1) % Surface::arity(q)]]).norm());
+        }
+    W.renumber();
     W.hmax = opt.stepLength > 0 ? opt.stepLength : (autoStep > 0 ? autoStep : W.T / 20.0);
 }
 

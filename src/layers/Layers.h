@@ -67,6 +67,32 @@ struct LayerOptions {
     /// > 0: also drop the faces around nodes whose prisms are still invalid at dropRatio · T
     /// (experimental: dropping can cascade; 0 = shrink down to minThicknessRatio, then fail).
     double dropRatio = 0;
+
+    /// Layer termination ("stair-stepping"): a collapsed wall node keeps no layer points, its
+    /// lateral edges vanish and the prisms around it become pyramids (one collapsed corner),
+    /// tetrahedra (two) or nothing (three: that wall face bounds the core directly).
+    /// Nodes on a wall edge where the fluid-side face normals turn by more than collapseAngle
+    /// (degrees; 0 = never) collapse up front: between thin prisms on either side of such an edge
+    /// OpenFOAM's face skewness tends to 2.5 |cot(θ/2)| (θ = fluid angle = 180° ∓ turn), above
+    /// checkMesh's 4 for turns over ~116° — acute fluid wedges below 64°, knife edges above 296°.
+    double collapseAngle = 110;
+    /// A node the limiter would shrink below collapseRatio · T (a collision, an invalid prism it
+    /// cannot fix otherwise) collapses instead; so does a node whose faces see no common direction
+    /// (a surface fold). Nodes on quad faces never collapse (they shrink, or fail as before).
+    /// 0 = never: shrink down to minThicknessRatio, then fail.
+    double collapseRatio = 0.1;
+    /// A limited node whose thinnest layer would be thinner than L / collapseAspect (L = the longest
+    /// edge of its wall faces) collapses too, unless the unlimited first layer was already that thin:
+    /// such flat cells fail checkMesh's aspect ratio (1000; the pyramids and tetrahedra next to
+    /// collapsed nodes reach about L / h). 0 = off.
+    double collapseAspect = 500;
+    /// Once the stack is valid, the nodes of layer faces whose OpenFOAM skewness still exceeds
+    /// this (checkMesh's bound is 4) collapse, which removes those faces. 0 = off.
+    double collapseSkewness = 3.5;
+    /// Shrunk nodes keep the first height h1 (their growth ratio is re-solved so that d_N = αT;
+    /// uniform layers of αT/N once αT < N h1) instead of scaling every layer by α: the wall
+    /// resolution (y+) and the first cells' aspect ratio survive moderate limiting.
+    bool keepFirstHeight = true;
 };
 
 /// Requested layer distances d_1..d_N from the options; throws std::invalid_argument when inconsistent.

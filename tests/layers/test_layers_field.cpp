@@ -9,6 +9,9 @@
 #include "layers/Layers.h"
 #include "quality/CellGeometry.h"
 #include "surface/SelfIntersection.h"
+#include "surface/Weld.h"
+
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -32,7 +35,15 @@ void growAndCheck(const std::string& path, Side side)
     fo.side = side;
     const DistanceField f = computeDistanceField(s, fo);
     const LayerStack st = growLayers(s, f, o);
-    ASSERT_EQ(st.cells.numCells(), s.numFaces() * 10);
+    // one cell per layer over every face that keeps a live node (layers end at collapsed nodes)
+    std::size_t liveFaces = 0;
+    for (const auto& q : s.faces) {
+        bool live = false;
+        for (int i = 0; i < Surface::arity(q); ++i) live = live || st.nodeThicknessRatio[q[i]] > 0;
+        liveFaces += live;
+    }
+    ASSERT_EQ(st.cells.numCells(), liveFaces * 10);
+    EXPECT_LT(st.collapsedNodes, int(s.numPoints() / 10));
     std::size_t invalid = 0;
     double vol = 0;
     for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
@@ -55,10 +66,14 @@ void growAndCheck(const std::string& path, Side side)
     else EXPECT_NEAR(-st.core.signedVolume(), V + vol, 1e-9 * V);
     // first layer at arc length h1 where the thickness is not limited: the chord |x1 - x0| is at
     // most h1 and, the path being nearly straight over h1 ≈ voxel/5, within 0.1% of it
+    std::vector<std::int32_t> above(s.numPoints(), -1); // layer-1 node of each wall node, from the prisms
+    for (std::size_t c = 0; c < st.cells.numCells(); ++c)
+        if (st.cells.cellRegion[c] == 1 && st.cells.cellType[c] == CellType::Wedge)
+            for (int k = 0; k < 3; ++k) above[st.cells.cell(c)[k]] = st.cells.cell(c)[k + 3];
     std::size_t checked = 0;
     for (std::size_t i = 0; i < s.numPoints(); ++i) {
-        if (st.nodeThicknessRatio[i] != 1.0) continue;
-        const double chord = (st.points[s.numPoints() + i] - s.points[i]).norm();
+        if (st.nodeThicknessRatio[i] != 1.0 || above[i] < 0) continue;
+        const double chord = (st.points[above[i]] - s.points[i]).norm();
         EXPECT_LE(chord, o.firstHeight * (1 + 1e-9));
         EXPECT_GE(chord, o.firstHeight * (1 - 1e-3));
         ++checked;
@@ -81,4 +96,110 @@ TEST(LayersRealField, LShapeBothSides)
     EIKO_REQUIRE_SHARED(path, "lshape3d_netgen.stl");
     growAndCheck(path, Side::In);
     growAndCheck(path, Side::Out);
+}
+
+namespace {
+
+/// A solid wedge: cross-section triangle with apex angle `apexDeg` at the origin (legs of length
+/// L, bisector along +x), extruded over z in [0, H]; every face split into a regular grid of
+/// triangles (n along the cross-section edges, m along z), outward, welded.
+Surface wedgeSolid(double apexDeg, double L, double H, int n, int m)
+{
+    const double h = 0.5 * apexDeg * 3.14159265358979323846 / 180.0;
+    const Vec3 P[3] = {Vec3(0, 0, 0), Vec3(L * std::cos(h), -L * std::sin(h), 0), Vec3(L * std::cos(h), L * std::sin(h), 0)};
+    Surface s;
+    s.patchNames = {"wall"};
+    auto tri = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+        const auto i = std::int32_t(s.points.size());
+        s.points.insert(s.points.end(), {a, b, c});
+        s.faces.push_back({i, i + 1, i + 2, -1});
+        s.facePatch.push_back(0);
+    };
+    for (int e = 0; e < 3; ++e) { // side rectangles, outward (P0 -> P1 -> P2 is counter-clockwise in z)
+        const Vec3 &a = P[e], &b = P[(e + 1) % 3], up(0, 0, H);
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < m; ++j) {
+                const Vec3 p00 = a + (b - a) * (double(i) / n) + up * (double(j) / m);
+                const Vec3 p10 = a + (b - a) * (double(i + 1) / n) + up * (double(j) / m);
+                const Vec3 p01 = p00 + up / m, p11 = p10 + up / m;
+                tri(p00, p10, p11);
+                tri(p00, p11, p01);
+            }
+    }
+    for (int cap = 0; cap < 2; ++cap) { // barycentric grid on both ends
+        const Vec3 z = cap ? Vec3(0, 0, H) : Vec3::Zero();
+        auto G = [&](int i, int j) { return z + P[0] + (P[1] - P[0]) * (double(i) / n) + (P[2] - P[0]) * (double(j) / n); };
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; i + j < n; ++j) {
+                if (cap) tri(G(i, j), G(i + 1, j), G(i, j + 1));
+                else tri(G(i, j), G(i, j + 1), G(i + 1, j));
+                if (i + j + 1 < n) {
+                    if (cap) tri(G(i + 1, j), G(i + 1, j + 1), G(i, j + 1));
+                    else tri(G(i + 1, j), G(i, j + 1), G(i + 1, j + 1));
+                }
+            }
+    }
+    weldPoints(s, 1e-9 * L);
+    return s;
+}
+
+} // namespace
+
+// Internal flow in a 30° wedge: along the apex edge the fluid angle is 30°, where thin prisms on
+// both faces would give OpenFOAM skewness ~ 2.5 cot 15° ≈ 9. With the defaults the layers end on
+// that edge (pyramids and tetrahedra next to it), every cell is valid, no layer face exceeds
+// checkMesh's skewness bound, the volume balance closes, and the faces away from the apex keep
+// the full thickness. With collapseAngle and collapseSkewness 0 the prisms stay (and are valid),
+// but their skewness is over 4: the reason for ending them.
+TEST(LayersRealField, AcuteWedgeLayersEndOnTheApexEdge)
+{
+    const Surface s = wedgeSolid(30.0, 1.0, 0.5, 12, 6);
+    ASSERT_GT(s.signedVolume(), 0.0);
+    LayerOptions o;
+    o.layers = 5;
+    o.growth = 1.2;
+    o.firstHeight = 0.002;
+    o.side = Side::In;
+    FieldOptions fo;
+    fo.voxel = 0.01;
+    fo.band = layerDistances(o).back() + 4 * fo.voxel;
+    fo.side = Side::In;
+    const DistanceField f = computeDistanceField(s, fo);
+    for (int ending = 1; ending >= 0; --ending) {
+        LayerOptions oo = o;
+        if (!ending) oo.collapseAngle = 0, oo.collapseSkewness = 0;
+        const LayerStack st = growLayers(s, f, oo);
+        std::size_t invalid = 0, pyr = 0, tet = 0;
+        double vol = 0;
+        for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
+            const std::int32_t* nd = st.cells.cell(c);
+            auto pt = [&](int i) -> const Vec3& { return st.points[nd[i]]; };
+            double det[8], sc[8];
+            const int nc = cornerJacobians(st.cells.cellType[c], pt, det, sc);
+            for (int k = 0; k < nc; ++k)
+                if (!(det[k] > 0)) {
+                    ++invalid;
+                    break;
+                }
+            pyr += st.cells.cellType[c] == CellType::Pyramid;
+            tet += st.cells.cellType[c] == CellType::Tet;
+            vol += cellVolume(st.cells.cellType[c], pt);
+        }
+        EXPECT_EQ(invalid, 0u);
+        EXPECT_TRUE(findSelfIntersections(st.core).pairs.empty());
+        EXPECT_NEAR(vol + st.core.signedVolume(), s.signedVolume(), 1e-9 * s.signedVolume());
+        if (ending) {
+            for (std::size_t i = 0; i < s.numPoints(); ++i)
+                if (std::abs(s.points[i].y()) < 1e-12 && std::abs(s.points[i].x()) < 1e-12)
+                    EXPECT_EQ(st.nodeThicknessRatio[i], 0.0) << "apex edge node " << s.points[i].transpose();
+            EXPECT_GT(pyr + tet, 0u);
+            EXPECT_EQ(st.skewFaces, 0u) << "worst " << st.worstSkewness;
+            EXPECT_LT(st.worstSkewness, 4.0);
+            EXPECT_GT(st.thicknessReached, 0.6);
+        } else {
+            EXPECT_EQ(st.collapsedNodes, 0);
+            EXPECT_EQ(pyr + tet, 0u);
+            EXPECT_GT(st.worstSkewness, 4.0);
+        }
+    }
 }

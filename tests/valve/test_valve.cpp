@@ -65,11 +65,21 @@ std::vector<std::int32_t> findFourSurfacePoints(const Surface& s, double tol)
     return found;
 }
 
+LayerStack growValveLayers(const Surface& s, const SurfaceReport& rep, const LayerOptions& lo)
+{
+    FieldOptions fo;
+    fo.voxel = rep.suggestedVoxel > 0 ? rep.suggestedVoxel : s.diagonal() / 256;
+    fo.band = layerDistances(lo).back() + 3 * fo.voxel;
+    fo.side = Side::In;
+    return growLayers(s, computeDistanceField(s, fo), lo);
+}
+
 /// Grows `layers` layers (growth 1.2, first height h1, inlet and outlet without layers) on the
 /// ball valve, then checks at each four-surface point v: the prisms of layer k around the path
 /// (those whose base holds the path's node at layer k−1) are as many as the wall faces around v,
 /// and all of them put the same node above it — one chain v = n_0, n_1, ..., n_N — and every one
-/// of them has positive volume and a positive Jacobian at all six corners.
+/// of them has positive volume and a positive Jacobian at all six corners. The paper's property,
+/// so with the layers kept on the 51° pipe–ball edge (collapseAngle and collapseSkewness 0; by default they end there).
 void checkFourSurfacePoints(int layers, double h1)
 {
     PrepareOptions prep;
@@ -84,13 +94,9 @@ void checkFourSurfacePoints(int layers, double h1)
     lo.firstHeight = h1;
     lo.growth = 1.2;
     lo.noLayers = {"inlet", "outlet"};
-    const double T = layerDistances(lo).back();
-    FieldOptions fo;
-    fo.voxel = rep.suggestedVoxel > 0 ? rep.suggestedVoxel : s.diagonal() / 256;
-    fo.band = T + 3 * fo.voxel;
-    fo.side = Side::In;
-    const DistanceField field = computeDistanceField(s, fo);
-    const LayerStack st = growLayers(s, field, lo);
+    lo.collapseAngle = 0;
+    lo.collapseSkewness = 0;
+    const LayerStack st = growValveLayers(s, rep, lo);
     ASSERT_EQ(st.numLayers, layers);
 
     HybridMesh m = st.cells;
@@ -152,3 +158,37 @@ TEST(BallValve, FourSurfacePointsAreThePapersFour)
 TEST(BallValve, OneMarchingPathAtFourSurfacePoints3Layers) { checkFourSurfacePoints(3, 0.005); }
 
 TEST(BallValve, OneMarchingPathAtFourSurfacePoints10Layers) { checkFourSurfacePoints(10, 0.002); }
+
+// With the defaults the layers end along the 51° pipe–ball edge (a fluid wedge where thin prisms on
+// both sides give OpenFOAM skewness ~5, over checkMesh's 4): the four-surface points, which lie
+// on it, carry no layer; every cell is valid, none of the layer faces is skewed beyond 4, and the
+// rest of the wall keeps its full thickness.
+TEST(BallValve, LayersEndAtTheAcuteEdgeWithValidCellsAndNoSkewFaces)
+{
+    PrepareOptions prep;
+    SurfaceReport rep;
+    const Surface s = prepareSurface(kValve, prep, &rep);
+    LayerOptions lo;
+    lo.layers = 10;
+    lo.firstHeight = 0.002;
+    lo.growth = 1.2;
+    lo.noLayers = {"inlet", "outlet"};
+    const LayerStack st = growValveLayers(s, rep, lo);
+    for (std::int32_t v : findFourSurfacePoints(s, 1e-4)) EXPECT_EQ(st.nodeThicknessRatio[v], 0.0);
+    EXPECT_GT(st.collapsedNodes, 0);
+    EXPECT_LT(st.collapsedNodes, 100) << "only the edge's nodes";
+    EXPECT_EQ(st.skewFaces, 0u) << "worst " << st.worstSkewness;
+    EXPECT_LT(st.worstSkewness, 4.0);
+    EXPECT_GT(st.thicknessReached, 0.9);
+    HybridMesh m = st.cells;
+    m.points = st.points;
+    std::size_t pyramids = 0, tets = 0;
+    const std::vector<CellQuality> q = cellQuality(m);
+    for (std::size_t c = 0; c < m.numCells(); ++c) {
+        EXPECT_GT(q[c].minJacobian, 0.0) << cellTypeName(m.cellType[c]) << " " << c;
+        EXPECT_GT(q[c].volume, 0.0) << cellTypeName(m.cellType[c]) << " " << c;
+        pyramids += m.cellType[c] == CellType::Pyramid;
+        tets += m.cellType[c] == CellType::Tet;
+    }
+    EXPECT_GT(pyramids + tets, 0u);
+}
