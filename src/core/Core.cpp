@@ -495,11 +495,20 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                 size.push_back(std::max(std::min(ffSize, bodyField(pts[i])), 1e-300));
         }
         background = backgroundPoints(GradedSizeField(pts, size, options.growthRate, cap), plo, phi);
-        for (std::size_t i = 0; i < pts.size(); ++i) size[i] = background.size[i];
+        // Octree points inside the PLC's box are what the background adds: with none (a thin body
+        // such as a wing, whose interior is all near a wall) it interpolates over the PLC points
+        // alone, as TetGen does without one, and would only cost a look-up per tried Steiner point.
+        std::size_t inside = 0;
+        for (std::size_t i = pts.size(); i < background.points.size(); ++i) {
+            const Vec3& p = background.points[i];
+            inside += (p.array() > plo.array()).all() && (p.array() < phi.array()).all();
+        }
         if (options.verbose)
             logInfo("core fill: graded size field, " + std::to_string(background.points.size() - pts.size()) +
-                    " octree points + " + std::to_string(pts.size()) + " surface points in the background mesh (" +
+                    " octree points (" + std::to_string(inside) + " inside the core's box) + " +
+                    std::to_string(pts.size()) + " surface points in the background mesh (" +
                     std::to_string(sizing.seconds()) + " s)");
+        if (inside == 0) background.points.clear();
     } else {
         size.resize(pts.size(), maxSize);
     }
@@ -537,7 +546,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    const TetOutput out = runTetgen(switches, in, options.sizeMetric ? &background : nullptr);
+    const TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background);
     if (out.status != 0) {
         const int code = out.status;
         std::string msg = "core fill (TetGen) failed: " +

@@ -100,8 +100,7 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
     const auto& src = field.sources();
     bg.numSources = src.size();
     bg.points = src;
-    bg.size.resize(src.size());
-    tbb::parallel_for(std::size_t(0), src.size(), [&](std::size_t i) { bg.size[i] = field(src[i]); });
+    bg.size = field.sourceSize();
 
     // Root cube: the box grown by 5 % (so that no PLC point lies on the background mesh's hull).
     const Vec3 ext = hi0 - lo0;

@@ -51,8 +51,11 @@ private:
     double rate_, maxSize_, minSize_ = 0;
 };
 
-/// The points of a background mesh for the field, with their sizes: every source (its size h(s),
-/// ≤ h_s) plus the corners of an adaptive octree over the box [lo, hi] (grown by 5 %). A cell is
+/// The points of a background mesh for the field, with their sizes: every source with its own h_s
+/// (not h(s) ≤ h_s: the -Y surface is kept as it is, and next to a long or sliver triangle no tet
+/// can be smaller than its circumcircle, so a smaller size there only makes TetGen try, and fail,
+/// to refine; that stays as before the field) plus the corners of an adaptive octree over the box
+/// [lo, hi] (grown by 5 %) with h at each. A cell is
 /// split while its edge exceeds cellFactor × h(centre), unless h = maxSize over all of it (then only
 /// while it exceeds 4 maxSize). An octree rather than a uniform lattice: its nodes follow h (a few h
 /// apart where the size grades, including gaps narrower than a coarse lattice would resolve; a few

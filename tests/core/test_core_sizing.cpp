@@ -113,7 +113,8 @@ TEST(CoreSizing, BackgroundPointsCarryTheFieldAndNeverExceedMaxSize)
     for (std::size_t i = 0; i < bg.points.size(); ++i) {
         EXPECT_GT(bg.size[i], 0);
         EXPECT_LE(bg.size[i], maxSize);
-        if (i < bg.points.size() - 8) EXPECT_NEAR(bg.size[i], f(bg.points[i]), 1e-12); // (the far hull: maxSize)
+        if (i < bg.numSources) EXPECT_EQ(bg.size[i], h[i]); // the sources keep their own size
+        else if (i < bg.points.size() - 8) EXPECT_NEAR(bg.size[i], f(bg.points[i]), 1e-12); // (far hull: maxSize)
     }
 }
 
