@@ -26,7 +26,7 @@ struct MeshArgs {
     std::vector<std::string> noLayers;
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
-    double padding = 0, collapseAngle = 110, collapseRatio = 0.1;
+    double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false;
 };
@@ -145,6 +145,7 @@ int runMesh(const MeshArgs& a)
     lo.noLayers = a.noLayers;
     lo.collapseAngle = a.collapseAngle;
     lo.collapseRatio = a.collapseRatio;
+    lo.collapseSkewness = a.collapseSkewness;
     lo.keepFirstHeight = !a.scaleLayers;
     lo.threads = a.threads;
     std::vector<double> d;
@@ -339,6 +340,10 @@ void registerMesh(CLI::App& app)
     cmd->add_option("--collapse-ratio", a->collapseRatio,
                     "end the layers where collisions would leave less than this share of the thickness (0: never)")
         ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->add_option("--collapse-skewness", a->collapseSkewness,
+                    "end the layers where OpenFOAM's face skewness of a layer face stays above this (0: never)")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     cmd->add_flag("--scale-layers", a->scaleLayers,
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
