@@ -797,6 +797,29 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
     }
 }
 
+/// Where the layers end, the pyramids and tetrahedra next to collapsed nodes are flatter than the
+/// prisms (OpenFOAM aspect ratio ~ L / h against ~0.4 L / h): marks in nodeBad the live nodes of
+/// those above `lim`, whose collapse removes them. Prisms are left alone (their flatness is h1's).
+void markFlatEnds(const Work& W, double lim, std::vector<char>& nodeBad)
+{
+    const Surface& s = W.s;
+    std::vector<char> flat(s.numFaces(), 0);
+    tbb::parallel_for(std::size_t(0), s.numFaces(), [&](std::size_t f) {
+        if (!W.topo.faceLayered[f]) return;
+        for (int k = 1; k <= W.N; ++k) {
+            const LayerCell c = layerCell(W, f, k);
+            if (c.n == 0 || c.type == CellType::Wedge || c.type == CellType::Hex) return;
+            if (foamCellAspectRatio(c.type, [&](int i) -> const Vec3& { return W.at(c.level[i], c.pt[i]); }) > lim) {
+                flat[f] = 1;
+                return;
+            }
+        }
+    });
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (flat[f])
+            for (int i = 0; i < Surface::arity(s.faces[f]); ++i) nodeBad[W.topo.wallId[s.faces[f][i]]] = 1;
+}
+
 /// Validity of the current stack. Marks in `bad` the wall nodes to shrink: those of cells with a
 /// corner below the corner-quality bound (or a non-positive Jacobian), of no-layer faces that flip
 /// or collapse, of core faces that intersect, and (midLayers) of intersecting faces within a layer.
@@ -1202,15 +1225,18 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
         }
-        if (nb == 0 && canCollapse && opt.collapseSkewness > 0 && skewRounds < 8) {
+        if (nb == 0 && canCollapse && (opt.collapseSkewness > 0 || opt.collapseAspect > 0) && skewRounds < 8) {
             // valid: now end the layers where checkMesh's face skewness would still exceed its bound
             std::vector<char> faceSkew(s.numFaces(), 0), nodeSkew(W.nW, 0);
-            markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew);
+            if (opt.collapseSkewness > 0) markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew);
+            if (opt.collapseAspect > 0) markFlatEnds(W, 0.8 * 1000.0, nodeSkew);
             std::fill(changed.begin(), changed.end(), 0);
             int ended = 0;
             for (int w = 0; w < W.nW; ++w)
                 if (nodeSkew[w] && !W.collapsed[w] && W.collapse(w)) changed[w] = 1, ++ended;
-            if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + ": " + std::to_string(W.skewFaces) + " faces, " + std::to_string(ended) + " nodes end their layers");
+            if (debug)
+                logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " + std::to_string(W.skewFaces) +
+                        " faces, or flat layer ends: " + std::to_string(ended) + " nodes end their layers");
             if (ended > 0) {
                 ++skewRounds;
                 redo = smoothAndEnd(W, changed);

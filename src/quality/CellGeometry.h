@@ -180,6 +180,26 @@ Vec3 foamCellCentre(CellType t, const PointOf& pt)
     return vol > 0 ? Vec3(acc / vol) : est;
 }
 
+/// OpenFOAM's cell aspect ratio (primitiveMeshTools::cellClosedness, checkMesh's bound 1000): the
+/// larger of the ratio of the largest to the smallest component of Σ|S_f| (face area vectors,
+/// component-wise magnitudes) and (1/6) Σ_i (Σ|S_f|)_i / V^(2/3).
+template <class PointOf>
+double foamCellAspectRatio(CellType t, const PointOf& pt)
+{
+    std::array<std::int8_t, 4> fs[6];
+    const int nf = cellFaces(t, fs);
+    Vec3 sum = Vec3::Zero();
+    for (int f = 0; f < nf; ++f) {
+        const int m = fs[f][3] >= 0 ? 4 : 3;
+        Vec3 c, a;
+        foamFaceCentre(m, [&](int i) { return Vec3(pt(fs[f][i])); }, c, a);
+        sum += a.cwiseAbs();
+    }
+    const double v = std::max(std::abs(cellVolume(t, pt)), 1e-300);
+    const double ratio = sum.maxCoeff() / (sum.minCoeff() + 1e-300);
+    return std::max(ratio, sum.sum() / 6.0 / std::pow(v, 2.0 / 3.0));
+}
+
 /// OpenFOAM's face skewness of an internal face (primitiveMeshTools::faceSkewness, the quantity
 /// checkMesh bounds by 4): distance from the face centre to where the owner–neighbour centre line
 /// crosses the face plane, over the face's extent in that direction (at least 0.2 |d|).
