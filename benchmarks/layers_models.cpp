@@ -1,7 +1,7 @@
 // eikomesh benchmark driver — the layers stage on every watertight sample model (issue #4 "done when"):
 // 10 layers, growth 1.2, h1 = diagonal/1000, voxel = diagonal/200, band = T + 4 voxels. Prints one
-// row per model and side: invalid prisms (corner Jacobians counted independently of the stage),
-// core self-intersections, coverage, thickness reached, limited nodes, times.
+// row per model and side: invalid cells (corner Jacobians counted independently of the stage),
+// core self-intersections, coverage, thickness reached, limited nodes, nodes where the layers end, times.
 // Usage: layers_models [--side in|out|both] [--layers N] [model ...]   (default: all, side in)
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Log.h"
@@ -51,7 +51,7 @@ int main(int argc, char** argv)
         std::sort(models.begin(), models.end());
     }
     setQuiet(std::getenv("EIKO_LAYERS_DEBUG") == nullptr);
-    std::printf("| model | side | nodes | prisms | invalid prisms | core self-int. | full-thickness faces | thickness reached | min ratio | limited nodes | rounds | skew>4 faces | worst skew | field s | layers s |\n");
+    std::printf("| model | side | nodes | cells | invalid cells | core self-int. | full-thickness faces | thickness reached | limited nodes | layers end at | rounds | skew>4 faces | worst skew | field s | layers s |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const std::string& m : models) {
         const std::string path = std::filesystem::exists(m) ? m : dir + "/" + m;
@@ -86,10 +86,10 @@ int main(int argc, char** argv)
                     invalid += !ok;
                 }
                 const std::size_t si = findSelfIntersections(st.core).pairs.size();
-                std::printf("| %s | %s | %zu | %zu | %zu | %zu | %.1f%% | %.1f%% | %.3g | %d | %d | %zu | %.2f | %.2f | %.2f |\n",
+                std::printf("| %s | %s | %zu | %zu | %zu | %zu | %.1f%% | %.1f%% | %d | %d | %d | %zu | %.2f | %.2f | %.2f |\n",
                             m.c_str(), sideName(side), s.numPoints(), st.cells.numCells(), invalid, si,
-                            100 * st.wallFacesFullThickness, 100 * st.thicknessReached, st.minThicknessRatio,
-                            st.limitedNodes, st.iterations, st.skewFaces, st.worstSkewness, tField, tLayers);
+                            100 * st.wallFacesFullThickness, 100 * st.thicknessReached, st.limitedNodes,
+                            st.collapsedNodes, st.iterations, st.skewFaces, st.worstSkewness, tField, tLayers);
             } catch (const std::exception& e) {
                 std::string msg = e.what();
                 std::replace(msg.begin(), msg.end(), '|', '/');

@@ -19,6 +19,26 @@ using namespace eiko;
 
 namespace {
 
+/// Cells of the stack with a non-positive Jacobian at some corner, and their total volume.
+std::size_t invalidCells(const LayerStack& st, double& volume)
+{
+    std::size_t invalid = 0;
+    volume = 0;
+    for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
+        const std::int32_t* n = st.cells.cell(c);
+        auto pt = [&](int i) -> const Vec3& { return st.points[n[i]]; };
+        double det[8], sc[8];
+        const int nc = cornerJacobians(st.cells.cellType[c], pt, det, sc);
+        for (int k = 0; k < nc; ++k)
+            if (!(det[k] > 0)) {
+                ++invalid;
+                break;
+            }
+        volume += cellVolume(st.cells.cellType[c], pt);
+    }
+    return invalid;
+}
+
 void growAndCheck(const std::string& path, Side side)
 {
     const Surface s = readSurface(path);
@@ -44,20 +64,8 @@ void growAndCheck(const std::string& path, Side side)
     }
     ASSERT_EQ(st.cells.numCells(), liveFaces * 10);
     EXPECT_LT(st.collapsedNodes, int(s.numPoints() / 10));
-    std::size_t invalid = 0;
     double vol = 0;
-    for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
-        const std::int32_t* n = st.cells.cell(c);
-        auto pt = [&](int i) -> const Vec3& { return st.points[n[i]]; };
-        double det[8], sc[8];
-        const int nc = cornerJacobians(st.cells.cellType[c], pt, det, sc);
-        for (int k = 0; k < nc; ++k)
-            if (!(det[k] > 0)) {
-                ++invalid;
-                break;
-            }
-        vol += cellVolume(st.cells.cellType[c], pt);
-    }
+    const std::size_t invalid = invalidCells(st, vol);
     EXPECT_EQ(invalid, 0u);
     EXPECT_TRUE(findSelfIntersections(st.core).pairs.empty());
     // no overlap, no gap: layers + core = fluid volume
@@ -169,22 +177,9 @@ TEST(LayersRealField, AcuteWedgeLayersEndOnTheApexEdge)
         LayerOptions oo = o;
         if (!ending) oo.collapseAngle = 0, oo.collapseSkewness = 0;
         const LayerStack st = growLayers(s, f, oo);
-        std::size_t invalid = 0, pyr = 0, tet = 0;
         double vol = 0;
-        for (std::size_t c = 0; c < st.cells.numCells(); ++c) {
-            const std::int32_t* nd = st.cells.cell(c);
-            auto pt = [&](int i) -> const Vec3& { return st.points[nd[i]]; };
-            double det[8], sc[8];
-            const int nc = cornerJacobians(st.cells.cellType[c], pt, det, sc);
-            for (int k = 0; k < nc; ++k)
-                if (!(det[k] > 0)) {
-                    ++invalid;
-                    break;
-                }
-            pyr += st.cells.cellType[c] == CellType::Pyramid;
-            tet += st.cells.cellType[c] == CellType::Tet;
-            vol += cellVolume(st.cells.cellType[c], pt);
-        }
+        const std::size_t invalid = invalidCells(st, vol);
+        const std::size_t pyr = st.cells.count(CellType::Pyramid), tet = st.cells.count(CellType::Tet);
         EXPECT_EQ(invalid, 0u);
         EXPECT_TRUE(findSelfIntersections(st.core).pairs.empty());
         EXPECT_NEAR(vol + st.core.signedVolume(), s.signedVolume(), 1e-9 * s.signedVolume());
