@@ -134,7 +134,14 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
                 }
                 // uncapped field ≥ maxSize all over the cell: h is the constant maxSize there
                 const bool constant = field(x, nullptr, hmax + slope * c) - slope * c >= hmax;
-                split[n] = !constant && c > cellFactor * field(x);
+                if (constant) return;
+                // next to the wall (within two sizes of the source that sets h) twice as fine: there
+                // the sources' own sizes can differ from the field by orders of magnitude (long CAD
+                // triangles beside small ones) and the octree bounds how far that reaches
+                std::int64_t s = -1;
+                const double hx = field(x, &s);
+                const bool wall = s >= 0 && (x - field.sources()[s]).norm() < 2 * field.sourceSize()[s];
+                split[n] = c > (wall ? 0.5 : 1.0) * cellFactor * hx;
             });
         next.clear();
         for (std::size_t n = 0; n < level.size(); ++n) {
@@ -171,6 +178,15 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
     tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t n) {
         const std::uint64_t K = keys[n];
         corner[n] = origin + unit * Vec3(double(K >> 42), double((K >> 21) & mask), double(K & mask));
+        // Lattice points are co-spherical in bulk: a small deterministic jitter (≤ 2 % of the local
+        // size, well inside a cell) keeps TetGen's Delaunay and point location off the exact-
+        // arithmetic paths of its predicates.
+        const double amplitude = 0.02 * field(corner[n]);
+        std::uint64_t r = K * 0x9E3779B97F4A7C15ull;
+        for (int a = 0; a < 3; ++a) {
+            r ^= r >> 29, r *= 0xBF58476D1CE4E5B9ull, r ^= r >> 32;
+            corner[n][a] += amplitude * (double(r >> 11) / double(1ull << 53) * 2.0 - 1.0);
+        }
         std::int64_t s = -1;
         h[n] = field(corner[n], &s);
         // a corner next to the source that sets its size adds nothing but a sliver

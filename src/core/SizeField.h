@@ -55,9 +55,9 @@ private:
 /// (not h(s) ≤ h_s: the -Y surface is kept as it is, and next to a long or sliver triangle no tet
 /// can be smaller than its circumcircle, so a smaller size there only makes TetGen try, and fail,
 /// to refine; that stays as before the field) plus the corners of an adaptive octree over the box
-/// [lo, hi] (grown by 5 %) with h at each. A cell is
-/// split while its edge exceeds cellFactor × h(centre), unless h = maxSize over all of it (then only
-/// while it exceeds 4 maxSize). An octree rather than a uniform lattice: its nodes follow h (a few h
+/// [lo, hi] (grown by 5 %) with h at each, jittered by ≤ 2 % of h. A cell is split while its edge
+/// exceeds cellFactor × h(centre) (half that within two sizes of the wall), unless h = maxSize over
+/// all of it (then only while it exceeds 4 maxSize). An octree rather than a uniform lattice: its nodes follow h (a few h
 /// apart where the size grades, including gaps narrower than a coarse lattice would resolve; a few
 /// maxSize apart where h is constant), so TetGen's linear interpolation represents the grading —
 /// exactly along the rays from a source, where h is linear — with a small fraction of the mesh's
