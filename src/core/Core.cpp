@@ -9,8 +9,8 @@
 #include "core/Core.h"
 
 #include "common/Error.h"
-#include "core/SizeField.h"
 #include "common/Log.h"
+#include "core/SizeField.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -220,14 +220,17 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
         return;
     }
     const std::size_t n = bg->points.size();
-    tetgenio bgIn, bgMesh;
-    bgIn.firstnumber = 0;
-    bgIn.numberofpoints = static_cast<int>(n);
-    bgIn.pointlist = new REAL[3 * n];
-    for (std::size_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) bgIn.pointlist[3 * i + k] = bg->points[i][k];
-    char delaunay[] = "Q";
-    tetrahedralize(delaunay, &bgIn, &bgMesh);
+    tetgenio bgMesh;
+    {
+        tetgenio bgIn; // freed before the main run
+        bgIn.firstnumber = 0;
+        bgIn.numberofpoints = static_cast<int>(n);
+        bgIn.pointlist = new REAL[3 * n];
+        for (std::size_t i = 0; i < n; ++i)
+            for (int k = 0; k < 3; ++k) bgIn.pointlist[3 * i + k] = bg->points[i][k];
+        char delaunay[] = "Q";
+        tetrahedralize(delaunay, &bgIn, &bgMesh);
+    }
     if (bgMesh.numberofpoints != static_cast<int>(n) || bgMesh.numberoftetrahedra <= 0) throw 2;
     // Only the tets are needed; hull faces would become subfaces of the background mesh.
     delete[] bgMesh.trifacelist;
@@ -481,7 +484,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // 0.75 maxSize keeps every refined tet's edges within 1.5 maxSize; the volume bound (-a, a
     // regular tet of edge maxSize) keeps the typical edge there near maxSize.
     BackgroundPoints background;
-    if (options.sizeMetric) {
+    if (options.sizeMetric && !pts.empty()) {
         Stopwatch sizing;
         const double cap = 0.75 * maxSize;
         for (auto& s : size) s = std::min(s, cap);
