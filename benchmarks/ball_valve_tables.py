@@ -394,7 +394,9 @@ def table_side_by_side(a, runs):
     row("mean NES, prisms", lambda r: f"{r['quality']['nes']['meanPrisms']:.4f}", PAPER["nes_mean"])
     row("Bad prisms (NES ≥ 0.9)", lambda r: r["quality"]["nes"]["classes"][4]["prisms"], PAPER["nes_classes"][4])
     row("mean aspect ratio", lambda r: f"{r['quality']['aspectRatio']['mean']:.5f}", PAPER["aspect_mean"])
+    row("wall faces with all layers", lambda r: f"{100 * r['layers'].get('wall_faces_all_layers', float('nan')):.1f}%", "—")
     row("wall faces at full thickness", lambda r: f"{100 * r['layers']['wall_faces_full_thickness']:.1f}%", "—")
+    row("nodes where the layers end", lambda r: r['layers'].get('nodes_layers_end', '—'), "—")
     row("thickness reached", lambda r: f"{100 * r['layers']['thickness_reached']:.1f}%", "—")
     row("eikomesh check", lambda r: "ok" if r["check"] == "ok" else
         ("ok without --surface" if r["check"].endswith("without: ok") else "FAIL"), "—")

@@ -54,7 +54,7 @@ def main():
     if a.only:
         models = [m for m in models if os.path.basename(m) in a.only.split(',')]
     models = [m for m in models if os.path.basename(m) not in a.skip.split(',')]
-    print('| model | cells | prisms | tets | pyramids | wall faces at full thickness / thickness reached '
+    print('| model | cells | prisms | tets | pyramids | wall faces with all layers / at full thickness / thickness reached '
           '| time (s), TetGen share | eikomesh check | checkMesh |')
     print('|---|---:|---:|---:|---:|---|---|---|---|')
     for m in models:
@@ -88,6 +88,7 @@ def main():
             l.strip() for l in chk.stdout.splitlines() if l.strip().startswith('FAIL'))[:100]
         lay = j['layers']
         print(f"| {name} | {c['total']} | {c['prism']} | {c['tet']} | {c['pyramid']} | "
+              f"{100 * lay.get('wall_faces_all_layers', float('nan')):.1f} % / "
               f"{100 * lay['wall_faces_full_thickness']:.1f} % / {100 * lay['thickness_reached']:.1f} % | "
               f"{t['total']:.1f}, {100 * share:.0f} % | {verdict} | {checkmesh(case)} |", flush=True)
     print(f'\n(work directory: {work})', file=sys.stderr)

@@ -180,8 +180,9 @@ int runMesh(const MeshArgs& a)
                 ", total " + fmt(T));
         stack = growLayers(surface, field, lo);
         timings.emplace_back("layers", sw.seconds());
-        logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells, coverage " +
-                fmt(100 * stack.wallFacesFullThickness, 4) + "% of wall faces, thickness reached " +
+        logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells; all layers on " +
+                fmt(100 * stack.wallFacesAllLayers, 4) + "% of wall faces, full thickness on " +
+                fmt(100 * stack.wallFacesFullThickness, 4) + "%, thickness reached " +
                 fmt(100 * stack.thicknessReached, 4) + "% (" + fmt(sw.seconds(), 3) + " s)");
     } else {
         stack = growLayers(surface, FieldSampler{}, lo);
@@ -233,6 +234,7 @@ int runMesh(const MeshArgs& a)
         {"layers", std::to_string(lo.layers)},
         {"first height", fmt(d.empty() ? 0.0 : d.front())},
         {"total thickness requested", fmt(T)},
+        {"wall faces with all layers", lo.layers ? fmt(100 * stack.wallFacesAllLayers, 4) + " %" : "-"},
         {"wall faces with full thickness", lo.layers ? fmt(100 * stack.wallFacesFullThickness, 4) + " %" : "-"},
         {"thickness reached (area-weighted)", lo.layers ? fmt(100 * stack.thicknessReached, 4) + " %" : "-"},
         {"side", sideName(side)},
@@ -282,6 +284,8 @@ int runMesh(const MeshArgs& a)
         j["layers"] = {{"requested", lo.layers},
                        {"distances", d},
                        {"wall_faces_full_thickness", stack.wallFacesFullThickness},
+                       {"wall_faces_all_layers", stack.wallFacesAllLayers},
+                       {"nodes_layers_end", stack.collapsedNodes},
                        {"thickness_reached", stack.thicknessReached},
                        {"min_thickness_ratio", stack.minThicknessRatio}};
         j["field"] = {{"voxel", voxel},

@@ -41,6 +41,7 @@ struct LayerStack {
 
     // Coverage, as snappyHexMesh reports it.
     double wallFacesFullThickness = 0; ///< share of wall faces whose nodes all reached 100% of T
+    double wallFacesAllLayers = 0;     ///< share of wall faces carrying all N layers (tapered where they end)
     double thicknessReached = 0;       ///< area-weighted mean of reached/requested total thickness
     double minThicknessRatio = 0;      ///< worst node
 

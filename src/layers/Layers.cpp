@@ -1014,7 +1014,7 @@ LayerStack assemble(const Work& W)
     st.minThicknessRatio = minA;
     for (char c : W.collapsed) st.collapsedNodes += c != 0;
     double area = 0, reached = 0;
-    std::size_t wallFaces = 0, full = 0;
+    std::size_t wallFaces = 0, full = 0, layered = 0;
     for (std::size_t f = 0; f < s.numFaces(); ++f) {
         if (!W.topo.faceWall[f]) continue;
         const Face& q = s.faces[f];
@@ -1031,8 +1031,12 @@ LayerStack assemble(const Work& W)
         reached += ar * a;
         ++wallFaces;
         full += all && W.N > 0;
+        bool live = false;
+        for (int i = 0; i < m && W.N > 0 && W.topo.faceLayered[f]; ++i) live = live || !W.isCollapsed(q[i]);
+        layered += live;
     }
     st.wallFacesFullThickness = wallFaces ? double(full) / double(wallFaces) : 0.0;
+    st.wallFacesAllLayers = wallFaces ? double(layered) / double(wallFaces) : 0.0;
     st.thicknessReached = area > 0 ? reached / area : 0.0;
     return st;
 }
