@@ -2,7 +2,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "core/SizeField.h"
 
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -112,7 +111,9 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
     const double slope = field.rate() * std::sqrt(3.0) / 2.0; // h varies by ≤ this × cell edge from the centre
     const double hmax = field.maxSize();
 
-    // Level by level (each level's tests in parallel).
+    // Level by level. Serial on purpose: the core forks TetGen's child right after this, and a fork
+    // while TBB workers are still winding down (releasing memory) can leave the child with a held
+    // allocator lock (seen under ASan: the child waits forever). It costs a small share of TetGen.
     struct Cell {
         std::uint32_t i, j, k;
     };
@@ -125,8 +126,8 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
     for (int depth = 0; !level.empty(); ++depth) {
         const double c = rootEdge / double(1u << depth);
         split.assign(level.size(), 0);
-        if (depth < kMaxDepth)
-            tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t n) {
+        if (depth < kMaxDepth) {
+            auto test = [&](std::size_t n) {
                 const Vec3 x = origin + c * Vec3(level[n].i + 0.5, level[n].j + 0.5, level[n].k + 0.5);
                 if (c > 4 * hmax) {
                     split[n] = 1;
@@ -142,7 +143,9 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
                 const double hx = field(x, &s);
                 const bool wall = s >= 0 && (x - field.sources()[s]).norm() < 2 * field.sourceSize()[s];
                 split[n] = c > (wall ? 0.5 : 1.0) * cellFactor * hx;
-            });
+            };
+            for (std::size_t n = 0; n < level.size(); ++n) test(n);
+        }
         next.clear();
         for (std::size_t n = 0; n < level.size(); ++n) {
             const Cell& C = level[n];
@@ -175,7 +178,7 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
     std::vector<double> h(keys.size());
     std::vector<std::uint8_t> keep(keys.size(), 0);
     const std::uint64_t mask = (1u << 21) - 1;
-    tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t n) {
+    auto place = [&](std::size_t n) {
         const std::uint64_t K = keys[n];
         corner[n] = origin + unit * Vec3(double(K >> 42), double((K >> 21) & mask), double(K & mask));
         // Lattice points are co-spherical in bulk: a small deterministic jitter (≤ 2 % of the local
@@ -191,7 +194,8 @@ BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0,
         h[n] = field(corner[n], &s);
         // a corner next to the source that sets its size adds nothing but a sliver
         keep[n] = s < 0 || (corner[n] - src[s]).norm() >= 0.5 * field.sourceSize()[s];
-    });
+    };
+    for (std::size_t n = 0; n < keys.size(); ++n) place(n);
     for (std::size_t n = 0; n < keys.size(); ++n)
         if (keep[n]) bg.points.push_back(corner[n]), bg.size.push_back(h[n]);
     // A far hull: TetGen looks up the size of every point it tries to insert, including circumcentres
