@@ -7,6 +7,8 @@
 #include "io/SurfaceIO.h"
 #include "SharedData.h"
 
+#include "SortedFaces.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -14,16 +16,6 @@
 using namespace eiko;
 
 namespace {
-
-std::set<std::array<std::int32_t, 4>> sortedFaces(const std::vector<Surface::Face>& faces)
-{
-    std::set<std::array<std::int32_t, 4>> s;
-    for (auto f : faces) {
-        std::sort(f.begin(), f.begin() + Surface::arity(f));
-        s.insert(f);
-    }
-    return s;
-}
 
 void expectValid(const HybridMesh& m, const Surface* surface, double tol = 1e-9)
 {

@@ -7,6 +7,8 @@
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
 
+#include "SortedFaces.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -65,16 +67,6 @@ double meanEdge(const Surface& s)
     for (const auto& F : s.faces)
         for (int k = 0; k < 3; ++k) sum += (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm(), ++n;
     return sum / n;
-}
-
-std::set<std::array<std::int32_t, 4>> sortedFaces(const std::vector<Surface::Face>& faces)
-{
-    std::set<std::array<std::int32_t, 4>> s;
-    for (auto f : faces) {
-        std::sort(f.begin(), f.begin() + Surface::arity(f));
-        s.insert(f);
-    }
-    return s;
 }
 
 } // namespace
