@@ -224,6 +224,15 @@ def slopes(rows, keys):
     return res
 
 
+def print_slopes(title, sl):
+    """Prints log-log slopes (from slopes()), flagging the superlinear ones."""
+    if not sl:
+        return
+    print(title)
+    for k, v in sl.items():
+        print(f'  {k}: {v:.2f}' + ('   <-- superlinear' if v > 1.1 else ''))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
@@ -302,10 +311,7 @@ def main():
         table(rows + extra_rows)
     sl = slopes(rows, [f't_{s}' for s in STAGES] + ['cpu', 'peak_rss_mib', 'tree_peak_rss_mib', 'field_mib',
                                                       'active_voxels', 'cells'])
-    if sl:
-        print('\nlog-log slope against triangles (<= 1.1 is linear enough):')
-        for k, v in sl.items():
-            print(f'  {k}: {v:.2f}' + ('   <-- superlinear' if v > 1.1 else ''))
+    print_slopes('\nlog-log slope against triangles (<= 1.1 is linear enough):', sl)
     if sweep:
         print('\nthread sweep:')
         table(sweep)
@@ -321,10 +327,7 @@ def main():
         hom = [r for r in stage_rows if r.get('status') == 'ok' and r['input'].startswith(os.path.splitext(a.model)[0])]
         ssl = slopes(hom, [f'{m}_{s}' for s in ('surface', 'field', 'layers', 'core') for m in ('cpu', 't')] +
                      [f'peak_{s}_mib' for s in ('surface', 'field', 'layers', 'core')] + ['active_voxels', 'field_mib'])
-        if ssl:
-            print('log-log slope against triangles (scale_stages, one model family):')
-            for k, v in ssl.items():
-                print(f'  {k}: {v:.2f}' + ('   <-- superlinear' if v > 1.1 else ''))
+        print_slopes('log-log slope against triangles (scale_stages, one model family):', ssl)
     if stage_sweep:
         print('\nthread sweep (scale_stages):')
         stages_table(stage_sweep)
