@@ -11,6 +11,7 @@
 #include "common/Error.h"
 #include "common/Log.h"
 #include "core/SizeField.h"
+#include "core/Slivers.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -588,16 +589,6 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         tetgenToMesh.push_back(static_cast<std::int32_t>(mesh.points.size()));
         mesh.points.push_back(pts[i]);
     }
-    std::vector<std::int32_t> steinerId(out.numberofpoints, -1);
-    auto meshId = [&](int v) -> std::int32_t {
-        if (v < static_cast<int>(pts.size())) return tetgenToMesh[v];
-        if (steinerId[v] < 0) {
-            steinerId[v] = static_cast<std::int32_t>(mesh.points.size());
-            mesh.points.emplace_back(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]);
-        }
-        return steinerId[v];
-    };
-
     // --- the fluid: flood fill from the PLC faces' fluid sides ----------------------------------------
     // Every PLC triangle is oriented out of the fluid (core faces, pyramid sides, far field), so the
     // tet behind it is fluid and the one in front is not; fluid spreads across every non-PLC face.
@@ -657,7 +648,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     std::unordered_map<TriKey, int, TriKeyHash> faceUse;
     faceUse.reserve(tris.size());
     for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
-    std::size_t kept = 0;
+    std::vector<std::array<std::int32_t, 4>> kept;
     for (int t = 0; t < out.numberoftetrahedra; ++t) {
         if (side[t] != 1) continue;
         const int* v = out.tetrahedronlist + 4 * t;
@@ -678,12 +669,9 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             auto it = faceUse.find(triKey(v[f[0]], v[f[1]], v[f[2]]));
             if (it != faceUse.end()) ++it->second;
         }
-        std::int32_t m[4];
-        for (int k = 0; k < 4; ++k) m[k] = meshId(n[k]);
-        mesh.addCell(CellType::Tet, m, kCoreRegion, -1);
-        ++kept;
+        kept.push_back({n[0], n[1], n[2], n[3]});
     }
-    if (kept == 0) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
+    if (kept.empty()) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
     std::size_t missing = 0;
     std::string firstMissing;
     for (const auto& tr : tris) {
@@ -698,6 +686,31 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                            " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
                            firstMissing + (where.empty() ? "" : " [" + where + "]"));
 
+    // --- slivers TetGen leaves against the kept surface (core/Slivers.h) ---------------------------
+    std::vector<Vec3> tetPts(out.numberofpoints);
+    for (int v = 0; v < out.numberofpoints; ++v) tetPts[v] = tetPoint(v);
+    if (options.removeSlivers) {
+        Stopwatch sliverWatch;
+        const SliverReport sr = removeSlivers(tetPts, kept);
+        logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
+                std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
+                std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +
+                std::to_string(sr.addedPoints) + " points added (" + std::to_string(sliverWatch.seconds()) + " s)");
+    }
+    std::vector<std::int32_t> steinerId(tetPts.size(), -1);
+    auto meshId = [&](std::int32_t v) -> std::int32_t {
+        if (v < numPlcPoints) return tetgenToMesh[v];
+        if (steinerId[v] < 0) {
+            steinerId[v] = static_cast<std::int32_t>(mesh.points.size());
+            mesh.points.push_back(tetPts[v]);
+        }
+        return steinerId[v];
+    };
+    for (const auto& t : kept) {
+        const std::int32_t m[4] = {meshId(t[0]), meshId(t[1]), meshId(t[2]), meshId(t[3])};
+        mesh.addCell(CellType::Tet, m, kCoreRegion, -1);
+    }
+
     if (external) {
         for (std::size_t f = numBodyTris; f < tris.size(); ++f) {
             mesh.boundaryFaces.push_back({tetgenToMesh[tris[f][0]], tetgenToMesh[tris[f][1]], tetgenToMesh[tris[f][2]], -1});
@@ -705,7 +718,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         }
     }
     if (options.verbose)
-        logInfo("core fill: " + std::to_string(kept) + " tets, " + std::to_string(out.numberofpoints - pts.size()) +
+        logInfo("core fill: " + std::to_string(kept.size()) + " tets, " + std::to_string(tetPts.size() - pts.size()) +
                 " Steiner points, max size " + std::to_string(maxSize));
     return mesh;
 }

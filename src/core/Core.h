@@ -38,6 +38,8 @@ struct CoreOptions {
     /// points s of h_s + (growthRate − 1)·|x − s|), h_s = mean edge length at s (core/SizeField.h).
     /// false: quality + maxSize volume bound only.
     bool sizeMetric = true;
+    /// Remove the flat tets TetGen leaves against the kept surface by vertex insertion (core/Slivers.h).
+    bool removeSlivers = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

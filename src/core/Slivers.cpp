@@ -1,0 +1,393 @@
+// eikomesh — sliver removal by vertex insertion (Klingner & Shewchuk, IMR 2007, §3).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Slivers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+#include <limits>
+#include <utility>
+
+#include "quality/CellGeometry.h"
+
+namespace eiko {
+
+namespace {
+
+using Tet = std::array<std::int32_t, 4>;
+
+std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
+{
+    if (a > b) std::swap(a, b);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+struct FaceKey {
+    std::array<std::int32_t, 3> v;
+    bool operator==(const FaceKey& o) const { return v == o.v; }
+};
+struct FaceKeyHash {
+    std::size_t operator()(const FaceKey& k) const
+    {
+        std::uint64_t h = 1469598103934665603ull;
+        for (auto x : k.v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+FaceKey faceOpposite(const Tet& t, int i)
+{
+    FaceKey k{};
+    int n = 0;
+    for (int j = 0; j < 4; ++j)
+        if (j != i) k.v[n++] = t[j];
+    std::sort(k.v.begin(), k.v.end());
+    return k;
+}
+
+/// The tet mesh with face adjacency, edited in place.
+struct TetMesh {
+    std::vector<Vec3>& pts;
+    std::vector<Tet>& tets;
+    std::vector<std::array<std::int32_t, 4>> nb; // across the face opposite vertex i; -1: boundary
+    std::vector<char> alive;
+
+    TetMesh(std::vector<Vec3>& p, std::vector<Tet>& t) : pts(p), tets(t), nb(t.size()), alive(t.size(), 1)
+    {
+        std::unordered_map<FaceKey, std::pair<std::int32_t, int>, FaceKeyHash> open;
+        open.reserve(2 * tets.size());
+        for (std::size_t t = 0; t < tets.size(); ++t)
+            for (int i = 0; i < 4; ++i) {
+                nb[t][i] = -1;
+                const FaceKey k = faceOpposite(tets[t], i);
+                auto it = open.find(k);
+                if (it == open.end()) {
+                    open.emplace(k, std::make_pair(static_cast<std::int32_t>(t), i));
+                } else {
+                    nb[t][i] = it->second.first;
+                    nb[it->second.first][it->second.second] = static_cast<std::int32_t>(t);
+                    open.erase(it);
+                }
+            }
+    }
+    Vec3 centre(std::int32_t t) const
+    {
+        const Tet& v = tets[t];
+        return 0.25 * (pts[v[0]] + pts[v[1]] + pts[v[2]] + pts[v[3]]);
+    }
+};
+
+/// checkMesh's aspect ratio of the tet (a, b, c, d).
+double tetAspect(const Vec3* x)
+{
+    return foamCellAspectRatio(CellType::Tet, [&](int i) { return x[i]; });
+}
+
+/// checkMesh's skewness of the triangle (a, b, c) between cells centred at p and q; q == nullptr: a
+/// face without a tet behind it (a boundary or prism top), taken as OpenFOAM takes boundary faces:
+/// the offset of p's projection from the face centre.
+double triSkewness(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3* q)
+{
+    const Vec3 x[3] = {a, b, c};
+    auto pt = [&](int i) { return x[i]; };
+    if (q) return foamFaceSkewness(3, pt, p, *q);
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const Vec3 fc = (a + b + c) / 3.0;
+    return foamFaceSkewness(3, pt, p, Vec3(p + 2.0 * n * n.dot(fc - p)));
+}
+
+/// How far a tet is from checkMesh's limits, 1 at the targets (aspect ratio 100, face skewness 2):
+/// the worst of its aspect ratio and its faces' skewness, each over its target.
+struct Targets {
+    double aspect = 100, skewness = 2;
+};
+
+/// A cavity: its tets and its boundary faces (tet, opposite vertex), and the badness of its star.
+struct Cavity {
+    std::vector<std::int32_t> tets;
+    std::vector<std::pair<std::int32_t, int>> faces;
+    std::vector<Vec3> outside;     // centre of the tet behind each face
+    std::vector<char> hasOutside;
+    std::vector<std::array<int, 4>> inner; // star faces through p: (star tet, its face, star tet, its face)
+    double oldBad = 0;
+    double scale = 0; // mean edge length
+    Targets targets;
+
+    /// The star's badness at p; +inf if any star tet is not positive.
+    double starBadness(const TetMesh& m, const Vec3& p) const
+    {
+        const double inf = std::numeric_limits<double>::infinity();
+        const std::size_t n = faces.size();
+        thread_local std::vector<std::array<Vec3, 4>> x;
+        thread_local std::vector<Vec3> cen;
+        x.resize(n), cen.resize(n);
+        double bad = 0;
+        for (std::size_t s = 0; s < n; ++s) {
+            const auto [t, i] = faces[s];
+            for (int k = 0; k < 4; ++k) x[s][k] = k == i ? p : m.pts[m.tets[t][k]];
+            const double v = (x[s][1] - x[s][0]).dot((x[s][2] - x[s][0]).cross(x[s][3] - x[s][0]));
+            if (!(v > 1e-12 * scale * scale * scale)) return inf;
+            cen[s] = 0.25 * (x[s][0] + x[s][1] + x[s][2] + x[s][3]);
+            bad = std::max(bad, tetAspect(x[s].data()) / targets.aspect);
+            Vec3 f[3];
+            int k = 0;
+            for (int j = 0; j < 4; ++j)
+                if (j != i) f[k++] = x[s][j];
+            bad = std::max(bad, triSkewness(f[0], f[1], f[2], cen[s], hasOutside[s] ? &outside[s] : nullptr) /
+                                    targets.skewness);
+        }
+        for (const auto& q : inner) {
+            Vec3 f[3];
+            int k = 0;
+            for (int j = 0; j < 4; ++j)
+                if (j != q[1]) f[k++] = x[q[0]][j];
+            bad = std::max(bad, triSkewness(f[0], f[1], f[2], cen[q[0]], &cen[q[2]]) / targets.skewness);
+        }
+        return bad;
+    }
+};
+
+/// Badness of the tets `ts` (and of all their faces) as they are.
+double meshBadness(const TetMesh& m, const std::vector<std::int32_t>& ts, const Targets& tg)
+{
+    double bad = 0;
+    for (std::int32_t t : ts) {
+        const Tet& v = m.tets[t];
+        const Vec3 x[4] = {m.pts[v[0]], m.pts[v[1]], m.pts[v[2]], m.pts[v[3]]};
+        const Vec3 c = m.centre(t);
+        bad = std::max(bad, tetAspect(x) / tg.aspect);
+        for (int i = 0; i < 4; ++i) {
+            Vec3 f[3];
+            int k = 0;
+            for (int j = 0; j < 4; ++j)
+                if (j != i) f[k++] = x[j];
+            const std::int32_t u = m.nb[t][i];
+            const Vec3 cu = u >= 0 ? m.centre(u) : Vec3::Zero();
+            bad = std::max(bad, triSkewness(f[0], f[1], f[2], c, u >= 0 ? &cu : nullptr) / tg.skewness);
+        }
+    }
+    return bad;
+}
+
+/// The cavity of `seed` grown `rings` times across interior faces; false if its boundary is not a
+/// closed 2-manifold sphere (then a star could not tile it).
+bool buildCavity(const TetMesh& m, std::int32_t seed, int rings, Cavity& c)
+{
+    if (m.nb.empty()) return false;
+    c.tets.assign(1, seed);
+    for (int r = 0; r < rings; ++r) {
+        const std::size_t n = c.tets.size();
+        for (std::size_t k = 0; k < n; ++k)
+            for (int i = 0; i < 4; ++i) {
+                const std::int32_t u = m.nb[c.tets[k]][i];
+                if (u >= 0 && std::find(c.tets.begin(), c.tets.end(), u) == c.tets.end()) c.tets.push_back(u);
+            }
+    }
+    c.faces.clear();
+    c.outside.clear();
+    c.hasOutside.clear();
+    c.inner.clear();
+    c.oldBad = meshBadness(m, c.tets, c.targets);
+    std::map<std::uint64_t, int> edges;
+    std::vector<std::int32_t> verts;
+    for (std::int32_t t : c.tets) {
+        for (int i = 0; i < 4; ++i) {
+            const std::int32_t u = m.nb[t][i];
+            if (u >= 0 && std::find(c.tets.begin(), c.tets.end(), u) != c.tets.end()) continue;
+            c.faces.emplace_back(t, i);
+            c.hasOutside.push_back(u >= 0);
+            c.outside.push_back(u >= 0 ? m.centre(u) : Vec3::Zero());
+            const Tet& v = m.tets[t];
+            std::int32_t f[3], n = 0;
+            for (int j = 0; j < 4; ++j)
+                if (j != i) f[n++] = v[j];
+            for (int j = 0; j < 3; ++j) {
+                ++edges[edgeKey(f[j], f[(j + 1) % 3])];
+                verts.push_back(f[j]);
+            }
+        }
+    }
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    double len = 0;
+    for (const auto& [e, count] : edges) {
+        if (count != 2) return false;
+        len += (m.pts[static_cast<std::int32_t>(e >> 32)] - m.pts[static_cast<std::int32_t>(e & 0xffffffffu)]).norm();
+    }
+    c.scale = len / static_cast<double>(edges.size());
+    // Star faces through p, paired by their edge on the cavity boundary.
+    std::unordered_map<std::uint64_t, std::pair<int, int>> open;
+    for (std::size_t s = 0; s < c.faces.size(); ++s) {
+        const auto [t, i] = c.faces[s];
+        for (int j = 0; j < 4; ++j) {
+            if (j == i) continue;
+            std::int32_t e[2], n = 0;
+            for (int k = 0; k < 4; ++k)
+                if (k != i && k != j) e[n++] = m.tets[t][k];
+            auto [it, fresh] = open.emplace(edgeKey(e[0], e[1]), std::make_pair(static_cast<int>(s), j));
+            if (!fresh) {
+                c.inner.push_back({it->second.first, it->second.second, static_cast<int>(s), j});
+                open.erase(it);
+            }
+        }
+    }
+    if (!open.empty()) return false;
+    // Euler characteristic of a sphere: V − E + F = 2.
+    return static_cast<long>(verts.size()) - static_cast<long>(edges.size()) + static_cast<long>(c.faces.size()) == 2;
+}
+
+/// Compass search maximising f from x (f(x) must be finite); returns the best value.
+template <class F> double compassSearch(const F& f, Vec3& x, double step, double minStep)
+{
+    static const int dirs[14][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},  {0, -1, 0},  {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+                                    {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+    double fx = f(x);
+    for (int it = 0; it < 400 && step > minStep; ++it) {
+        Vec3 next = x;
+        double fn = fx;
+        for (const auto& d : dirs) {
+            const Vec3 cand = x + step * Vec3(d[0], d[1], d[2]).normalized();
+            const double fc = f(cand);
+            if (fc > fn) fn = fc, next = cand;
+        }
+        if (fn > fx) fx = fn, x = next;
+        else step *= 0.5;
+    }
+    return fx;
+}
+
+/// The point minimising the star's badness: first the point deepest inside every boundary face's
+/// half-space (the cavity's kernel, where the star is valid), then the least badness from there.
+/// Returns +inf if the kernel is empty.
+double bestPoint(const TetMesh& m, const Cavity& c, Vec3& best)
+{
+    Vec3 centroid = Vec3::Zero();
+    for (std::int32_t t : c.tets) {
+        const Tet& v = m.tets[t];
+        centroid += 0.25 * (m.pts[v[0]] + m.pts[v[1]] + m.pts[v[2]] + m.pts[v[3]]);
+    }
+    centroid /= static_cast<double>(c.tets.size());
+    // Inward unit normals of the boundary faces: the side of the vertex that p replaces.
+    std::vector<std::pair<Vec3, Vec3>> planes; // (point on face, inward normal)
+    for (const auto& [t, i] : c.faces) {
+        const Tet& v = m.tets[t];
+        Vec3 f[3];
+        int n = 0;
+        for (int j = 0; j < 4; ++j)
+            if (j != i) f[n++] = m.pts[v[j]];
+        Vec3 nrm = (f[1] - f[0]).cross(f[2] - f[0]);
+        if (nrm.dot(m.pts[v[i]] - f[0]) < 0) nrm = -nrm;
+        const double len = nrm.norm();
+        if (!(len > 0)) return std::numeric_limits<double>::infinity();
+        planes.emplace_back(f[0], nrm / len);
+    }
+    auto depth = [&](const Vec3& p) {
+        double d = 1e300;
+        for (const auto& [a, nrm] : planes) d = std::min(d, nrm.dot(p - a));
+        return d;
+    };
+    best = centroid;
+    if (compassSearch(depth, best, 0.25 * c.scale, 1e-4 * c.scale) <= 1e-6 * c.scale)
+        return std::numeric_limits<double>::infinity();
+    auto goodness = [&](const Vec3& p) { return -c.starBadness(m, p); };
+    return -compassSearch(goodness, best, 0.1 * c.scale, 1e-4 * c.scale);
+}
+
+/// Replaces the cavity by the star of a new point p.
+void replaceByStar(TetMesh& m, const Cavity& c, const Vec3& p)
+{
+    const auto pi = static_cast<std::int32_t>(m.pts.size());
+    m.pts.push_back(p);
+    for (std::int32_t t : c.tets) m.alive[t] = 0;
+    std::unordered_map<std::uint64_t, std::pair<std::int32_t, int>> open; // p-face by its other edge
+    for (const auto& [t, i] : c.faces) {
+        Tet v = m.tets[t];
+        v[i] = pi;
+        const auto nt = static_cast<std::int32_t>(m.tets.size());
+        const std::int32_t outside = m.nb[t][i];
+        m.tets.push_back(v);
+        m.nb.push_back({-1, -1, -1, -1});
+        m.alive.push_back(1);
+        m.nb[nt][i] = outside;
+        if (outside >= 0)
+            for (int j = 0; j < 4; ++j)
+                if (m.nb[outside][j] == t) m.nb[outside][j] = nt;
+        for (int j = 0; j < 4; ++j) {
+            if (j == i) continue;
+            std::int32_t e[2], n = 0;
+            for (int k = 0; k < 4; ++k)
+                if (k != i && k != j) e[n++] = v[k];
+            const std::uint64_t key = edgeKey(e[0], e[1]);
+            auto it = open.find(key);
+            if (it == open.end()) {
+                open.emplace(key, std::make_pair(nt, j));
+            } else {
+                m.nb[nt][j] = it->second.first;
+                m.nb[it->second.first][it->second.second] = nt;
+                open.erase(it);
+            }
+        }
+    }
+}
+
+} // namespace
+
+SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, const SliverOptions& options)
+{
+    SliverReport r;
+    TetMesh m(points, tets);
+    Targets targets;
+    targets.aspect = options.aspectTarget, targets.skewness = options.skewnessTarget;
+    // Badness of every live tet above 1, worst first.
+    auto scan = [&](double& worst, std::size_t& bad) {
+        std::vector<std::pair<double, std::int32_t>> queue;
+        worst = 0, bad = 0;
+        std::vector<std::int32_t> one(1);
+        for (std::size_t t = 0; t < m.tets.size(); ++t) {
+            if (!m.alive[t]) continue;
+            one[0] = static_cast<std::int32_t>(t);
+            const double b = meshBadness(m, one, targets);
+            worst = std::max(worst, b);
+            if (b > 1) queue.emplace_back(-b, one[0]), ++bad;
+        }
+        std::sort(queue.begin(), queue.end());
+        return queue;
+    };
+    std::vector<std::pair<double, std::int32_t>> queue = scan(r.worstBefore, r.badBefore);
+    for (int pass = 0; pass < options.passes && !queue.empty(); ++pass) {
+        std::size_t improvedThisPass = 0;
+        for (const auto& entry : queue) {
+            const std::int32_t t = entry.second;
+            if (!m.alive[t]) continue;
+            ++r.tried;
+            Cavity best;
+            Vec3 bestP;
+            double bestBad = std::numeric_limits<double>::infinity();
+            for (int rings = 1; rings <= 3 && !(bestBad <= 1); ++rings) {
+                Cavity c;
+                c.targets = targets;
+                if (!buildCavity(m, t, rings, c) || c.tets.size() > 64) continue;
+                Vec3 p;
+                const double b = bestPoint(m, c, p);
+                if (b < bestBad && b * options.minGain < c.oldBad) bestBad = b, bestP = p, best = std::move(c);
+            }
+            if (!(bestBad < std::numeric_limits<double>::infinity())) continue;
+            replaceByStar(m, best, bestP);
+            ++r.improved, ++improvedThisPass;
+        }
+        if (!improvedThisPass) break;
+        double worst;
+        std::size_t bad;
+        queue = scan(worst, bad);
+    }
+    queue = scan(r.worstAfter, r.badAfter);
+    r.addedPoints = r.improved;
+    std::vector<Tet> kept;
+    kept.reserve(m.tets.size());
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+        if (m.alive[t]) kept.push_back(m.tets[t]);
+    tets.swap(kept);
+    return r;
+}
+
+} // namespace eiko

@@ -1,0 +1,50 @@
+// eikomesh — removal of flat tetrahedra from a tet mesh whose boundary must not change.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Vertex insertion into a cavity (B. M. Klingner & J. R. Shewchuk, "Aggressive Tetrahedral Mesh
+// Improvement", Proc. 16th International Meshing Roundtable, 2007, §3 "vertex insertion"): a bad
+// tetrahedron and its face neighbours form a cavity; one new interior point p, placed to maximise
+// the worst quality of the star, replaces the cavity by the tets joining p to the cavity's boundary
+// triangles. The cavity only grows across interior faces, so boundary triangles (prism tops, walls,
+// far field) are kept exactly: this is what TetGen cannot do with -Y, where a sliver resting on two
+// boundary triangles (a crease of the layer top) or next to one keeps its place because the
+// circumcentre TetGen would insert encroaches on a boundary face it may not split.
+#pragma once
+
+#include "surface/Surface.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace eiko {
+
+/// A tet is bad when its checkMesh aspect ratio or the checkMesh skewness of one of its faces passes
+/// a target well inside checkMesh's own limits (1000 and 4); its badness is the worst of the two
+/// ratios to their targets.
+struct SliverOptions {
+    double aspectTarget = 100;
+    double skewnessTarget = 2;
+    /// A cavity is replaced only if its badness falls by this factor at least.
+    double minGain = 1.2;
+    /// Passes over the bad tets (a replaced cavity can leave a neighbour bad).
+    int passes = 3;
+};
+
+struct SliverReport {
+    std::size_t tried = 0;     ///< bad tets a cavity was built for
+    std::size_t improved = 0;  ///< cavities replaced (one point added each)
+    std::size_t addedPoints = 0;
+    double worstBefore = 0, worstAfter = 0; ///< worst badness
+    std::size_t badBefore = 0, badAfter = 0; ///< tets with badness > 1
+};
+
+/// Improves `tets` (positively oriented, indices into `points`) in place by vertex insertion into
+/// the cavities of bad tets (worst first); new points are appended to `points`. A cavity is the bad
+/// tet grown by up to three rings of face neighbours; the one whose best star is least bad wins.
+/// The boundary of the mesh (faces of exactly one tet) is unchanged face for face, and every tet
+/// stays positively oriented; the set of tets may be reordered.
+SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<std::array<std::int32_t, 4>>& tets,
+                           const SliverOptions& options = {});
+
+} // namespace eiko
