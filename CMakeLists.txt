@@ -72,7 +72,7 @@ eiko_stage(field    DEPS eiko_surface OpenVDB::openvdb TBB::tbb)
 eiko_stage(mesh     DEPS eiko_surface)
 eiko_stage(quality  DEPS eiko_mesh)
 eiko_stage(layers   DEPS eiko_field eiko_mesh TBB::tbb)
-eiko_stage(core     DEPS eiko_layers eiko_mesh eiko_quality eiko_tetgen)
+eiko_stage(core     DEPS eiko_layers eiko_mesh eiko_quality eiko_tetgen TBB::tbb)
 target_compile_definitions(eiko_common PUBLIC EIKO_VERSION="${PROJECT_VERSION}")
 
 add_library(eikomesh_lib INTERFACE)

@@ -649,6 +649,8 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     faceUse.reserve(tris.size());
     for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
     std::vector<std::array<std::int32_t, 4>> kept;
+    std::vector<std::array<int, 4>> keptFrom; // (TetGen tet, corner order) of each kept tet
+    std::vector<std::int32_t> keptIndex(out.numberoftetrahedra, -1);
     for (int t = 0; t < out.numberoftetrahedra; ++t) {
         if (side[t] != 1) continue;
         const int* v = out.tetrahedronlist + 4 * t;
@@ -669,7 +671,9 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             auto it = faceUse.find(triKey(v[f[0]], v[f[1]], v[f[2]]));
             if (it != faceUse.end()) ++it->second;
         }
+        keptIndex[t] = static_cast<std::int32_t>(kept.size());
         kept.push_back({n[0], n[1], n[2], n[3]});
+        keptFrom.push_back({t, order[2], order[3], 0});
     }
     if (kept.empty()) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
     std::size_t missing = 0;
@@ -691,7 +695,17 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     for (int v = 0; v < out.numberofpoints; ++v) tetPts[v] = tetPoint(v);
     if (options.removeSlivers) {
         Stopwatch sliverWatch;
-        const SliverReport sr = removeSlivers(tetPts, kept);
+        // TetGen's neighbours (across the face opposite each corner), renumbered to the kept tets.
+        std::vector<std::array<std::int32_t, 4>> nbs(kept.size());
+        for (std::size_t k = 0; k < kept.size(); ++k) {
+            const int t = keptFrom[k][0];
+            const int order[4] = {0, 1, keptFrom[k][1], keptFrom[k][2]};
+            for (int j = 0; j < 4; ++j) {
+                const int u = out.neighborlist[4 * t + order[j]];
+                nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
+            }
+        }
+        const SliverReport sr = removeSlivers(tetPts, kept, SliverOptions{}, &nbs);
         logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
                 std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
                 std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +

@@ -11,6 +11,9 @@
 
 #include "quality/CellGeometry.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace eiko {
 
 namespace {
@@ -52,8 +55,13 @@ struct TetMesh {
     std::vector<std::array<std::int32_t, 4>> nb; // across the face opposite vertex i; -1: boundary
     std::vector<char> alive;
 
-    TetMesh(std::vector<Vec3>& p, std::vector<Tet>& t) : pts(p), tets(t), nb(t.size()), alive(t.size(), 1)
+    TetMesh(std::vector<Vec3>& p, std::vector<Tet>& t, const std::vector<std::array<std::int32_t, 4>>* given)
+        : pts(p), tets(t), nb(t.size()), alive(t.size(), 1)
     {
+        if (given && given->size() == tets.size() && consistent(*given)) {
+            nb = *given;
+            return;
+        }
         std::unordered_map<FaceKey, std::pair<std::int32_t, int>, FaceKeyHash> open;
         open.reserve(2 * tets.size());
         for (std::size_t t = 0; t < tets.size(); ++t)
@@ -69,6 +77,19 @@ struct TetMesh {
                     open.erase(it);
                 }
             }
+    }
+    /// Each given neighbour holds the three vertices of the face it is across.
+    bool consistent(const std::vector<std::array<std::int32_t, 4>>& g) const
+    {
+        for (std::size_t t = 0; t < tets.size(); ++t)
+            for (int i = 0; i < 4; ++i) {
+                const std::int32_t u = g[t][i];
+                if (u < 0) continue;
+                if (static_cast<std::size_t>(u) >= tets.size()) return false;
+                for (int j = 0; j < 4; ++j)
+                    if (j != i && std::find(tets[u].begin(), tets[u].end(), tets[t][j]) == tets[u].end()) return false;
+            }
+        return true;
     }
     Vec3 centre(std::int32_t t) const
     {
@@ -332,30 +353,34 @@ void replaceByStar(TetMesh& m, const Cavity& c, const Vec3& p)
 
 } // namespace
 
-SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, const SliverOptions& options)
+SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, const SliverOptions& options,
+                           const std::vector<std::array<std::int32_t, 4>>* neighbours)
 {
     SliverReport r;
-    TetMesh m(points, tets);
+    TetMesh m(points, tets, neighbours);
     Targets targets;
     targets.aspect = options.aspectTarget, targets.skewness = options.skewnessTarget;
-    // Badness of every live tet above 1, worst first.
-    auto scan = [&](double& worst, std::size_t& bad) {
-        std::vector<std::pair<double, std::int32_t>> queue;
-        worst = 0, bad = 0;
-        std::vector<std::int32_t> one(1);
-        for (std::size_t t = 0; t < m.tets.size(); ++t) {
-            if (!m.alive[t]) continue;
-            one[0] = static_cast<std::int32_t>(t);
-            const double b = meshBadness(m, one, targets);
-            worst = std::max(worst, b);
-            if (b > 1) queue.emplace_back(-b, one[0]), ++bad;
-        }
-        std::sort(queue.begin(), queue.end());
-        return queue;
+    auto badnessOf = [&](std::int32_t t) {
+        const std::vector<std::int32_t> one(1, t);
+        return meshBadness(m, one, targets);
     };
-    std::vector<std::pair<double, std::int32_t>> queue = scan(r.worstBefore, r.badBefore);
+    // Badness of every tet, kept up to date for the tets a star creates or borders.
+    std::vector<double> bad(m.tets.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.tets.size(), 4096), [&](const tbb::blocked_range<std::size_t>& rg) {
+        for (std::size_t t = rg.begin(); t != rg.end(); ++t) bad[t] = badnessOf(static_cast<std::int32_t>(t));
+    });
+    auto count = [&](double& worst, std::size_t& n) {
+        worst = 0, n = 0;
+        for (std::size_t t = 0; t < bad.size(); ++t)
+            if (m.alive[t]) worst = std::max(worst, bad[t]), n += bad[t] > 1;
+    };
+    count(r.worstBefore, r.badBefore);
+    std::vector<std::pair<double, std::int32_t>> queue;
+    for (std::size_t t = 0; t < bad.size(); ++t)
+        if (bad[t] > 1) queue.emplace_back(-bad[t], static_cast<std::int32_t>(t));
     for (int pass = 0; pass < options.passes && !queue.empty(); ++pass) {
-        std::size_t improvedThisPass = 0;
+        std::sort(queue.begin(), queue.end());
+        std::vector<std::pair<double, std::int32_t>> next;
         for (const auto& entry : queue) {
             const std::int32_t t = entry.second;
             if (!m.alive[t]) continue;
@@ -372,15 +397,21 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
                 if (b < bestBad && b * options.minGain < c.oldBad) bestBad = b, bestP = p, best = std::move(c);
             }
             if (!(bestBad < std::numeric_limits<double>::infinity())) continue;
+            const std::size_t first = m.tets.size();
             replaceByStar(m, best, bestP);
-            ++r.improved, ++improvedThisPass;
+            ++r.improved;
+            bad.resize(m.tets.size());
+            for (std::size_t u = first; u < m.tets.size(); ++u) {
+                bad[u] = badnessOf(static_cast<std::int32_t>(u));
+                if (bad[u] > 1) next.emplace_back(-bad[u], static_cast<std::int32_t>(u));
+                const std::int32_t o = m.nb[u][std::find(m.tets[u].begin(), m.tets[u].end(),
+                                                         static_cast<std::int32_t>(m.pts.size() - 1)) - m.tets[u].begin()];
+                if (o >= 0) bad[o] = badnessOf(o); // its face towards the star changed neighbour
+            }
         }
-        if (!improvedThisPass) break;
-        double worst;
-        std::size_t bad;
-        queue = scan(worst, bad);
+        queue.swap(next);
     }
-    queue = scan(r.worstAfter, r.badAfter);
+    count(r.worstAfter, r.badAfter);
     r.addedPoints = r.improved;
     std::vector<Tet> kept;
     kept.reserve(m.tets.size());

@@ -44,7 +44,10 @@ struct SliverReport {
 /// tet grown by up to three rings of face neighbours; the one whose best star is least bad wins.
 /// The boundary of the mesh (faces of exactly one tet) is unchanged face for face, and every tet
 /// stays positively oriented; the set of tets may be reordered.
+/// `neighbours` (optional, e.g. TetGen's -n list): per tet, the tet across the face opposite vertex i,
+/// −1 on the boundary; built from the faces when not given.
 SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<std::array<std::int32_t, 4>>& tets,
-                           const SliverOptions& options = {});
+                           const SliverOptions& options = {},
+                           const std::vector<std::array<std::int32_t, 4>>* neighbours = nullptr);
 
 } // namespace eiko
