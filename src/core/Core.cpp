@@ -550,12 +550,25 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    const TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background);
+    TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background);
+    auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
+    if (geometric(out.status)) {
+        // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
+        // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
+        // intersection check already passed, so retry with a tolerance near round-off first.
+        TetOutput retry = runTetgen(switches + "T1e-15", in, background.points.empty() ? nullptr : &background);
+        if (retry.status == 0) {
+            logInfo("core fill: TetGen failed (" + tetgenReason(out.status) +
+                    ") with its default tolerance; succeeded with -T1e-15");
+            out = std::move(retry);
+            out.bind();
+        }
+    }
     if (out.status != 0) {
         const int code = out.status;
         std::string msg = "core fill (TetGen) failed: " +
                           (code < 0 ? "TetGen crashed (signal " + std::to_string(-code) + ")" : tetgenReason(code));
-        if (code == 3 || code == 4 || code == 5 || code == 10 || code < 0) {
+        if (geometric(code)) {
             // Locate the offending faces with TetGen's -d (detect intersections) on the same PLC.
             const TetOutput diag = runTetgen("pdQ", in);
             if (diag.numberoftrifaces > 0) {
