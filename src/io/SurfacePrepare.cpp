@@ -1,6 +1,7 @@
 // eikomesh — prepareSurface: the one call the CLI commands use to get a meshable surface.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/SurfaceCheck.h"
+#include "surface/Caps.h"
 
 #include "common/Error.h"
 #include "common/Log.h"
@@ -28,6 +29,10 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
             if (wanted) logInfo(path + ": --fix-orientation flipped " + std::to_string(flipped) + " faces");
             else logWarning(path + ": flipped " + std::to_string(flipped) + " faces of inward-oriented shells");
         }
+    }
+    if (options.flipCaps) {
+        const std::size_t flips = flipFlatCaps(s);
+        if (flips) logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles (surface/Caps.h)");
     }
     if (options.featureAngle > 0 && s.numPatches() <= 1) {
         const std::size_t n = splitPatchesByFeatureAngle(s, options.featureAngle);

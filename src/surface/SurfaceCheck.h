@@ -61,6 +61,7 @@ struct PrepareOptions {
     bool fixOrientation = false;   ///< --fix-orientation: fix inconsistent or inside-out orientation
     double featureAngle = -1;      ///< >0: split into patches by feature angle when the file has <= 1 patch
     bool checkSelfIntersections = true;
+    bool flipCaps = true;          ///< flip the long edge of flat cap triangles (surface/Caps.h)
 };
 
 /// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and

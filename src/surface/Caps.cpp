@@ -1,0 +1,98 @@
+// eikomesh — flat cap triangles removed by edge flips.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/Caps.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace eiko {
+
+namespace {
+
+std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
+{
+    if (a > b) std::swap(a, b);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+double ratio(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    const double l2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    const double area2 = (b - a).cross(c - a).norm();
+    return area2 > 0 ? l2 / area2 : std::numeric_limits<double>::infinity();
+}
+
+} // namespace
+
+std::size_t flipFlatCaps(Surface& s, double maxRatio)
+{
+    std::size_t flips = 0;
+    for (int pass = 0; pass < 8; ++pass) {
+        // Edge -> the triangles on it; any edge on a quad or on more than two faces is left alone.
+        std::unordered_map<std::uint64_t, std::array<std::int32_t, 3>> edges; // two faces + count
+        edges.reserve(2 * s.faces.size());
+        for (std::size_t f = 0; f < s.faces.size(); ++f) {
+            const auto& F = s.faces[f];
+            const int n = Surface::arity(F);
+            for (int k = 0; k < n; ++k) {
+                auto [it, fresh] = edges.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 3>{-1, -1, 0});
+                auto& e = it->second;
+                if (e[2] < 2) e[e[2]] = static_cast<std::int32_t>(f);
+                e[2] += n == 4 ? 3 : 1;
+            }
+        }
+        std::size_t flipsThisPass = 0;
+        for (std::size_t t = 0; t < s.faces.size(); ++t) {
+            auto& T = s.faces[t];
+            if (Surface::isQuad(T)) continue;
+            const Vec3 &p0 = s.points[T[0]], &p1 = s.points[T[1]], &p2 = s.points[T[2]];
+            const double q = ratio(p0, p1, p2);
+            if (!(q > maxRatio)) continue;
+            // The longest edge (a → b in T's orientation) and the apex m.
+            int k = 0;
+            double best = -1;
+            for (int i = 0; i < 3; ++i) {
+                const double l = (s.points[T[i]] - s.points[T[(i + 1) % 3]]).squaredNorm();
+                if (l > best) best = l, k = i;
+            }
+            const std::int32_t a = T[k], b = T[(k + 1) % 3], m = T[(k + 2) % 3];
+            const Vec3 ab = s.points[b] - s.points[a];
+            const double u = (s.points[m] - s.points[a]).dot(ab) / ab.squaredNorm();
+            if (!(u > 0.05 && u < 0.95)) continue; // a needle, not a cap
+            const auto it = edges.find(edgeKey(a, b));
+            if (it == edges.end() || it->second[2] != 2) continue;
+            const std::int32_t n = it->second[0] == static_cast<std::int32_t>(t) ? it->second[1] : it->second[0];
+            if (n < 0 || Surface::isQuad(s.faces[n])) continue;
+            auto& N = s.faces[n];
+            int j = 0;
+            while (j < 3 && !(N[j] == b && N[(j + 1) % 3] == a)) ++j;
+            if (j == 3) continue; // inconsistent orientation: not ours to fix here
+            const std::int32_t c = N[(j + 2) % 3];
+            if (c == m || edges.count(edgeKey(m, c))) continue;
+            const double q1 = ratio(s.points[b], s.points[m], s.points[c]);
+            const double q2 = ratio(s.points[m], s.points[a], s.points[c]);
+            if (!(std::max(q1, q2) < q)) continue;
+            T = {b, m, c, -1};
+            N = {m, a, c, -1};
+            if (t < s.facePatch.size() && static_cast<std::size_t>(n) < s.facePatch.size()) s.facePatch[t] = s.facePatch[n];
+            // Keep the edge map true for the rest of this pass.
+            edges.erase(edgeKey(a, b));
+            edges[edgeKey(m, c)] = {static_cast<std::int32_t>(t), n, 2};
+            auto& bc = edges[edgeKey(b, c)];
+            for (int i = 0; i < 2; ++i)
+                if (bc[i] == n) bc[i] = static_cast<std::int32_t>(t);
+            auto& ma = edges[edgeKey(m, a)];
+            for (int i = 0; i < 2; ++i)
+                if (ma[i] == static_cast<std::int32_t>(t)) ma[i] = n;
+            ++flipsThisPass;
+        }
+        flips += flipsThisPass;
+        if (!flipsThisPass) break;
+    }
+    return flips;
+}
+
+} // namespace eiko
