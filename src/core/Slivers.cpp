@@ -190,20 +190,27 @@ double meshBadness(const TetMesh& m, const std::vector<std::int32_t>& ts, const 
     return bad;
 }
 
-/// The cavity of `seed` grown `rings` times across interior faces; false if its boundary is not a
-/// closed 2-manifold sphere (then a star could not tile it).
-bool buildCavity(const TetMesh& m, std::int32_t seed, int rings, Cavity& c)
+/// `seed` and its neighbours `rings` times across interior faces.
+std::vector<std::int32_t> grow(const TetMesh& m, std::int32_t seed, int rings)
 {
-    if (m.nb.empty()) return false;
-    c.tets.assign(1, seed);
+    std::vector<std::int32_t> ts(1, seed);
     for (int r = 0; r < rings; ++r) {
-        const std::size_t n = c.tets.size();
+        const std::size_t n = ts.size();
         for (std::size_t k = 0; k < n; ++k)
             for (int i = 0; i < 4; ++i) {
-                const std::int32_t u = m.nb[c.tets[k]][i];
-                if (u >= 0 && std::find(c.tets.begin(), c.tets.end(), u) == c.tets.end()) c.tets.push_back(u);
+                const std::int32_t u = m.nb[ts[k]][i];
+                if (u >= 0 && std::find(ts.begin(), ts.end(), u) == ts.end()) ts.push_back(u);
             }
     }
+    return ts;
+}
+
+/// The cavity made of the tets `ts`; false if its boundary is not a closed 2-manifold sphere
+/// (then a star could not tile it).
+bool buildCavity(const TetMesh& m, std::vector<std::int32_t> ts, Cavity& c)
+{
+    if (m.nb.empty() || ts.empty()) return false;
+    c.tets = std::move(ts);
     c.faces.clear();
     c.outside.clear();
     c.hasOutside.clear();
@@ -388,10 +395,28 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
             Cavity best;
             Vec3 bestP;
             double bestBad = std::numeric_limits<double>::infinity();
-            for (int rings = 1; rings <= 3 && !(bestBad <= 1); ++rings) {
+            // Candidate cavities: the tet grown by 1–3 rings of face neighbours, and the ball of
+            // tets around each of its edges (a crease sliver's interior edge: the star must replace
+            // the whole ring around it).
+            std::vector<std::vector<std::int32_t>> candidates;
+            for (int rings = 1; rings <= 3; ++rings) candidates.push_back(grow(m, t, rings));
+            const std::vector<std::int32_t>& near = candidates.back();
+            static const int edgeEnds[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+            for (const auto& e : edgeEnds) {
+                const std::int32_t u = m.tets[t][e[0]], v = m.tets[t][e[1]];
+                std::vector<std::int32_t> ball;
+                for (std::int32_t x : near) {
+                    const Tet& X = m.tets[x];
+                    if (std::find(X.begin(), X.end(), u) != X.end() && std::find(X.begin(), X.end(), v) != X.end())
+                        ball.push_back(x);
+                }
+                if (ball.size() > 1) candidates.push_back(std::move(ball));
+            }
+            for (auto& ts : candidates) {
+                if (bestBad <= 1) break;
                 Cavity c;
                 c.targets = targets;
-                if (!buildCavity(m, t, rings, c) || c.tets.size() > 64) continue;
+                if (ts.size() > 64 || !buildCavity(m, std::move(ts), c)) continue;
                 Vec3 p;
                 const double b = bestPoint(m, c, p);
                 if (b < bestBad && b * options.minGain < c.oldBad) bestBad = b, bestP = p, best = std::move(c);
