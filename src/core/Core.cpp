@@ -718,7 +718,19 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                 nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
             }
         }
-        const SliverReport sr = removeSlivers(tetPts, kept, SliverOptions{}, &nbs);
+        // The greedy removal ends differently with and without edge-ball cavities (each is better
+        // on some meshes): run both, keep the mesh whose worst tet is better.
+        std::vector<Vec3> ballPts = tetPts;
+        std::vector<std::array<std::int32_t, 4>> ballTets = kept;
+        SliverOptions rings;
+        rings.edgeBalls = false;
+        SliverReport sr = removeSlivers(tetPts, kept, rings, &nbs);
+        const SliverReport balls = removeSlivers(ballPts, ballTets, SliverOptions{}, &nbs);
+        if (balls.worstAfter < sr.worstAfter || (balls.worstAfter == sr.worstAfter && balls.badAfter < sr.badAfter)) {
+            tetPts.swap(ballPts);
+            kept.swap(ballTets);
+            sr = balls;
+        }
         logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
                 std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
                 std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +

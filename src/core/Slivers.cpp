@@ -403,6 +403,7 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
             const std::vector<std::int32_t>& near = candidates.back();
             static const int edgeEnds[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
             for (const auto& e : edgeEnds) {
+                if (!options.edgeBalls) break;
                 const std::int32_t u = m.tets[t][e[0]], v = m.tets[t][e[1]];
                 std::vector<std::int32_t> ball;
                 for (std::int32_t x : near) {

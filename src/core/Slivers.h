@@ -29,6 +29,9 @@ struct SliverOptions {
     double minGain = 1.2;
     /// Passes over the bad tets (a replaced cavity can leave a neighbour bad).
     int passes = 3;
+    /// Also try the ball of tets around each edge of a bad tet as its cavity. Greedy, worst first:
+    /// on some meshes this ends better, on others worse (see buildHybridMesh, which runs both).
+    bool edgeBalls = true;
 };
 
 struct SliverReport {
