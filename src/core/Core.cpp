@@ -558,7 +558,8 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         // intersection check already passed, so retry with a tolerance near round-off first.
         TetOutput retry = runTetgen(switches + "T1e-15", in, background.points.empty() ? nullptr : &background);
         if (retry.status == 0) {
-            logInfo("core fill: TetGen failed (" + tetgenReason(out.status) +
+            logInfo("core fill: TetGen failed (" +
+                    (out.status < 0 ? "crashed, signal " + std::to_string(-out.status) : tetgenReason(out.status)) +
                     ") with its default tolerance; succeeded with -T1e-15");
             out = std::move(retry);
             out.bind();
