@@ -400,7 +400,7 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
             // the whole ring around it).
             std::vector<std::vector<std::int32_t>> candidates;
             for (int rings = 1; rings <= 3; ++rings) candidates.push_back(grow(m, t, rings));
-            const std::vector<std::int32_t>& near = candidates.back();
+            const std::vector<std::int32_t> near = candidates.back(); // a copy: candidates grows below
             static const int edgeEnds[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
             for (const auto& e : edgeEnds) {
                 if (!options.edgeBalls) break;
