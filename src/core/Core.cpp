@@ -9,6 +9,7 @@
 #include "core/Core.h"
 
 #include "common/Error.h"
+#include "common/Keys.h"
 #include "common/Log.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
@@ -41,25 +42,6 @@ std::string fmt(const Vec3& p)
     return b;
 }
 
-/// Key of a triangle independent of its orientation and rotation.
-struct TriKey {
-    std::array<std::int32_t, 3> v;
-    bool operator==(const TriKey& o) const { return v == o.v; }
-};
-struct TriKeyHash {
-    std::size_t operator()(const TriKey& k) const
-    {
-        std::uint64_t h = 1469598103934665603ull;
-        for (auto x : k.v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
-        return static_cast<std::size_t>(h);
-    }
-};
-TriKey triKey(std::int32_t a, std::int32_t b, std::int32_t c)
-{
-    TriKey k{{a, b, c}};
-    std::sort(k.v.begin(), k.v.end());
-    return k;
-}
 
 /// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
 std::string tetgenReason(int code)

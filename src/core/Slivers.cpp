@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "core/Slivers.h"
 
+#include "common/Keys.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -20,32 +22,10 @@ namespace {
 
 using Tet = std::array<std::int32_t, 4>;
 
-std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
+TriKey faceOpposite(const Tet& t, int i)
 {
-    if (a > b) std::swap(a, b);
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
-struct FaceKey {
-    std::array<std::int32_t, 3> v;
-    bool operator==(const FaceKey& o) const { return v == o.v; }
-};
-struct FaceKeyHash {
-    std::size_t operator()(const FaceKey& k) const
-    {
-        std::uint64_t h = 1469598103934665603ull;
-        for (auto x : k.v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
-        return static_cast<std::size_t>(h);
-    }
-};
-FaceKey faceOpposite(const Tet& t, int i)
-{
-    FaceKey k{};
-    int n = 0;
-    for (int j = 0; j < 4; ++j)
-        if (j != i) k.v[n++] = t[j];
-    std::sort(k.v.begin(), k.v.end());
-    return k;
+    static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    return triKey(t[others[i][0]], t[others[i][1]], t[others[i][2]]);
 }
 
 /// The tet mesh with face adjacency, edited in place.
@@ -62,12 +42,12 @@ struct TetMesh {
             nb = *given;
             return;
         }
-        std::unordered_map<FaceKey, std::pair<std::int32_t, int>, FaceKeyHash> open;
+        std::unordered_map<TriKey, std::pair<std::int32_t, int>, TriKeyHash> open;
         open.reserve(2 * tets.size());
         for (std::size_t t = 0; t < tets.size(); ++t)
             for (int i = 0; i < 4; ++i) {
                 nb[t][i] = -1;
-                const FaceKey k = faceOpposite(tets[t], i);
+                const TriKey k = faceOpposite(tets[t], i);
                 auto it = open.find(k);
                 if (it == open.end()) {
                     open.emplace(k, std::make_pair(static_cast<std::int32_t>(t), i));

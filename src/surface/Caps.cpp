@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Caps.h"
 
+#include "common/Keys.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,12 +13,6 @@
 namespace eiko {
 
 namespace {
-
-std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
-{
-    if (a > b) std::swap(a, b);
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 double ratio(const Vec3& a, const Vec3& b, const Vec3& c)
 {
