@@ -28,7 +28,7 @@ struct MeshArgs {
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
-    bool fixOrientation = false, json = false, noSelfIntersections = false;
+    bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
 };
 
 std::string fmt(double v, int prec = 4)
@@ -193,6 +193,8 @@ int runMesh(const MeshArgs& a)
     CoreOptions co;
     co.maxSize = a.maxSize;
     co.farfield = far;
+    co.seedInterior = !a.noCoreSeeds;
+    co.verbose = a.verboseCore;
     logInfo("core: TetGen");
     double tetgenSeconds = 0;
     HybridMesh mesh = buildHybridMesh(surface, stack, co, &tetgenSeconds);
@@ -364,6 +366,10 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0.0, 180.0));
     cmd->add_flag("--fix-orientation", a->fixOrientation, "fix inconsistent or inside-out orientation");
     cmd->add_flag("--no-self-intersections", a->noSelfIntersections, "skip the self-intersection check");
+    cmd->add_flag("--no-core-seeds", a->noCoreSeeds,
+                  "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
+                  "a lattice at the graded size first");
+    cmd->add_flag("--verbose-core", a->verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--report", a->report, "write an HTML report: quality histograms, layers, a cut through the mesh");
     cmd->add_option("--config", a->config, "JSON case file of option: value (the command line wins)");

@@ -13,6 +13,7 @@
 #include "common/Log.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
+#include "surface/Inside.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -196,10 +197,20 @@ template <class T> bool readAll(int fd, T* data, std::size_t n)
 /// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
 /// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
 /// insertpoint() with assignmeshsize). Throws int like TetGen.
-void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
+void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg,
+                        const std::vector<Vec3>* seeds)
 {
+    tetgenio addin; // -i: interior points inserted after boundary recovery, before refinement
+    if (seeds && !seeds->empty()) {
+        addin.firstnumber = 0;
+        addin.numberofpoints = static_cast<int>(seeds->size());
+        addin.pointlist = new REAL[3 * seeds->size()];
+        for (std::size_t i = 0; i < seeds->size(); ++i)
+            for (int k = 0; k < 3; ++k) addin.pointlist[3 * i + k] = (*seeds)[i][k];
+    }
+    tetgenio* add = addin.numberofpoints > 0 ? &addin : nullptr;
     if (!bg) {
-        tetrahedralize(&switches[0], &in, &out);
+        tetrahedralize(&switches[0], &in, &out, add);
         return;
     }
     const std::size_t n = bg->points.size();
@@ -224,14 +235,15 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
     bgMesh.numberofpointmtrs = 1;
     bgMesh.pointmtrlist = new REAL[n];
     for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
-    tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
+    tetrahedralize(&switches[0], &in, &out, add, &bgMesh);
 }
 
 /// Runs tetrahedralizeWith(switches, in, bg) in a forked child process and brings the result back
 /// through a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error
 /// paths then crash in its destructor (a double free), which must not take eikomesh down. Falls
 /// back to an in-process call when fork() is unavailable.
-TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr,
+                    const std::vector<Vec3>* seeds = nullptr)
 {
     TetOutput r;
     std::string sw = switches;
@@ -242,7 +254,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
     if (pid < 0) {
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg);
+            tetrahedralizeWith(sw, in, out, bg, seeds);
             copyOut(out, r);
         } catch (int code) {
             r.status = code > 0 ? code : 2;
@@ -252,10 +264,11 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
     }
     if (pid == 0) { // child: never returns
         ::close(fds[0]);
+        std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
         std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg);
+            tetrahedralizeWith(sw, in, out, bg, seeds);
             copyOut(out, r);
         } catch (int code) {
             head[0] = code > 0 ? code : 2;
@@ -467,6 +480,8 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // 0.75 maxSize keeps every refined tet's edges within 1.5 maxSize; the volume bound (-a, a
     // regular tet of edge maxSize) keeps the typical edge there near maxSize.
     BackgroundPoints background;
+    std::vector<Vec3> seeds;
+    std::vector<double> seedSize;
     if (options.sizeMetric && !pts.empty()) {
         Stopwatch sizing;
         const double cap = 0.75 * maxSize;
@@ -480,7 +495,48 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             for (std::size_t i = numBodyPoints; i < pts.size(); ++i)
                 size.push_back(std::max(std::min(ffSize, bodyField(pts[i])), 1e-300));
         }
-        background = backgroundPoints(GradedSizeField(pts, size, options.growthRate, cap), plo, phi);
+        const GradedSizeField field(pts, size, options.growthRate, cap);
+        background = backgroundPoints(field, plo, phi);
+        if (options.seedInterior) {
+            // The fluid is where a ray crosses the PLC an odd number of times (the far field and
+            // every body are closed), which holds for nested bodies as the flood fill below does.
+            Stopwatch seeding;
+            const InsideTest inside(pts, tris);
+            // No seed in a ball through a PLC triangle's corners that bulges out of the fluid (centre
+            // its circumradius r behind the triangle, radius r√2): with one such empty ball the
+            // triangle stays Delaunay, as without seeds. A seed that spoils every ball makes TetGen
+            // recover the triangle with Steiner points on it, which -Y then has to remove again
+            // (bullet: an assertion in flip41 during that suppression). The bulge out of the fluid
+            // (every PLC triangle faces out of it) leaves seeds 0.41 r from the triangle; the
+            // diametral ball itself would keep them r away, a gap TetGen bridges with long edges.
+            std::vector<Vec3> ballCentre(tris.size());
+            std::vector<double> ballRadius2(tris.size());
+            std::vector<AabbBox> ballBox(tris.size());
+            for (std::size_t t = 0; t < tris.size(); ++t) {
+                const Vec3 &a = pts[tris[t][0]], &b = pts[tris[t][1]], &c = pts[tris[t][2]];
+                const Vec3 u = b - a, v = c - a, n = u.cross(v);
+                const double n2 = n.squaredNorm();
+                // circumcentre of the triangle: a + ((|u|² v − |v|² u) × n) / (2 |n|²)
+                const Vec3 cc = n2 > 0 ? Vec3(a + (u.squaredNorm() * v - v.squaredNorm() * u).cross(n) / (2 * n2))
+                                       : Vec3((a + b + c) / 3);
+                const double r2 = std::max({(a - cc).squaredNorm(), (b - cc).squaredNorm(), (c - cc).squaredNorm()});
+                ballCentre[t] = n2 > 0 ? Vec3(cc + std::sqrt(r2 / n2) * n) : cc;
+                ballRadius2[t] = 2 * r2;
+                const double R = std::sqrt(ballRadius2[t]);
+                ballBox[t] = {ballCentre[t] - Vec3::Constant(R), ballCentre[t] + Vec3::Constant(R)};
+            }
+            const AabbTree balls(std::move(ballBox));
+            seeds = seedPoints(field, plo, phi, [&](const Vec3& x) {
+                const bool encroaches = balls.anyContaining(
+                    x, [&](std::int32_t t) { return (x - ballCentre[t]).squaredNorm() <= ballRadius2[t]; });
+                return !encroaches && inside(x);
+            });
+            seedSize.reserve(seeds.size());
+            for (const Vec3& x : seeds) seedSize.push_back(field(x));
+            if (options.verbose)
+                logInfo("core fill: " + std::to_string(seeds.size()) + " interior seed points (" +
+                        std::to_string(seeding.seconds()) + " s)");
+        }
         // Octree points inside the PLC's box are what the background adds: with none (a thin body
         // such as a wing, whose interior is all near a wall) it interpolates over the PLC points
         // alone, as TetGen does without one, and would only cost a look-up per tried Steiner point.
@@ -501,14 +557,18 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
 
     tetgenio in;
     in.firstnumber = 0;
-    in.numberofpoints = static_cast<int>(pts.size());
-    in.pointlist = new REAL[pts.size() * 3];
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
+    // The seeds go in after the PLC's points as isolated vertices: TetGen inserts them with the PLC's
+    // points in its initial Delaunay tetrahedralization (Hilbert order, a few µs each); its -i route
+    // locates each added point from scratch after boundary recovery (120 µs each on homer L2).
+    const std::size_t numIn = pts.size() + seeds.size();
+    in.numberofpoints = static_cast<int>(numIn);
+    in.pointlist = new REAL[numIn * 3];
+    for (std::size_t i = 0; i < numIn; ++i)
+        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = i < pts.size() ? pts[i][k] : seeds[i - pts.size()][k];
     if (options.sizeMetric) {
         in.numberofpointmtrs = 1;
-        in.pointmtrlist = new REAL[pts.size()];
-        for (std::size_t i = 0; i < pts.size(); ++i) in.pointmtrlist[i] = size[i];
+        in.pointmtrlist = new REAL[numIn];
+        for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
     }
     in.numberoffacets = static_cast<int>(tris.size());
     in.facetlist = new tetgenio::facet[tris.size()];
@@ -532,13 +592,13 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background);
+    TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background, &seeds);
     auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
     if (geometric(out.status)) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
         // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
         // intersection check already passed, so retry with a tolerance near round-off first.
-        TetOutput retry = runTetgen(switches + "T1e-15", in, background.points.empty() ? nullptr : &background);
+        TetOutput retry = runTetgen(switches + "T1e-15", in, background.points.empty() ? nullptr : &background, &seeds);
         if (retry.status == 0) {
             logInfo("core fill: TetGen failed (" +
                     (out.status < 0 ? "crashed, signal " + std::to_string(-out.status) : tetgenReason(out.status)) +

@@ -40,6 +40,10 @@ struct CoreOptions {
     bool sizeMetric = true;
     /// Remove the flat tets TetGen leaves against the kept surface by vertex insertion (core/Slivers.h).
     bool removeSlivers = true;
+    /// With sizeMetric: a body-centred cubic lattice of interior points at the graded size (core/
+    /// SizeField.h seedPoints()) is inserted before TetGen's refinement (-i), which then only repairs;
+    /// its own cost per Steiner point grows with the mesh (issue #7).
+    bool seedInterior = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

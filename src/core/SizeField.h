@@ -14,6 +14,7 @@
 #include "surface/Surface.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace eiko {
@@ -28,6 +29,9 @@ public:
     /// h(x); `argmin` (optional) receives the index of the source that attains it, -1 if the cap
     /// does. `cap` > maxSize evaluates the field capped there instead (for the octree's tests).
     double operator()(const Vec3& x, std::int64_t* argmin = nullptr, double cap = 0) const;
+
+    /// Distance from x to the nearest source; `index` (optional) receives that source.
+    double nearestSource(const Vec3& x, std::int64_t* index = nullptr) const;
 
     double rate() const { return rate_; }
     double maxSize() const { return maxSize_; }
@@ -70,5 +74,20 @@ struct BackgroundPoints {
 };
 BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo, const Vec3& hi,
                                   double cellFactor = 4.0);
+
+/// Interior points at the field's density for TetGen to insert before it refines (-i), so that its
+/// Delaunay refinement only repairs what is left instead of placing every core point itself: its cost
+/// per Steiner point grows with the mesh (homer, 3 layers: 108 µs per point for 0.1 M points, 645 µs
+/// for 0.45 M; issue #7), while inserting a given point set in Hilbert order costs about the same per
+/// point at any size. The points are the corners and centres of an adaptive octree over [lo, hi] whose
+/// leaves are split while their edge exceeds `spacing` × h(centre): where h is uniform that is the
+/// body-centred cubic lattice, whose Delaunay tetrahedra are all one well-shaped tetrahedron (dihedral
+/// angles 60° and 90°; Labelle & Shewchuk, "Isosurface stuffing", SIGGRAPH 2007, use the same lattice),
+/// nearest-neighbour distance 0.87 × edge. Kept: points `inside(x)` (the domain) at least
+/// clearance × h(x) from every source (a point next to the kept surface makes a flat tet against it).
+/// Jittered by ≤ 1 % of h, deterministically, so that no five points are co-spherical.
+std::vector<Vec3> seedPoints(const GradedSizeField& field, const Vec3& lo, const Vec3& hi,
+                             const std::function<bool(const Vec3&)>& inside, double spacing = 1.6,
+                             double clearance = 0.7);
 
 } // namespace eiko

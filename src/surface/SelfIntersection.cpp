@@ -6,6 +6,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/SelfIntersection.h"
 
+#include "surface/AabbTree.h"
 #include "surface/Predicates.h"
 
 #include <tbb/combinable.h>
@@ -82,59 +83,9 @@ bool segTri(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Ve
     return !(pos && neg);
 }
 
-struct Box {
-    Vec3 lo, hi;
-    bool overlaps(const Box& o) const
-    {
-        return lo.x() <= o.hi.x() && o.lo.x() <= hi.x() && lo.y() <= o.hi.y() && o.lo.y() <= hi.y() &&
-               lo.z() <= o.hi.z() && o.lo.z() <= hi.z();
-    }
-};
-
-struct Node {
-    Box box;
-    std::int32_t left = -1, right = -1; // children, or -1 for a leaf
-    std::int32_t begin = 0, end = 0;    // leaf range in the permuted triangle order
-};
-
-constexpr int kLeafSize = 4;
-
-struct Tree {
-    std::vector<Node> nodes;
-    std::vector<std::int32_t> order; // triangle ids
-    const std::vector<Box>* boxes = nullptr;
-
-    std::int32_t build(std::int32_t b, std::int32_t e, const std::vector<Vec3>& centres)
-    {
-        Node n;
-        n.box = (*boxes)[order[b]];
-        Vec3 clo = centres[order[b]], chi = clo;
-        for (std::int32_t i = b; i < e; ++i) {
-            const Box& t = (*boxes)[order[i]];
-            n.box.lo = n.box.lo.cwiseMin(t.lo);
-            n.box.hi = n.box.hi.cwiseMax(t.hi);
-            clo = clo.cwiseMin(centres[order[i]]);
-            chi = chi.cwiseMax(centres[order[i]]);
-        }
-        const std::int32_t id = static_cast<std::int32_t>(nodes.size());
-        nodes.push_back(n);
-        if (e - b <= kLeafSize) {
-            nodes[id].begin = b;
-            nodes[id].end = e;
-            return id;
-        }
-        int axis = 0;
-        (chi - clo).maxCoeff(&axis);
-        const std::int32_t mid = b + (e - b) / 2;
-        std::nth_element(order.begin() + b, order.begin() + mid, order.begin() + e,
-                         [&](std::int32_t x, std::int32_t y) { return centres[x][axis] < centres[y][axis]; });
-        const std::int32_t l = build(b, mid, centres);
-        const std::int32_t r = build(mid, e, centres);
-        nodes[id].left = l;
-        nodes[id].right = r;
-        return id;
-    }
-};
+using Node = AabbTree::Node;
+using Box = AabbBox;
+using Tree = AabbTree;
 
 /// Collects pairs of leaves whose boxes overlap (including a leaf with itself).
 void leafPairs(const Tree& t, std::int32_t a, std::int32_t b, std::vector<std::pair<std::int32_t, std::int32_t>>& out)
@@ -229,19 +180,12 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
     if (tris.size() < 2) return result;
 
     std::vector<Box> boxes(tris.size());
-    std::vector<Vec3> centres(tris.size());
     for (std::size_t i = 0; i < tris.size(); ++i) {
         const Vec3 &a = s.points[tris[i][0]], &b = s.points[tris[i][1]], &c = s.points[tris[i][2]];
         boxes[i].lo = a.cwiseMin(b).cwiseMin(c);
         boxes[i].hi = a.cwiseMax(b).cwiseMax(c);
-        centres[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
     }
-    Tree tree;
-    tree.boxes = &boxes;
-    tree.order.resize(tris.size());
-    for (std::size_t i = 0; i < tris.size(); ++i) tree.order[i] = static_cast<std::int32_t>(i);
-    tree.nodes.reserve(4 * tris.size() / kLeafSize + 4);
-    tree.build(0, static_cast<std::int32_t>(tris.size()), centres);
+    const Tree tree(std::move(boxes));
 
     std::vector<std::pair<std::int32_t, std::int32_t>> leaves;
     leafPairs(tree, 0, 0, leaves);
@@ -259,7 +203,7 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
                 for (std::int32_t j = same ? i + 1 : nb.begin; j < nb.end; ++j) {
                     const std::int32_t tj = tree.order[j];
                     const std::int32_t fi = triFace[ti], fj = triFace[tj];
-                    if (fi == fj || !boxes[ti].overlaps(boxes[tj])) continue;
+                    if (fi == fj || !tree.box(ti).overlaps(tree.box(tj))) continue;
                     if (trianglesIntersect(s.points, tris[ti], tris[tj]))
                         local.emplace_back(std::min(fi, fj), std::max(fi, fj));
                 }

@@ -196,3 +196,37 @@ TEST(CoreSizing, NoMetricIgnoresTheField)
     const HybridMesh ma = buildHybridMesh(s, noLayers(s, false), a), mb = buildHybridMesh(s, noLayers(s, false), b);
     EXPECT_EQ(ma.count(CellType::Tet), mb.count(CellType::Tet));
 }
+
+// Seeds (seedPoints): inside the domain only, clear of the wall, covering it at the field's density.
+TEST(CoreSizing, SeedPointsCoverTheDomainAtTheFieldsDensity)
+{
+    const Surface s = test::icosphere(3); // R = 1
+    const double h = meanEdge(s), maxSize = 0.25, spacing = 1.6, clearance = 0.7;
+    const GradedSizeField f(s.points, std::vector<double>(s.numPoints(), h), 1.3, maxSize);
+    Vec3 lo, hi;
+    s.bounds(lo, hi);
+    const std::vector<Vec3> seeds =
+        seedPoints(f, lo, hi, [](const Vec3& x) { return x.norm() < 1; }, spacing, clearance);
+    ASSERT_GT(seeds.size(), 100u);
+    double nearestPair = 1e300;
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+        const Vec3& x = seeds[i];
+        EXPECT_LT(x.norm(), 1.0);
+        double wall = 1e300;
+        for (const Vec3& p : s.points) wall = std::min(wall, (x - p).norm());
+        EXPECT_GE(wall, clearance * f(x) * (1 - 1e-9)) << x.transpose();
+        for (std::size_t j = 0; j < i; ++j) nearestPair = std::min(nearestPair, (x - seeds[j]).norm() / f(x));
+    }
+    // no two seeds closer than half the finest leaf (its centre to its faces), jitter aside
+    EXPECT_GT(nearestPair, 0.24 * spacing);
+    // covering: a body-centred cubic lattice of edge c leaves no point farther than 0.56 c from it
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    for (int k = 0; k < 300; ++k) {
+        const Vec3 x(u(rng), u(rng), u(rng));
+        if (x.norm() > 0.6) continue; // near the wall the clearance leaves room for TetGen
+        double best = 1e300;
+        for (const Vec3& p : seeds) best = std::min(best, (x - p).norm());
+        EXPECT_LE(best, 0.6 * spacing * f(x) + 0.02 * f(x)) << x.transpose();
+    }
+}
