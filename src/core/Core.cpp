@@ -11,9 +11,9 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "core/Seeds.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
-#include "surface/Inside.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -498,41 +498,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         const GradedSizeField field(pts, size, options.growthRate, cap);
         background = backgroundPoints(field, plo, phi);
         if (options.seedInterior) {
-            // The fluid is where a ray crosses the PLC an odd number of times (the far field and
-            // every body are closed), which holds for nested bodies as the flood fill below does.
             Stopwatch seeding;
-            const InsideTest inside(pts, tris);
-            // No seed in a ball through a PLC triangle's corners that bulges out of the fluid (centre
-            // its circumradius r behind the triangle, radius r√2): with one such empty ball the
-            // triangle stays Delaunay, as without seeds. A seed that spoils every ball makes TetGen
-            // recover the triangle with Steiner points on it, which -Y then has to remove again
-            // (bullet: an assertion in flip41 during that suppression). The bulge out of the fluid
-            // (every PLC triangle faces out of it) leaves seeds 0.41 r from the triangle; the
-            // diametral ball itself would keep them r away, a gap TetGen bridges with long edges.
-            std::vector<Vec3> ballCentre(tris.size());
-            std::vector<double> ballRadius2(tris.size());
-            std::vector<AabbBox> ballBox(tris.size());
-            for (std::size_t t = 0; t < tris.size(); ++t) {
-                const Vec3 &a = pts[tris[t][0]], &b = pts[tris[t][1]], &c = pts[tris[t][2]];
-                const Vec3 u = b - a, v = c - a, n = u.cross(v);
-                const double n2 = n.squaredNorm();
-                // circumcentre of the triangle: a + ((|u|² v − |v|² u) × n) / (2 |n|²)
-                const Vec3 cc = n2 > 0 ? Vec3(a + (u.squaredNorm() * v - v.squaredNorm() * u).cross(n) / (2 * n2))
-                                       : Vec3((a + b + c) / 3);
-                const double r2 = std::max({(a - cc).squaredNorm(), (b - cc).squaredNorm(), (c - cc).squaredNorm()});
-                ballCentre[t] = n2 > 0 ? Vec3(cc + std::sqrt(r2 / n2) * n) : cc;
-                ballRadius2[t] = 2 * r2;
-                const double R = std::sqrt(ballRadius2[t]);
-                ballBox[t] = {ballCentre[t] - Vec3::Constant(R), ballCentre[t] + Vec3::Constant(R)};
-            }
-            const AabbTree balls(std::move(ballBox));
-            seeds = seedPoints(field, plo, phi, [&](const Vec3& x) {
-                const bool encroaches = balls.anyContaining(
-                    x, [&](std::int32_t t) { return (x - ballCentre[t]).squaredNorm() <= ballRadius2[t]; });
-                return !encroaches && inside(x);
-            });
-            seedSize.reserve(seeds.size());
-            for (const Vec3& x : seeds) seedSize.push_back(field(x));
+            CoreSeeds cs = coreSeeds(pts, tris, field, plo, phi);
+            seeds = std::move(cs.points);
+            seedSize = std::move(cs.size);
             if (options.verbose)
                 logInfo("core fill: " + std::to_string(seeds.size()) + " interior seed points (" +
                         std::to_string(seeding.seconds()) + " s)");

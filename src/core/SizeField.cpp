@@ -161,7 +161,7 @@ double GradedSizeField::operator()(const Vec3& x, std::int64_t* argmin, double c
     return best;
 }
 
-double GradedSizeField::nearestSource(const Vec3& x, std::int64_t* index) const
+double GradedSizeField::nearestSource(const Vec3& x, std::int64_t* index, std::int64_t exclude) const
 {
     double best = std::numeric_limits<double>::infinity();
     std::int64_t arg = -1;
@@ -174,6 +174,7 @@ double GradedSizeField::nearestSource(const Vec3& x, std::int64_t* index) const
             if (boxDistance(x, n.lo, n.hi) >= best) continue;
             if (n.left < 0) {
                 for (std::int32_t i = n.begin; i < n.end; ++i) {
+                    if (order_[i] == exclude) continue;
                     const double d = (x - pts_[order_[i]]).norm();
                     if (d < best) best = d, arg = order_[i];
                 }

@@ -30,8 +30,8 @@ public:
     /// does. `cap` > maxSize evaluates the field capped there instead (for the octree's tests).
     double operator()(const Vec3& x, std::int64_t* argmin = nullptr, double cap = 0) const;
 
-    /// Distance from x to the nearest source; `index` (optional) receives that source.
-    double nearestSource(const Vec3& x, std::int64_t* index = nullptr) const;
+    /// Distance from x to the nearest source other than `exclude`; `index` (optional) receives it.
+    double nearestSource(const Vec3& x, std::int64_t* index = nullptr, std::int64_t exclude = -1) const;
 
     double rate() const { return rate_; }
     double maxSize() const { return maxSize_; }

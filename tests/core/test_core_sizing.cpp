@@ -3,6 +3,7 @@
 // tets' faces, volumes balance.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "core/Core.h"
+#include "core/Seeds.h"
 #include "core/SizeField.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
@@ -228,5 +229,38 @@ TEST(CoreSizing, SeedPointsCoverTheDomainAtTheFieldsDensity)
         double best = 1e300;
         for (const Vec3& p : seeds) best = std::min(best, (x - p).norm());
         EXPECT_LE(best, 0.6 * spacing * f(x) + 0.02 * f(x)) << x.transpose();
+    }
+}
+
+// coreSeeds: inside the PLC only (a shell: between its two surfaces), and no seed in the ball through
+// any PLC triangle's corners that bulges out of the fluid, so that every PLC triangle stays Delaunay.
+TEST(CoreSizing, CoreSeedsStayInTheFluidAndKeepEveryTriangleDelaunay)
+{
+    const Surface outer = test::icosphere(2, 2.0), inner = test::icosphere(1, 0.7);
+    std::vector<Vec3> pts = outer.points;
+    std::vector<std::array<std::int32_t, 3>> tris;
+    for (const auto& f : outer.faces) tris.push_back({f[0], f[1], f[2]});            // outward: out of the fluid
+    const auto n = static_cast<std::int32_t>(pts.size());
+    pts.insert(pts.end(), inner.points.begin(), inner.points.end());
+    for (const auto& f : inner.faces) tris.push_back({f[0] + n, f[2] + n, f[1] + n}); // inward: out of the fluid
+    const GradedSizeField field(pts, std::vector<double>(pts.size(), 0.3), 1.3, 0.6);
+    Vec3 lo = pts[0], hi = pts[0];
+    for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const CoreSeeds s = coreSeeds(pts, tris, field, lo, hi);
+    ASSERT_GT(s.points.size(), 50u);
+    ASSERT_EQ(s.points.size(), s.size.size());
+    for (const Vec3& x : s.points) {
+        EXPECT_GT(x.norm(), 0.7 * 0.98) << x.transpose();
+        EXPECT_LT(x.norm(), 2.0) << x.transpose();
+        for (const auto& t : tris) {
+            const Vec3 &a = pts[t[0]], &b = pts[t[1]], &c = pts[t[2]];
+            const Vec3 nrm = (b - a).cross(c - a);
+            // the bulging ball: centre behind the circumcentre by the circumradius, radius √2 that
+            const Vec3 u = b - a, v = c - a;
+            const Vec3 cc = a + (u.squaredNorm() * v - v.squaredNorm() * u).cross(nrm) / (2 * nrm.squaredNorm());
+            const double r = (a - cc).norm();
+            const Vec3 centre = cc + r * nrm.normalized();
+            EXPECT_GT((x - centre).norm(), std::sqrt(2.0) * r * (1 - 1e-9));
+        }
     }
 }
