@@ -197,20 +197,10 @@ template <class T> bool readAll(int fd, T* data, std::size_t n)
 /// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
 /// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
 /// insertpoint() with assignmeshsize). Throws int like TetGen.
-void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg,
-                        const std::vector<Vec3>* seeds)
+void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
 {
-    tetgenio addin; // -i: interior points inserted after boundary recovery, before refinement
-    if (seeds && !seeds->empty()) {
-        addin.firstnumber = 0;
-        addin.numberofpoints = static_cast<int>(seeds->size());
-        addin.pointlist = new REAL[3 * seeds->size()];
-        for (std::size_t i = 0; i < seeds->size(); ++i)
-            for (int k = 0; k < 3; ++k) addin.pointlist[3 * i + k] = (*seeds)[i][k];
-    }
-    tetgenio* add = addin.numberofpoints > 0 ? &addin : nullptr;
     if (!bg) {
-        tetrahedralize(&switches[0], &in, &out, add);
+        tetrahedralize(&switches[0], &in, &out);
         return;
     }
     const std::size_t n = bg->points.size();
@@ -235,15 +225,14 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
     bgMesh.numberofpointmtrs = 1;
     bgMesh.pointmtrlist = new REAL[n];
     for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
-    tetrahedralize(&switches[0], &in, &out, add, &bgMesh);
+    tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
 }
 
 /// Runs tetrahedralizeWith(switches, in, bg) in a forked child process and brings the result back
 /// through a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error
 /// paths then crash in its destructor (a double free), which must not take eikomesh down. Falls
 /// back to an in-process call when fork() is unavailable.
-TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr,
-                    const std::vector<Vec3>* seeds = nullptr)
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
 {
     TetOutput r;
     std::string sw = switches;
@@ -254,7 +243,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
     if (pid < 0) {
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg, seeds);
+            tetrahedralizeWith(sw, in, out, bg);
             copyOut(out, r);
         } catch (int code) {
             r.status = code > 0 ? code : 2;
@@ -268,7 +257,7 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
         std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg, seeds);
+            tetrahedralizeWith(sw, in, out, bg);
             copyOut(out, r);
         } catch (int code) {
             head[0] = code > 0 ? code : 2;
@@ -524,34 +513,37 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         size.resize(pts.size(), maxSize);
     }
 
-    tetgenio in;
-    in.firstnumber = 0;
     // The seeds go in after the PLC's points as isolated vertices: TetGen inserts them with the PLC's
     // points in its initial Delaunay tetrahedralization (Hilbert order, a few µs each); its -i route
     // locates each added point from scratch after boundary recovery (120 µs each on homer L2).
-    const std::size_t numIn = pts.size() + seeds.size();
-    in.numberofpoints = static_cast<int>(numIn);
-    in.pointlist = new REAL[numIn * 3];
-    for (std::size_t i = 0; i < numIn; ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = i < pts.size() ? pts[i][k] : seeds[i - pts.size()][k];
-    if (options.sizeMetric) {
-        in.numberofpointmtrs = 1;
-        in.pointmtrlist = new REAL[numIn];
-        for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
-    }
-    in.numberoffacets = static_cast<int>(tris.size());
-    in.facetlist = new tetgenio::facet[tris.size()];
-    in.facetmarkerlist = new int[tris.size()];
-    for (std::size_t f = 0; f < tris.size(); ++f) {
-        tetgenio::facet& F = in.facetlist[f];
-        tetgenio::init(&F);
-        F.numberofpolygons = 1;
-        F.polygonlist = new tetgenio::polygon[1];
-        tetgenio::init(&F.polygonlist[0]);
-        F.polygonlist[0].numberofvertices = 3;
-        F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
-        in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
-    }
+    auto fillPlc = [&](tetgenio& in, bool withSeeds) {
+        in.firstnumber = 0;
+        const std::size_t numIn = pts.size() + (withSeeds ? seeds.size() : 0);
+        in.numberofpoints = static_cast<int>(numIn);
+        in.pointlist = new REAL[numIn * 3];
+        for (std::size_t i = 0; i < numIn; ++i)
+            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = i < pts.size() ? pts[i][k] : seeds[i - pts.size()][k];
+        if (options.sizeMetric) {
+            in.numberofpointmtrs = 1;
+            in.pointmtrlist = new REAL[numIn];
+            for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
+        }
+        in.numberoffacets = static_cast<int>(tris.size());
+        in.facetlist = new tetgenio::facet[tris.size()];
+        in.facetmarkerlist = new int[tris.size()];
+        for (std::size_t f = 0; f < tris.size(); ++f) {
+            tetgenio::facet& F = in.facetlist[f];
+            tetgenio::init(&F);
+            F.numberofpolygons = 1;
+            F.polygonlist = new tetgenio::polygon[1];
+            tetgenio::init(&F.polygonlist[0]);
+            F.polygonlist[0].numberofvertices = 3;
+            F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
+            in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
+        }
+    };
+    tetgenio in;
+    fillPlc(in, false);
 
     const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
     std::ostringstream sw;
@@ -561,17 +553,26 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    TetOutput out = runTetgen(switches, in, background.points.empty() ? nullptr : &background, &seeds);
+    const BackgroundPoints* bg = background.points.empty() ? nullptr : &background;
     auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
+    auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
+    TetOutput out;
+    if (!seeds.empty()) {
+        tetgenio seeded;
+        fillPlc(seeded, true);
+        out = runTetgen(switches, seeded, bg);
+        if (out.status != 0) // the seeds are an optimisation: never the reason a mesh is not made
+            logInfo("core fill: TetGen failed with interior seeds (" + reason(out.status) + "); without them:");
+    }
+    if (seeds.empty() || out.status != 0) out = runTetgen(switches, in, bg);
+    out.bind();
     if (geometric(out.status)) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
         // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
         // intersection check already passed, so retry with a tolerance near round-off first.
-        TetOutput retry = runTetgen(switches + "T1e-15", in, background.points.empty() ? nullptr : &background, &seeds);
+        TetOutput retry = runTetgen(switches + "T1e-15", in, bg);
         if (retry.status == 0) {
-            logInfo("core fill: TetGen failed (" +
-                    (out.status < 0 ? "crashed, signal " + std::to_string(-out.status) : tetgenReason(out.status)) +
-                    ") with its default tolerance; succeeded with -T1e-15");
+            logInfo("core fill: TetGen failed (" + reason(out.status) + ") with its default tolerance; succeeded with -T1e-15");
             out = std::move(retry);
             out.bind();
         }
