@@ -6,6 +6,7 @@
 #include "core/Core.h"
 #include "field/DistanceField.h"
 #include "io/MeshIO.h"
+#include "io/SurfaceIO.h"
 #include "layers/Layers.h"
 #include "quality/Quality.h"
 #include "quality/Report.h"
@@ -22,10 +23,11 @@ namespace eiko::cli {
 namespace {
 
 struct MeshArgs {
-    std::string surface, output, format, report, config, side = "auto", farfield = "auto";
+    std::string surface, output, format, report, config, side = "auto", farfield = "auto", writeSurfaceTo;
     std::vector<std::string> noLayers;
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
+    double defeature = 0;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
@@ -91,9 +93,14 @@ int runMesh(const MeshArgs& a)
     prep.fixOrientation = a.fixOrientation;
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
+    prep.defeature = a.defeature;
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
+    if (!a.writeSurfaceTo.empty()) {
+        writeSurface(surface, a.writeSurfaceTo);
+        logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
+    }
     timings.emplace_back("surface", sw.seconds());
     logInfo("surface: " + std::to_string(surface.numFaces()) + " faces, " +
             std::to_string(surface.numPatches()) + " patches (" + fmt(sw.seconds(), 3) + " s)");
@@ -366,6 +373,13 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0.0, 180.0));
     cmd->add_flag("--fix-orientation", a->fixOrientation, "fix inconsistent or inside-out orientation");
     cmd->add_flag("--no-self-intersections", a->noSelfIntersections, "skip the self-intersection check");
+    cmd->add_option("--defeature", a->defeature,
+                    "collapse surface edges shorter than this length (tiny chamfers and steps; moves the surface "
+                    "by up to it)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--write-surface", a->writeSurfaceTo,
+                    "also write the surface as meshed (after cap flips and --defeature): .stl .obj .off .ply, for "
+                    "`eikomesh check --surface`");
     cmd->add_flag("--no-core-seeds", a->noCoreSeeds,
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
                   "a lattice at the graded size first");

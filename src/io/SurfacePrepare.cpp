@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/SurfaceCheck.h"
 #include "surface/Caps.h"
+#include "surface/Defeature.h"
 
 #include "common/Error.h"
 #include "common/Log.h"
@@ -33,6 +34,14 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     if (options.flipCaps) {
         const std::size_t flips = flipFlatCaps(s);
         if (flips) logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles (surface/Caps.h)");
+    }
+    if (options.defeature > 0) {
+        const DefeatureReport d = collapseShortEdges(s, options.defeature);
+        std::ostringstream m;
+        m << path << ": --defeature " << options.defeature << " collapsed " << d.collapsed << " short edges (points moved by up to "
+          << d.maxMove << ")";
+        if (d.refused) m << "; " << d.refused << " shorter edges kept (a collapse there would fold or tear the surface)";
+        logInfo(m.str());
     }
     if (options.featureAngle > 0 && s.numPatches() <= 1) {
         const std::size_t n = splitPatchesByFeatureAngle(s, options.featureAngle);

@@ -62,6 +62,7 @@ struct PrepareOptions {
     double featureAngle = -1;      ///< >0: split into patches by feature angle when the file has <= 1 patch
     bool checkSelfIntersections = true;
     bool flipCaps = true;          ///< flip the long edge of flat cap triangles (surface/Caps.h)
+    double defeature = 0;          ///< >0: collapse edges shorter than this (surface/Defeature.h)
 };
 
 /// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and

@@ -149,6 +149,11 @@ def foam_layers(args):
         case = os.path.join(args.work, "layers_" + name.split(".")[0])
         j = mesh_json(args, model(args, name), case, "--layers", "3")
         ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", 3 layers")
+    # lever.stl: a 0.0025 step on a 217-long part makes needle cells checkMesh rejects (aspect ratio
+    # 2265) whatever the core does; --defeature collapses it (surface/Defeature.h)
+    case = os.path.join(args.work, "layers_lever_defeatured")
+    j = mesh_json(args, model(args, "lever.stl"), case, "--defeature", "0.05")
+    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "lever.stl, --defeature 0.05")
     return ok
 
 

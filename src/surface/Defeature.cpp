@@ -1,0 +1,185 @@
+// eikomesh — short-edge collapse (see Defeature.h).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/Defeature.h"
+
+#include "common/Keys.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace eiko {
+namespace {
+
+using Tri = std::array<std::int32_t, 3>;
+
+Vec3 normalOf(const std::vector<Vec3>& p, const Surface::Face& f, std::int32_t moved, const Vec3& to)
+{
+    auto at = [&](std::int32_t v) -> const Vec3& { return v == moved ? to : p[v]; };
+    return (at(f[1]) - at(f[0])).cross(at(f[2]) - at(f[0]));
+}
+
+} // namespace
+
+DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureAngle, double maxTurn)
+{
+    DefeatureReport rep;
+    const std::size_t np = s.numPoints(), nf = s.numFaces();
+    if (!(minLength > 0) || nf < 5) return rep;
+
+    // --- feature class of every point: 0 smooth, 1 crease, 2 corner --------------------------------
+    std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> edgeFaces;
+    edgeFaces.reserve(nf * 2);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const auto& F = s.faces[f];
+        const int n = Surface::arity(F);
+        for (int k = 0; k < n; ++k) {
+            auto& e = edgeFaces.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 2>{-1, -1}).first->second;
+            (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(f);
+        }
+    }
+    const double cosFeature = std::cos(featureAngle * M_PI / 180.0);
+    std::vector<int> featureEdges(np, 0);
+    for (const auto& [key, fs] : edgeFaces) {
+        if (fs[0] < 0 || fs[1] < 0) continue;
+        const Vec3 n0 = s.faceAreaVector(fs[0]).normalized(), n1 = s.faceAreaVector(fs[1]).normalized();
+        const bool feature = s.facePatch.size() == nf && s.facePatch[fs[0]] != s.facePatch[fs[1]];
+        if (feature || n0.dot(n1) < cosFeature) {
+            ++featureEdges[static_cast<std::int32_t>(key >> 32)];
+            ++featureEdges[static_cast<std::int32_t>(key & 0xffffffffu)];
+        }
+    }
+    auto featureClass = [&](std::int32_t v) { return featureEdges[v] >= 3 ? 2 : featureEdges[v] >= 1 ? 1 : 0; };
+
+    // --- faces around each point; quads freeze their points -----------------------------------------
+    std::vector<std::vector<std::int32_t>> around(np);
+    std::vector<char> frozen(np, 0), alive(nf, 1);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const auto& F = s.faces[f];
+        for (int k = 0; k < Surface::arity(F); ++k) {
+            around[F[k]].push_back(static_cast<std::int32_t>(f));
+            if (Surface::isQuad(F)) frozen[F[k]] = 1;
+        }
+    }
+    std::vector<char> gone(np, 0);
+    const std::vector<Vec3> original = s.points;
+    std::vector<std::int32_t> origin(np); // the input point each point's position came from (for maxMove)
+    for (std::size_t i = 0; i < np; ++i) origin[i] = static_cast<std::int32_t>(i);
+    std::vector<std::vector<std::int32_t>> merged(np); // input points merged into each point
+    const double cosTurn = std::cos(maxTurn * M_PI / 180.0);
+
+    auto tryCollapse = [&](std::int32_t a, std::int32_t b) -> bool {
+        if (frozen[a] || frozen[b]) return false;
+        // the two faces on edge ab, and the link condition
+        std::vector<std::int32_t> shared, nbA, nbB;
+        for (std::int32_t f : around[a]) {
+            if (!alive[f]) continue;
+            const auto& F = s.faces[f];
+            const bool hasB = F[0] == b || F[1] == b || F[2] == b;
+            if (hasB) shared.push_back(f);
+            for (int k = 0; k < 3; ++k)
+                if (F[k] != a) nbA.push_back(F[k]);
+        }
+        if (shared.size() != 2) return false;
+        for (std::int32_t f : around[b]) {
+            if (!alive[f]) continue;
+            for (int k = 0; k < 3; ++k)
+                if (s.faces[f][k] != b) nbB.push_back(s.faces[f][k]);
+        }
+        std::sort(nbA.begin(), nbA.end());
+        nbA.erase(std::unique(nbA.begin(), nbA.end()), nbA.end());
+        std::sort(nbB.begin(), nbB.end());
+        nbB.erase(std::unique(nbB.begin(), nbB.end()), nbB.end());
+        std::vector<std::int32_t> common;
+        std::set_intersection(nbA.begin(), nbA.end(), nbB.begin(), nbB.end(), std::back_inserter(common));
+        if (common.size() != 2) return false;
+        // where the merged point goes
+        const int ca = featureClass(a), cb = featureClass(b);
+        const Vec3 to = ca > cb ? s.points[a] : cb > ca ? s.points[b] : Vec3(0.5 * (s.points[a] + s.points[b]));
+        // no remaining face turns by more than maxTurn or degenerates
+        for (std::int32_t v : {a, b})
+            for (std::int32_t f : around[v]) {
+                if (!alive[f] || f == shared[0] || f == shared[1]) continue;
+                const Vec3 before = s.faceAreaVector(f);
+                Surface::Face F = s.faces[f];
+                for (int k = 0; k < 3; ++k)
+                    if (F[k] == b) F[k] = a;
+                const Vec3 after = normalOf(s.points, F, a, to);
+                if (!(after.norm() > 1e-12 * before.norm()) || after.dot(before) < cosTurn * after.norm() * before.norm())
+                    return false;
+            }
+        // collapse b into a
+        alive[shared[0]] = alive[shared[1]] = 0;
+        s.points[a] = to;
+        for (std::int32_t f : around[b]) {
+            if (!alive[f]) continue;
+            for (int k = 0; k < 3; ++k)
+                if (s.faces[f][k] == b) s.faces[f][k] = a;
+            around[a].push_back(f);
+        }
+        around[b].clear();
+        gone[b] = 1;
+        featureEdges[a] = std::max(featureEdges[a], featureEdges[b]);
+        merged[a].push_back(b);
+        for (std::int32_t m : merged[b]) merged[a].push_back(m);
+        merged[b].clear();
+        auto& A = around[a];
+        A.erase(std::remove_if(A.begin(), A.end(), [&](std::int32_t f) { return !alive[f]; }), A.end());
+        std::sort(A.begin(), A.end());
+        A.erase(std::unique(A.begin(), A.end()), A.end());
+        return true;
+    };
+
+    for (int pass = 0; pass < 8; ++pass) {
+        // current short edges, shortest first
+        std::vector<std::pair<double, std::pair<std::int32_t, std::int32_t>>> edges;
+        for (std::size_t f = 0; f < nf; ++f) {
+            if (!alive[f] || Surface::isQuad(s.faces[f])) continue;
+            const auto& F = s.faces[f];
+            for (int k = 0; k < 3; ++k) {
+                const std::int32_t u = F[k], v = F[(k + 1) % 3];
+                if (u > v) continue; // each interior edge once (its other face has it as v, u)
+                const double len = (s.points[u] - s.points[v]).norm();
+                if (len < minLength) edges.push_back({len, {u, v}});
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        std::size_t done = 0, left = 0;
+        for (const auto& e : edges) {
+            const std::int32_t u = e.second.first, v = e.second.second;
+            if (gone[u] || gone[v] || (s.points[u] - s.points[v]).norm() >= minLength) continue;
+            if (tryCollapse(u, v)) ++done;
+            else ++left;
+        }
+        rep.collapsed += done;
+        rep.refused = left;
+        if (!done) break;
+    }
+    if (!rep.collapsed) return rep;
+
+    // --- compact ---------------------------------------------------------------------------------
+    std::vector<std::int32_t> newId(np, -1);
+    std::vector<Vec3> pts;
+    for (std::size_t i = 0; i < np; ++i)
+        if (!gone[i]) {
+            newId[i] = static_cast<std::int32_t>(pts.size());
+            pts.push_back(s.points[i]);
+            rep.maxMove = std::max(rep.maxMove, (s.points[i] - original[i]).norm());
+            for (std::int32_t m : merged[i]) rep.maxMove = std::max(rep.maxMove, (s.points[i] - original[m]).norm());
+        }
+    std::vector<Surface::Face> faces;
+    std::vector<std::int32_t> patch;
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (!alive[f]) continue;
+        Surface::Face F = s.faces[f];
+        for (int k = 0; k < Surface::arity(F); ++k) F[k] = newId[F[k]];
+        faces.push_back(F);
+        if (s.facePatch.size() == nf) patch.push_back(s.facePatch[f]);
+    }
+    s.points = std::move(pts);
+    s.faces = std::move(faces);
+    if (s.facePatch.size() == nf) s.facePatch = std::move(patch);
+    return rep;
+}
+
+} // namespace eiko
