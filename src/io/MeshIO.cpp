@@ -788,7 +788,7 @@ HybridMesh readMesh(const std::string& path)
         if (f == "vtu") m = readVtu(path);
         else if (f == "msh") m = readMsh(path);
         else if (f == "su2") m = readSu2(path);
-        else throw InputError(path, "reading OpenFOAM polyMesh is not supported (check it with checkMesh)");
+        else m = readFoamCase(path);
     } catch (const InputError&) {
         throw;
     } catch (const std::exception& e) {

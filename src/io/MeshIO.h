@@ -24,8 +24,14 @@ std::string meshFormatFor(const std::string& path, const std::string& format = "
 void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format = "",
                const std::vector<std::pair<std::string, std::vector<double>>>& cellData = {});
 
-/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2). Throws InputError.
+/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2, an ascii OpenFOAM polyMesh). Throws
+/// InputError.
 HybridMesh readMesh(const std::string& path);
+
+/// An ascii OpenFOAM polyMesh (`path`: a case directory or its constant/polyMesh): points, faces, owner,
+/// neighbour, boundary; cells rebuilt as tetrahedra, pyramids, prisms, hexahedra (others: InputError),
+/// all in region 0; boundary faces with their patch names. Implemented in src/io/FoamReader.cpp.
+HybridMesh readFoamCase(const std::string& path);
 
 /// OpenFOAM polyMesh: `path` is a case directory (writes path/constant/polyMesh and, if missing, a
 /// minimal path/system/controlDict) or a directory named polyMesh (written as it is). Faces: internal

@@ -295,6 +295,12 @@ def check_cli(args):
         del L[i + 1]
         L[i] = "MARKER_ELEMS= %d" % (int(L[i].split("=")[1]) - 1)
 
+    # the polyMesh a solver reads, checked by eikomesh check itself (agrees with checkMesh)
+    case = os.path.join(args.work, "good_case")
+    extruded(args, case, "foam")
+    p = run([args.eikomesh, "check", case, "--surface", surf, "--json"], ok=(0, 3))
+    print("eikomesh check on the polyMesh: exit %d" % p.returncode)
+    ok &= p.returncode == 0 and check_mesh(case, "the same polyMesh")
     ok &= bool(broken("flipped-prism", flip))
     ok &= bool(broken("duplicated-cell", duplicate))
     ok &= bool(broken("boundary-hole", hole))

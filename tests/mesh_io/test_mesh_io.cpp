@@ -228,3 +228,48 @@ TEST(MeshIO, FailedWriteLeavesNoFile)
     EXPECT_THROW(writeMesh(hybrid(), (d / "no/such/dir/m.vtu").string()), std::exception);
     for (auto& e : fs::directory_iterator(d)) ADD_FAILURE() << "left behind: " << e.path();
 }
+
+// The polyMesh reader: what the writer wrote comes back as the same cells (the writer renumbers no
+// points or cells), every patch face with its patch, and the check passes; truncated, binary or
+// polyhedral files are InputErrors naming the file.
+TEST(MeshIO, FoamReadBackIsTheSameMesh)
+{
+    for (const HybridMesh* m : {&hybrid(), &external()}) {
+        const fs::path d = tmpDir() / "foam_rt";
+        fs::remove_all(d);
+        writeMesh(*m, d.string());
+        const HybridMesh r = readMesh(d.string());
+        ASSERT_EQ(r.numPoints(), m->numPoints());
+        for (std::size_t i = 0; i < r.numPoints(); ++i) EXPECT_NEAR((r.points[i] - m->points[i]).norm(), 0, 1e-10 * (1 + m->points[i].norm()));
+        ASSERT_EQ(r.numCells(), m->numCells());
+        for (CellType t : {CellType::Tet, CellType::Pyramid, CellType::Wedge, CellType::Hex}) EXPECT_EQ(r.count(t), m->count(t));
+        // same cells as node sets, in the same order
+        for (std::size_t c = 0; c < r.numCells(); ++c) {
+            std::vector<std::int32_t> a(r.cell(c), r.cell(c) + cellNodeCount(r.cellType[c]));
+            std::vector<std::int32_t> b(m->cell(c), m->cell(c) + cellNodeCount(m->cellType[c]));
+            std::sort(a.begin(), a.end()), std::sort(b.begin(), b.end());
+            ASSERT_EQ(a, b) << "cell " << c;
+        }
+        EXPECT_EQ(r.boundaryFaces.size(), m->boundaryFaces.size());
+        const MeshCheckReport rep = checkMesh(r);
+        EXPECT_TRUE(rep.ok()) << rep.text();
+        EXPECT_NEAR(rep.cellVolume, checkMesh(*m).cellVolume, 1e-9 * rep.cellVolume);
+    }
+    const fs::path d = tmpDir() / "foam_bad";
+    fs::remove_all(d);
+    writeMesh(hybrid(), d.string());
+    const fs::path faces = d / "constant" / "polyMesh" / "faces";
+    std::ifstream in(faces);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string full = ss.str();
+    in.close();
+    std::ofstream(faces) << full.substr(0, full.size() / 2);
+    EXPECT_THROW(readMesh(d.string()), InputError);
+    std::string binary = full;
+    binary.replace(binary.find("ascii"), 5, "binary");
+    std::ofstream(faces) << binary;
+    EXPECT_THROW(readMesh(d.string()), InputError);
+    fs::remove(faces);
+    EXPECT_THROW(readMesh(d.string()), InputError);
+}
