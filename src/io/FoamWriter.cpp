@@ -7,7 +7,9 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Keys.h"
 #include "common/Log.h"
+#include "mesh/MeshCheck.h"
 
 #include <algorithm>
 #include <array>
@@ -24,50 +26,9 @@ namespace eiko {
 
 namespace {
 
-/// Outward faces per cell kind, HybridMesh node order (same tables as mesh/MeshCheck.cpp).
-struct Faces {
-    int n;
-    int size[6];
-    int node[6][4];
-};
-const Faces& outwardFaces(CellType t)
-{
-    static const Faces tet = {4, {3, 3, 3, 3}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
-    static const Faces pyr = {5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
-    static const Faces wedge = {5, {3, 3, 4, 4, 4}, {{0, 2, 1}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}}};
-    static const Faces hex = {6, {4, 4, 4, 4, 4, 4},
-                              {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
-    switch (t) {
-    case CellType::Tet: return tet;
-    case CellType::Pyramid: return pyr;
-    case CellType::Wedge: return wedge;
-    case CellType::Hex: return hex;
-    }
-    return tet;
-}
-
-/// Insertion sort of the first n (<= 4) entries (std::sort trips GCC's -Warray-bounds here).
-inline void sortSmall(std::int32_t* k, int n)
-{
-    for (int i = 1; i < n; ++i)
-        for (int j = i; j > 0 && k[j - 1] > k[j]; --j) std::swap(k[j - 1], k[j]);
-}
-using Key = std::array<std::int32_t, 4>;
-struct KeyHash {
-    std::size_t operator()(const Key& k) const
-    {
-        std::uint64_t h = 1469598103934665603ull;
-        for (auto x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
-        return static_cast<std::size_t>(h);
-    }
-};
-Key keyOf(const std::int32_t* v, int n)
-{
-    Key k{-1, -1, -1, -1};
-    std::copy(v, v + n, k.begin());
-    sortSmall(k.data(), n);
-    return k;
-}
+using Key = FaceKey;
+using KeyHash = FaceKeyHash;
+inline Key keyOf(const std::int32_t* v, int n) { return faceKey(v, n); }
 
 struct Face {
     std::array<std::int32_t, 4> v; ///< oriented out of the owner
@@ -156,12 +117,12 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
     std::vector<Entry> entries;
     entries.reserve(mesh.numCells() * 4);
     for (std::size_t c = 0; c < mesh.numCells(); ++c) {
-        const auto& T = outwardFaces(mesh.cellType[c]);
+        const auto& T = cellFaces(mesh.cellType[c]);
         const auto* cv = mesh.cell(c);
-        for (int f = 0; f < T.n; ++f) {
+        for (int f = 0; f < T.numFaces; ++f) {
             std::int32_t v[4] = {-1, -1, -1, -1};
-            for (int k = 0; k < T.size[f]; ++k) v[k] = cv[T.node[f][k]];
-            entries.push_back({keyOf(v, T.size[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
+            for (int k = 0; k < T.faceSize[f]; ++k) v[k] = cv[T.node[f][k]];
+            entries.push_back({keyOf(v, T.faceSize[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
         }
     }
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
@@ -176,10 +137,10 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
             throw MeshingError("OpenFOAM writer: a face is shared by " + std::to_string(j - i) + " cells (cell " +
                                std::to_string(entries[i].cell) + "); run `eikomesh check`");
         const Entry& o = entries[i];
-        const auto& T = outwardFaces(mesh.cellType[o.cell]);
+        const auto& T = cellFaces(mesh.cellType[o.cell]);
         Face F;
         F.v = {-1, -1, -1, -1};
-        for (int k = 0; k < T.size[o.face]; ++k) F.v[k] = mesh.cell(o.cell)[T.node[o.face][k]];
+        for (int k = 0; k < T.faceSize[o.face]; ++k) F.v[k] = mesh.cell(o.cell)[T.node[o.face][k]];
         F.owner = o.cell;
         if (j - i == 2) {
             if (entries[i + 1].cell == o.cell)

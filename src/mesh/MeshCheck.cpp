@@ -3,6 +3,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "mesh/MeshCheck.h"
 
+#include "common/Keys.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -48,29 +50,7 @@ const CornerTable& cellCorners(CellType t)
     return kTetCorners;
 }
 
-/// Insertion sort of the first n (<= 4) entries (std::sort trips GCC's -Warray-bounds here).
-inline void sortSmall(std::int32_t* k, int n)
-{
-    for (int i = 1; i < n; ++i)
-        for (int j = i; j > 0 && k[j - 1] > k[j]; --j) std::swap(k[j - 1], k[j]);
-}
-using FaceKey = std::array<std::int32_t, 4>;
-struct FaceKeyHash {
-    std::size_t operator()(const FaceKey& k) const
-    {
-        std::uint64_t h = 1469598103934665603ull;
-        for (auto x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
-        return static_cast<std::size_t>(h);
-    }
-};
-
-FaceKey sortedKey(const std::int32_t* v, int n)
-{
-    FaceKey k{-1, -1, -1, -1};
-    std::copy(v, v + n, k.begin());
-    sortSmall(k.data(), n);
-    return k;
-}
+inline FaceKey sortedKey(const std::int32_t* v, int n) { return faceKey(v, n); }
 
 /// The face rotated so that its smallest node comes first (keeps orientation).
 FaceKey canonical(const std::int32_t* v, int n)
