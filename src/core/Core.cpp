@@ -557,10 +557,12 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
     auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
     TetOutput out;
+    bool seededOut = false;
     if (!seeds.empty()) {
         tetgenio seeded;
         fillPlc(seeded, true);
         out = runTetgen(switches, seeded, bg);
+        seededOut = out.status == 0;
         if (out.status != 0) // the seeds are an optimisation: never the reason a mesh is not made
             logInfo("core fill: TetGen failed with interior seeds (" + reason(out.status) + "); without them:");
     }
@@ -611,143 +613,175 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         for (int k = 0; k < 3; ++k)
             if (out.pointlist[3 * i + k] != pts[i][k])
                 throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + fmt(pts[i]));
+    const int numPlcPoints = static_cast<int>(pts.size());
+    // The fluid tets of a TetGen output, slivers removed: tetPts (TetGen's points, plus those sliver
+    // removal adds) and kept (positively oriented). Throws MeshingError when -Y was not honoured.
+    auto fluidTets = [&](const TetOutput& out, std::vector<Vec3>& tetPts,
+                         std::vector<std::array<std::int32_t, 4>>& kept) -> SliverReport {
+        // --- the fluid: flood fill from the PLC faces' fluid sides ----------------------------------------
+        // Every PLC triangle is oriented out of the fluid (core faces, pyramid sides, far field), so the
+        // tet behind it is fluid and the one in front is not; fluid spreads across every non-PLC face.
+        // This needs no hole or region point, so it holds for thin and nested bodies alike.
+        std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
+        plcFace.reserve(tris.size());
+        for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
+        auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
+        auto plcFaceOf = [&](const int* v, int opposite) -> int {
+            int a[3], k = 0;
+            for (int i = 0; i < 4; ++i)
+                if (i != opposite) a[k++] = v[i];
+            if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
+            auto it = plcFace.find(triKey(a[0], a[1], a[2]));
+            return it == plcFace.end() ? -1 : it->second;
+        };
+        if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
+        std::vector<std::int8_t> side(out.numberoftetrahedra, 0); // 1 fluid, -1 solid (behind a PLC face)
+        std::vector<int> stack;
+        for (int t = 0; t < out.numberoftetrahedra; ++t) {
+            const int* v = out.tetrahedronlist + 4 * t;
+            for (int i = 0; i < 4; ++i) {
+                const int f = plcFaceOf(v, i);
+                if (f < 0) continue;
+                const Vec3 a = tetPoint(tris[f][0]);
+                const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
+                const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
+                if (fluid && side[t] == 0) stack.push_back(t);
+                if (fluid) side[t] = 1;
+                else if (side[t] == 0) side[t] = -1;
+            }
+        }
+        while (!stack.empty()) {
+            const int t = stack.back();
+            stack.pop_back();
+            const int* v = out.tetrahedronlist + 4 * t;
+            for (int i = 0; i < 4; ++i) {
+                const int u = out.neighborlist[4 * t + i];
+                if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
+                if (side[u] == -1) {
+                    const int* w = out.tetrahedronlist + 4 * u;
+                    throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
+                                       "inconsistently oriented) near " +
+                                       fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
+                                       (where.empty() ? "" : " [" + where + "]"));
+                }
+                if (side[u] == 0) {
+                    side[u] = 1;
+                    stack.push_back(u);
+                }
+            }
+        }
+
+        // --- tets: keep the fluid, orient positively, and check -Y held -------------------------------
+        // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
+        std::unordered_map<TriKey, int, TriKeyHash> faceUse;
+        faceUse.reserve(tris.size());
+        for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
+        kept.clear();
+        std::vector<std::array<int, 4>> keptFrom; // (TetGen tet, corner order) of each kept tet
+        std::vector<std::int32_t> keptIndex(out.numberoftetrahedra, -1);
+        for (int t = 0; t < out.numberoftetrahedra; ++t) {
+            if (side[t] != 1) continue;
+            const int* v = out.tetrahedronlist + 4 * t;
+            std::int32_t n[4];
+            Vec3 p[4];
+            for (int k = 0; k < 4; ++k) {
+                if (v[k] < 0 || v[k] >= out.numberofpoints) throw MeshingError("core fill: TetGen returned a bad tet");
+                p[k] = Vec3(out.pointlist[3 * v[k]], out.pointlist[3 * v[k] + 1], out.pointlist[3 * v[k] + 2]);
+            }
+            const double det = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]));
+            int order[4] = {0, 1, 2, 3};
+            if (det < 0) std::swap(order[2], order[3]);
+            if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + fmt(0.25 * (p[0] + p[1] + p[2] + p[3])));
+            for (int k = 0; k < 4; ++k) n[k] = v[order[k]];
+            const int fv[4][3] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
+            for (auto& f : fv) {
+                if (v[f[0]] >= numPlcPoints || v[f[1]] >= numPlcPoints || v[f[2]] >= numPlcPoints) continue;
+                auto it = faceUse.find(triKey(v[f[0]], v[f[1]], v[f[2]]));
+                if (it != faceUse.end()) ++it->second;
+            }
+            keptIndex[t] = static_cast<std::int32_t>(kept.size());
+            kept.push_back({n[0], n[1], n[2], n[3]});
+            keptFrom.push_back({t, order[2], order[3], 0});
+        }
+        if (kept.empty()) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
+        std::size_t missing = 0;
+        std::string firstMissing;
+        for (const auto& tr : tris) {
+            auto it = faceUse.find(triKey(tr[0], tr[1], tr[2]));
+            if (it == faceUse.end() || it->second != 1) {
+                if (!missing) firstMissing = fmt((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
+                ++missing;
+            }
+        }
+        if (missing)
+            throw MeshingError("core fill: " + std::to_string(missing) +
+                               " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
+                               firstMissing + (where.empty() ? "" : " [" + where + "]"));
+
+        // --- slivers TetGen leaves against the kept surface (core/Slivers.h) ---------------------------
+        tetPts.resize(out.numberofpoints);
+        for (int v = 0; v < out.numberofpoints; ++v) tetPts[v] = tetPoint(v);
+        SliverReport sr;
+        if (options.removeSlivers) {
+            Stopwatch sliverWatch;
+            // TetGen's neighbours (across the face opposite each corner), renumbered to the kept tets.
+            std::vector<std::array<std::int32_t, 4>> nbs(kept.size());
+            for (std::size_t k = 0; k < kept.size(); ++k) {
+                const int t = keptFrom[k][0];
+                const int order[4] = {0, 1, keptFrom[k][1], keptFrom[k][2]};
+                for (int j = 0; j < 4; ++j) {
+                    const int u = out.neighborlist[4 * t + order[j]];
+                    nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
+                }
+            }
+            // The greedy removal ends differently with and without edge-ball cavities (each is better
+            // on some meshes): run both, keep the mesh whose worst tet is better.
+            std::vector<Vec3> ballPts = tetPts;
+            std::vector<std::array<std::int32_t, 4>> ballTets = kept;
+            SliverOptions rings;
+            rings.edgeBalls = false;
+            sr = removeSlivers(tetPts, kept, rings, &nbs);
+            const SliverReport balls = removeSlivers(ballPts, ballTets, SliverOptions{}, &nbs);
+            if (balls.worstAfter < sr.worstAfter || (balls.worstAfter == sr.worstAfter && balls.badAfter < sr.badAfter)) {
+                tetPts.swap(ballPts);
+                kept.swap(ballTets);
+                sr = balls;
+            }
+            logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
+                    std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
+                    std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +
+                    std::to_string(sr.addedPoints) + " points added (" + std::to_string(sliverWatch.seconds()) + " s)");
+        }
+        return sr;
+    };
+    std::vector<Vec3> tetPts;
+    std::vector<std::array<std::int32_t, 4>> kept;
+    SliverReport sliverReport = fluidTets(out, tetPts, kept);
+    // A worst tet past checkMesh's skewness bound (badness 2) after sliver removal: the greedy removal
+    // ends differently on a different tetrahedralization, so the unseeded one gets its chance too
+    // (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without).
+    if (seededOut && sliverReport.worstAfter > 2.0) {
+        logInfo("core fill: the seeded core keeps a tet at " + std::to_string(sliverReport.worstAfter) +
+                " × the sliver target; trying the core without seeds");
+        Stopwatch again;
+        TetOutput plain = runTetgen(switches, in, bg);
+        plain.bind();
+        if (tetgenSeconds) *tetgenSeconds += again.seconds();
+        if (plain.status == 0) {
+            std::vector<Vec3> pts2;
+            std::vector<std::array<std::int32_t, 4>> kept2;
+            const SliverReport r2 = fluidTets(plain, pts2, kept2);
+            if (r2.worstAfter < sliverReport.worstAfter) {
+                logInfo("core fill: kept the core without seeds (worst " + std::to_string(r2.worstAfter) + " × target)");
+                tetPts.swap(pts2);
+                kept.swap(kept2);
+                sliverReport = r2;
+            }
+        }
+    }
     for (std::size_t i = numBodyPoints; i < pts.size(); ++i) {
         tetgenToMesh.push_back(static_cast<std::int32_t>(mesh.points.size()));
         mesh.points.push_back(pts[i]);
-    }
-    // --- the fluid: flood fill from the PLC faces' fluid sides ----------------------------------------
-    // Every PLC triangle is oriented out of the fluid (core faces, pyramid sides, far field), so the
-    // tet behind it is fluid and the one in front is not; fluid spreads across every non-PLC face.
-    // This needs no hole or region point, so it holds for thin and nested bodies alike.
-    std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
-    plcFace.reserve(tris.size());
-    for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
-    const int numPlcPoints = static_cast<int>(pts.size());
-    auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
-    auto plcFaceOf = [&](const int* v, int opposite) -> int {
-        int a[3], k = 0;
-        for (int i = 0; i < 4; ++i)
-            if (i != opposite) a[k++] = v[i];
-        if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
-        auto it = plcFace.find(triKey(a[0], a[1], a[2]));
-        return it == plcFace.end() ? -1 : it->second;
-    };
-    if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
-    std::vector<std::int8_t> side(out.numberoftetrahedra, 0); // 1 fluid, -1 solid (behind a PLC face)
-    std::vector<int> stack;
-    for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        const int* v = out.tetrahedronlist + 4 * t;
-        for (int i = 0; i < 4; ++i) {
-            const int f = plcFaceOf(v, i);
-            if (f < 0) continue;
-            const Vec3 a = tetPoint(tris[f][0]);
-            const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
-            const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
-            if (fluid && side[t] == 0) stack.push_back(t);
-            if (fluid) side[t] = 1;
-            else if (side[t] == 0) side[t] = -1;
-        }
-    }
-    while (!stack.empty()) {
-        const int t = stack.back();
-        stack.pop_back();
-        const int* v = out.tetrahedronlist + 4 * t;
-        for (int i = 0; i < 4; ++i) {
-            const int u = out.neighborlist[4 * t + i];
-            if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
-            if (side[u] == -1) {
-                const int* w = out.tetrahedronlist + 4 * u;
-                throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
-                                   "inconsistently oriented) near " +
-                                   fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
-                                   (where.empty() ? "" : " [" + where + "]"));
-            }
-            if (side[u] == 0) {
-                side[u] = 1;
-                stack.push_back(u);
-            }
-        }
-    }
-
-    // --- tets: keep the fluid, orient positively, and check -Y held -------------------------------
-    // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
-    std::unordered_map<TriKey, int, TriKeyHash> faceUse;
-    faceUse.reserve(tris.size());
-    for (const auto& tr : tris) faceUse.emplace(triKey(tr[0], tr[1], tr[2]), 0);
-    std::vector<std::array<std::int32_t, 4>> kept;
-    std::vector<std::array<int, 4>> keptFrom; // (TetGen tet, corner order) of each kept tet
-    std::vector<std::int32_t> keptIndex(out.numberoftetrahedra, -1);
-    for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        if (side[t] != 1) continue;
-        const int* v = out.tetrahedronlist + 4 * t;
-        std::int32_t n[4];
-        Vec3 p[4];
-        for (int k = 0; k < 4; ++k) {
-            if (v[k] < 0 || v[k] >= out.numberofpoints) throw MeshingError("core fill: TetGen returned a bad tet");
-            p[k] = Vec3(out.pointlist[3 * v[k]], out.pointlist[3 * v[k] + 1], out.pointlist[3 * v[k] + 2]);
-        }
-        const double det = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]));
-        int order[4] = {0, 1, 2, 3};
-        if (det < 0) std::swap(order[2], order[3]);
-        if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + fmt(0.25 * (p[0] + p[1] + p[2] + p[3])));
-        for (int k = 0; k < 4; ++k) n[k] = v[order[k]];
-        const int fv[4][3] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
-        for (auto& f : fv) {
-            if (v[f[0]] >= numPlcPoints || v[f[1]] >= numPlcPoints || v[f[2]] >= numPlcPoints) continue;
-            auto it = faceUse.find(triKey(v[f[0]], v[f[1]], v[f[2]]));
-            if (it != faceUse.end()) ++it->second;
-        }
-        keptIndex[t] = static_cast<std::int32_t>(kept.size());
-        kept.push_back({n[0], n[1], n[2], n[3]});
-        keptFrom.push_back({t, order[2], order[3], 0});
-    }
-    if (kept.empty()) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
-    std::size_t missing = 0;
-    std::string firstMissing;
-    for (const auto& tr : tris) {
-        auto it = faceUse.find(triKey(tr[0], tr[1], tr[2]));
-        if (it == faceUse.end() || it->second != 1) {
-            if (!missing) firstMissing = fmt((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
-            ++missing;
-        }
-    }
-    if (missing)
-        throw MeshingError("core fill: " + std::to_string(missing) +
-                           " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
-                           firstMissing + (where.empty() ? "" : " [" + where + "]"));
-
-    // --- slivers TetGen leaves against the kept surface (core/Slivers.h) ---------------------------
-    std::vector<Vec3> tetPts(out.numberofpoints);
-    for (int v = 0; v < out.numberofpoints; ++v) tetPts[v] = tetPoint(v);
-    if (options.removeSlivers) {
-        Stopwatch sliverWatch;
-        // TetGen's neighbours (across the face opposite each corner), renumbered to the kept tets.
-        std::vector<std::array<std::int32_t, 4>> nbs(kept.size());
-        for (std::size_t k = 0; k < kept.size(); ++k) {
-            const int t = keptFrom[k][0];
-            const int order[4] = {0, 1, keptFrom[k][1], keptFrom[k][2]};
-            for (int j = 0; j < 4; ++j) {
-                const int u = out.neighborlist[4 * t + order[j]];
-                nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
-            }
-        }
-        // The greedy removal ends differently with and without edge-ball cavities (each is better
-        // on some meshes): run both, keep the mesh whose worst tet is better.
-        std::vector<Vec3> ballPts = tetPts;
-        std::vector<std::array<std::int32_t, 4>> ballTets = kept;
-        SliverOptions rings;
-        rings.edgeBalls = false;
-        SliverReport sr = removeSlivers(tetPts, kept, rings, &nbs);
-        const SliverReport balls = removeSlivers(ballPts, ballTets, SliverOptions{}, &nbs);
-        if (balls.worstAfter < sr.worstAfter || (balls.worstAfter == sr.worstAfter && balls.badAfter < sr.badAfter)) {
-            tetPts.swap(ballPts);
-            kept.swap(ballTets);
-            sr = balls;
-        }
-        logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
-                std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
-                std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +
-                std::to_string(sr.addedPoints) + " points added (" + std::to_string(sliverWatch.seconds()) + " s)");
     }
     std::vector<std::int32_t> steinerId(tetPts.size(), -1);
     auto meshId = [&](std::int32_t v) -> std::int32_t {
