@@ -759,8 +759,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     SliverReport sliverReport = fluidTets(out, tetPts, kept);
     // A worst tet past checkMesh's skewness bound (badness 2) after sliver removal: the greedy removal
     // ends differently on a different tetrahedralization, so the unseeded one gets its chance too
-    // (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without).
-    if (seededOut && sliverReport.worstAfter > 2.0) {
+    // (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without). Not when bad tets are
+    // everywhere (a surface of slivers such as NACA0012's: no core helps, and the run costs minutes).
+    const bool fewBad = sliverReport.badAfter <= std::max<std::size_t>(500, kept.size() / 200);
+    if (seededOut && sliverReport.worstAfter > 2.0 && fewBad) {
         logInfo("core fill: the seeded core keeps a tet at " + std::to_string(sliverReport.worstAfter) +
                 " × the sliver target; trying the core without seeds");
         Stopwatch again;
