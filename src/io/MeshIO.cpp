@@ -742,10 +742,10 @@ std::string meshFormatFor(const std::string& path, const std::string& format)
 {
     if (!format.empty()) {
         const std::string f = lower(format);
-        if (f == "vtu" || f == "msh2" || f == "su2" || f == "foam") return f;
+        if (f == "vtu" || f == "msh2" || f == "su2" || f == "foam" || f == "cgns") return f;
         if (f == "msh" || f == "msh4" || f == "msh41") return "msh";
         if (f == "openfoam" || f == "polymesh") return "foam";
-        throw InputError(path, "unknown mesh format '" + format + "' (vtu, msh, msh2, su2, foam)");
+        throw InputError(path, "unknown mesh format '" + format + "' (vtu, msh, msh2, su2, foam, cgns)");
     }
     std::string p = path;
     while (p.size() > 1 && p.back() == '/') p.pop_back();
@@ -755,7 +755,8 @@ std::string meshFormatFor(const std::string& path, const std::string& format)
     if (ext == ".vtu") return "vtu";
     if (ext == ".msh") return "msh";
     if (ext == ".su2") return "su2";
-    throw InputError(path, "unknown mesh file extension '" + ext + "' (.vtu, .msh, .su2, or a directory for OpenFOAM)");
+    if (ext == ".cgns") return "cgns";
+    throw InputError(path, "unknown mesh file extension '" + ext + "' (.vtu, .msh, .su2, .cgns, or a directory for OpenFOAM)");
 }
 
 void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format,
@@ -770,6 +771,14 @@ void writeMesh(const HybridMesh& mesh, const std::string& path, const std::strin
     if (f == "foam") {
         writeFoamCase(mesh, path);
         return;
+    }
+    if (f == "cgns") {
+#ifdef EIKO_HAVE_CGNS
+        writeCgns(mesh, path);
+        return;
+#else
+        throw InputError(path, "this eikomesh was built without CGNS (install libcgns-dev and rebuild)");
+#endif
     }
     writeFileAtomically(path, [&](std::ofstream& o) {
         if (f == "vtu") writeVtu(mesh, o, cellData);
@@ -788,6 +797,7 @@ HybridMesh readMesh(const std::string& path)
         if (f == "vtu") m = readVtu(path);
         else if (f == "msh") m = readMsh(path);
         else if (f == "su2") m = readSu2(path);
+        else if (f == "cgns") throw InputError(path, "reading CGNS is not supported (write .vtu, .msh, .su2 or a polyMesh to check)");
         else m = readFoamCase(path);
     } catch (const InputError&) {
         throw;

@@ -40,6 +40,11 @@ HybridMesh readFoamCase(const std::string& path);
 /// on no boundary face of `mesh` go to a patch "defaultFaces" (with a warning). Atomic per directory.
 void writeFoamCase(const HybridMesh& mesh, const std::string& path);
 
+/// CGNS file (src/io/CgnsWriter.cpp; only when built with libcgns-dev, EIKO_HAVE_CGNS): one unstructured
+/// zone, one section per cell kind, per patch a boundary section and a BC (wall/inflow/outflow/farfield by
+/// name) at FaceCenter, a cell-centred "region" field. Atomic (temp + rename).
+void writeCgns(const HybridMesh& mesh, const std::string& path);
+
 /// OpenFOAM patch type for a patch name: "patch" for inlet/outlet/farfield-like names, else "wall".
 std::string foamPatchType(const std::string& name);
 

@@ -233,6 +233,16 @@ def meshio_check(args):
                 good &= counts.get("triangle", 0) > 0
             print("meshio %-22s %-5s %s points %d -> %s" % (name, fmt, got, npts, "ok" if good else "MISMATCH"))
             ok &= good
+        # CGNS: meshio cannot read unstructured CGNS; the CGNS project's own cgnscheck validates it
+        cgnscheck = shutil.which("cgnscheck")
+        if not cgnscheck:
+            skip("cgnscheck not installed (Debian package cgns-convert)")
+        out = base + ".cgns"
+        extruded(args, out, "cgns", external=name.endswith("external"))
+        p = run([cgnscheck, out], ok=(0, 1, 2))
+        errors = [l for l in p.stdout.splitlines() if "ERROR" in l.upper()]
+        print("cgnscheck %-19s exit %d, %d errors" % (name, p.returncode, len(errors)))
+        ok &= p.returncode == 0 and not errors
     return ok
 
 

@@ -11,6 +11,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 using namespace eiko;
@@ -273,3 +275,61 @@ TEST(MeshIO, FoamReadBackIsTheSameMesh)
     fs::remove(faces);
     EXPECT_THROW(readMesh(d.string()), InputError);
 }
+
+#ifdef EIKO_HAVE_CGNS
+#include <cgnslib.h>
+
+// CGNS: read back through the CGNS library itself: one zone of the mesh's size, one section per cell
+// kind with the mesh's counts, every boundary face in a patch section, one BC per patch, the same points.
+TEST(MeshIO, CgnsHoldsTheWholeMesh)
+{
+    for (const HybridMesh* m : {&hybrid(), &external()}) {
+        const fs::path p = tmpDir() / "m.cgns";
+        writeMesh(*m, p.string());
+        int fn = 0;
+        ASSERT_EQ(cg_open(p.c_str(), CG_MODE_READ, &fn), CG_OK) << cg_get_error();
+        int nb = 0, nz = 0;
+        cg_nbases(fn, &nb);
+        ASSERT_EQ(nb, 1);
+        cg_nzones(fn, 1, &nz);
+        ASSERT_EQ(nz, 1);
+        char name[64];
+        cgsize_t size[3];
+        ASSERT_EQ(cg_zone_read(fn, 1, 1, name, size), CG_OK);
+        EXPECT_EQ(size[0], static_cast<cgsize_t>(m->numPoints()));
+        EXPECT_EQ(size[1], static_cast<cgsize_t>(m->numCells()));
+        std::vector<double> x(m->numPoints());
+        cgsize_t lo = 1, hi = static_cast<cgsize_t>(m->numPoints());
+        ASSERT_EQ(cg_coord_read(fn, 1, 1, "CoordinateY", CGNS_ENUMV(RealDouble), &lo, &hi, x.data()), CG_OK);
+        for (std::size_t i = 0; i < m->numPoints(); ++i) ASSERT_EQ(x[i], m->points[i].y());
+        int ns = 0;
+        cg_nsections(fn, 1, 1, &ns);
+        std::map<int, cgsize_t> byType;
+        cgsize_t last = 0;
+        for (int s = 1; s <= ns; ++s) {
+            CGNS_ENUMT(ElementType_t) type;
+            cgsize_t start = 0, end = 0;
+            int nbnd = 0, parent = 0;
+            ASSERT_EQ(cg_section_read(fn, 1, 1, s, name, &type, &start, &end, &nbnd, &parent), CG_OK);
+            EXPECT_EQ(start, last + 1) << "sections number the elements contiguously";
+            last = end;
+            byType[static_cast<int>(type)] += end - start + 1;
+        }
+        EXPECT_EQ(byType[CGNS_ENUMV(TETRA_4)], static_cast<cgsize_t>(m->count(CellType::Tet)));
+        EXPECT_EQ(byType[CGNS_ENUMV(PYRA_5)], static_cast<cgsize_t>(m->count(CellType::Pyramid)));
+        EXPECT_EQ(byType[CGNS_ENUMV(PENTA_6)], static_cast<cgsize_t>(m->count(CellType::Wedge)));
+        EXPECT_EQ(byType[CGNS_ENUMV(HEXA_8)], static_cast<cgsize_t>(m->count(CellType::Hex)));
+        EXPECT_EQ(byType[CGNS_ENUMV(TRI_3)] + byType[CGNS_ENUMV(QUAD_4)], static_cast<cgsize_t>(m->boundaryFaces.size()));
+        int nbc = 0;
+        cg_nbocos(fn, 1, 1, &nbc);
+        std::set<std::int32_t> patches(m->boundaryPatch.begin(), m->boundaryPatch.end());
+        EXPECT_EQ(nbc, static_cast<int>(patches.size()));
+        cg_close(fn);
+    }
+}
+#else
+TEST(MeshIO, CgnsWithoutTheLibraryIsAClearError)
+{
+    EXPECT_THROW(writeMesh(hybrid(), (tmpDir() / "m.cgns").string()), InputError);
+}
+#endif
