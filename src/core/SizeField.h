@@ -75,11 +75,7 @@ struct BackgroundPoints {
 BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo, const Vec3& hi,
                                   double cellFactor = 4.0);
 
-/// Interior points at the field's density for TetGen to insert before it refines (-i), so that its
-/// Delaunay refinement only repairs what is left instead of placing every core point itself: its cost
-/// per Steiner point grows with the mesh (homer, 3 layers: 108 µs per point for 0.1 M points, 645 µs
-/// for 0.45 M; issue #7), while inserting a given point set in Hilbert order costs about the same per
-/// point at any size. The points are the corners and centres of an adaptive octree over [lo, hi] whose
+/// Interior points at the field's density (the lattice of core/Seeds.h, which says why). The points are the corners and centres of an adaptive octree over [lo, hi] whose
 /// leaves are split while their edge exceeds `spacing` × h(centre): where h is uniform that is the
 /// body-centred cubic lattice, whose Delaunay tetrahedra are all one well-shaped tetrahedron (dihedral
 /// angles 60° and 90°; Labelle & Shewchuk, "Isosurface stuffing", SIGGRAPH 2007, use the same lattice),
