@@ -25,9 +25,11 @@ namespace fs = std::filesystem;
 namespace eiko {
 namespace {
 
-void ok(int status, const char* what)
+/// Throws "<path>: cannot write CGNS (<step>: <library message>)".
+void ok(int status, const char* what, const std::string& path)
 {
-    if (status != CG_OK) throw std::runtime_error(std::string("CGNS ") + what + ": " + cg_get_error());
+    if (status != CG_OK)
+        throw std::runtime_error(path + ": cannot write CGNS (" + what + ": " + cg_get_error() + ")");
 }
 
 CGNS_ENUMT(BCType_t) bcType(const std::string& name)
@@ -52,16 +54,16 @@ void writeCgns(const HybridMesh& m, const std::string& path)
     const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(::getpid()));
     int fn = -1;
     try {
-        ok(cg_open(tmp.c_str(), CG_MODE_WRITE, &fn), "open");
+        ok(cg_open(tmp.c_str(), CG_MODE_WRITE, &fn), "open", path);
         int B = 0, Z = 0, C = 0, S = 0;
-        ok(cg_base_write(fn, "Base", 3, 3, &B), "base");
+        ok(cg_base_write(fn, "Base", 3, 3, &B), "base", path);
         cgsize_t size[3] = {static_cast<cgsize_t>(m.numPoints()), static_cast<cgsize_t>(m.numCells()), 0};
-        ok(cg_zone_write(fn, B, "Zone", size, CGNS_ENUMV(Unstructured), &Z), "zone");
+        ok(cg_zone_write(fn, B, "Zone", size, CGNS_ENUMV(Unstructured), &Z), "zone", path);
         std::vector<double> xyz(m.numPoints());
         const char* coordName[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
         for (int k = 0; k < 3; ++k) {
             for (std::size_t i = 0; i < m.numPoints(); ++i) xyz[i] = m.points[i][k];
-            ok(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), coordName[k], xyz.data(), &C), "coordinates");
+            ok(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), coordName[k], xyz.data(), &C), "coordinates", path);
         }
         cgsize_t next = 1;
         std::vector<cgsize_t> conn;
@@ -86,7 +88,7 @@ void writeCgns(const HybridMesh& m, const std::string& path)
                 ++count;
             }
             if (!count) continue;
-            ok(cg_section_write(fn, B, Z, k.name, k.e, next, next + count - 1, 0, conn.data(), &S), "cell section");
+            ok(cg_section_write(fn, B, Z, k.name, k.e, next, next + count - 1, 0, conn.data(), &S), "cell section", path);
             next += count;
         }
         for (std::size_t p = 0; p < m.patchNames.size(); ++p) {
@@ -104,7 +106,7 @@ void writeCgns(const HybridMesh& m, const std::string& path)
                 const std::string name = cgName(m.patchNames[p] + (arity == 3 ? "" : "_quads"));
                 ok(cg_section_write(fn, B, Z, name.c_str(), arity == 3 ? CGNS_ENUMV(TRI_3) : CGNS_ENUMV(QUAD_4), next,
                                     next + count - 1, 0, conn.data(), &S),
-                   "boundary section");
+                   "boundary section", path);
                 next += count;
             }
             if (next == first) continue;
@@ -112,13 +114,13 @@ void writeCgns(const HybridMesh& m, const std::string& path)
             int bc = 0;
             ok(cg_boco_write(fn, B, Z, cgName(m.patchNames[p]).c_str(), bcType(m.patchNames[p]), CGNS_ENUMV(PointRange), 2,
                              range, &bc),
-               "boundary condition");
-            ok(cg_boco_gridlocation_write(fn, B, Z, bc, CGNS_ENUMV(FaceCenter)), "boundary location");
+               "boundary condition", path);
+            ok(cg_boco_gridlocation_write(fn, B, Z, bc, CGNS_ENUMV(FaceCenter)), "boundary location", path);
         }
         int sol = 0, field = 0;
-        ok(cg_sol_write(fn, B, Z, "CellData", CGNS_ENUMV(CellCenter), &sol), "solution");
-        ok(cg_field_write(fn, B, Z, sol, CGNS_ENUMV(RealDouble), "region", region.data(), &field), "region field");
-        ok(cg_close(fn), "close");
+        ok(cg_sol_write(fn, B, Z, "CellData", CGNS_ENUMV(CellCenter), &sol), "solution", path);
+        ok(cg_field_write(fn, B, Z, sol, CGNS_ENUMV(RealDouble), "region", region.data(), &field), "region field", path);
+        ok(cg_close(fn), "close", path);
         fn = -1;
         fs::rename(tmp, target);
     } catch (...) {

@@ -228,6 +228,7 @@ TEST(MeshIO, FailedWriteLeavesNoFile)
     EXPECT_THROW(writeMesh(hybrid(), p.string(), "", {{"bad", {1.0, 2.0}}}), std::invalid_argument);
     EXPECT_FALSE(fs::exists(p));
     EXPECT_THROW(writeMesh(hybrid(), (d / "no/such/dir/m.vtu").string()), std::exception);
+    EXPECT_THROW(writeMesh(hybrid(), (d / "no/such/dir/m.cgns").string()), std::exception);
     for (auto& e : fs::directory_iterator(d)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
