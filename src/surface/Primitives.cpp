@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <unordered_map>
 
 namespace eiko {
@@ -48,6 +49,45 @@ Surface icosphere(int levels, double radius, const Vec3& centre, const std::stri
     s.facePatch.assign(s.faces.size(), 0);
     s.patchNames = {patch};
     s.source = "icosphere";
+    return s;
+}
+
+Surface cubeSurface(int n, double a, bool sixPatches, bool triangles)
+{
+    Surface s;
+    std::map<std::array<int, 3>, std::int32_t> id;
+    auto pid = [&](int i, int j, int k) {
+        auto it = id.find({i, j, k});
+        if (it != id.end()) return it->second;
+        s.points.emplace_back(a * i / n, a * j / n, a * k / n);
+        return id[{i, j, k}] = static_cast<std::int32_t>(s.points.size() - 1);
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        for (int side = 0; side < 2; ++side)
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    auto P = [&](int ii, int jj) {
+                        int c[3];
+                        c[axis] = side * n, c[u] = ii, c[v] = jj;
+                        return pid(c[0], c[1], c[2]);
+                    };
+                    const std::int32_t q0 = P(i, j), q1 = P(i + 1, j), q2 = P(i + 1, j + 1), q3 = P(i, j + 1);
+                    const Surface::Face f = side ? Surface::Face{q0, q1, q2, q3} : Surface::Face{q0, q3, q2, q1};
+                    const std::int32_t patch = sixPatches ? axis * 2 + side : 0;
+                    if (triangles) {
+                        s.faces.push_back({f[0], f[1], f[2], -1});
+                        s.faces.push_back({f[0], f[2], f[3], -1});
+                        s.facePatch.push_back(patch);
+                    } else {
+                        s.faces.push_back(f);
+                    }
+                    s.facePatch.push_back(patch);
+                }
+    }
+    if (sixPatches) s.patchNames = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
+    else s.patchNames = {"wall"};
+    s.source = "cube";
     return s;
 }
 

@@ -16,4 +16,8 @@ namespace eiko {
 Surface icosphere(int levels, double radius = 1.0, const Vec3& centre = Vec3::Zero(),
                   const std::string& patch = "wall");
 
+/// The cube [0, a]³ with n×n squares per side, outward: quads, or with `triangles` each square split
+/// along its first diagonal. One patch "wall", or with `sixPatches` one per side (xmin, xmax, ...).
+Surface cubeSurface(int n, double a = 1.0, bool sixPatches = false, bool triangles = false);
+
 } // namespace eiko

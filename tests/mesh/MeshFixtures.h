@@ -24,33 +24,7 @@ inline Surface icosphere(int levels, double r = 1.0, const Vec3& centre = Vec3::
 /// Cube [0,a]^3 with n×n quads per side, outward; patch per side when `sixPatches`.
 inline Surface quadCube(int n, double a = 1.0, bool sixPatches = false)
 {
-    Surface s;
-    std::map<std::array<long, 3>, int> id;
-    auto pid = [&](int i, int j, int k) {
-        std::array<long, 3> key{i, j, k};
-        auto it = id.find(key);
-        if (it != id.end()) return it->second;
-        s.points.emplace_back(a * i / n, a * j / n, a * k / n);
-        return id[key] = int(s.points.size()) - 1;
-    };
-    for (int axis = 0; axis < 3; ++axis) {
-        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        for (int side = 0; side < 2; ++side)
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i) {
-                    auto P = [&](int ii, int jj) {
-                        int c[3];
-                        c[axis] = side * n, c[u] = ii, c[v] = jj;
-                        return pid(c[0], c[1], c[2]);
-                    };
-                    int q0 = P(i, j), q1 = P(i + 1, j), q2 = P(i + 1, j + 1), q3 = P(i, j + 1);
-                    if (side) s.faces.push_back({q0, q1, q2, q3});
-                    else s.faces.push_back({q0, q3, q2, q1});
-                    s.facePatch.push_back(sixPatches ? axis * 2 + side : 0);
-                }
-    }
-    if (sixPatches) s.patchNames = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
-    else s.patchNames = {"wall"};
+    Surface s = eiko::cubeSurface(n, a, sixPatches);
     s.source = "quadCube";
     return s;
 }

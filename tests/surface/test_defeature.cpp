@@ -8,40 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include <map>
 
 using namespace eiko;
 
 namespace {
-
-/// The unit cube, n×n squares per side split into triangles, outward.
-Surface triangulatedCube(int n)
-{
-    Surface s;
-    std::map<std::array<int, 3>, std::int32_t> id;
-    auto P = [&](int i, int j, int k) {
-        auto it = id.find({i, j, k});
-        if (it != id.end()) return it->second;
-        s.points.emplace_back(double(i) / n, double(j) / n, double(k) / n);
-        return id[{i, j, k}] = static_cast<std::int32_t>(s.points.size() - 1);
-    };
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int a = 0; a < n; ++a)
-                for (int b = 0; b < n; ++b) {
-                    auto Q = [&](int aa, int bb) {
-                        int c[3];
-                        c[axis] = side * n, c[(axis + 1) % 3] = aa, c[(axis + 2) % 3] = bb;
-                        return P(c[0], c[1], c[2]);
-                    };
-                    const std::int32_t q0 = Q(a, b), q1 = Q(a + 1, b), q2 = Q(a + 1, b + 1), q3 = Q(a, b + 1);
-                    if (side) s.faces.push_back({q0, q1, q2, -1}), s.faces.push_back({q0, q2, q3, -1});
-                    else s.faces.push_back({q0, q3, q2, -1}), s.faces.push_back({q0, q2, q1, -1});
-                }
-    s.facePatch.assign(s.faces.size(), 0);
-    s.patchNames = {"wall"};
-    return s;
-}
 
 double shortestEdge(const Surface& s)
 {
@@ -67,7 +37,7 @@ void expectSound(const Surface& s)
 
 TEST(Defeature, ShortEdgeAtACubeCornerGoesAndTheCornerStays)
 {
-    Surface s = triangulatedCube(4);
+    Surface s = cubeSurface(4, 1.0, false, true);
     // the point next to the corner (0,0,0) along the x edge, pulled to 1e-4 from the corner: a tiny
     // step of the kind CAD exports leave
     std::int32_t corner = -1, next = -1;

@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <map>
 #include <random>
 
 using namespace eiko;
@@ -63,30 +62,7 @@ TEST(Inside, CubeLatticePointsIncludingGrazingRays)
 {
     // 4×4 quads per side, split into triangles: query points on the lattice of its vertices' planes
     // (x, y, z in multiples of 1/8, so many lie in a face's or an edge's plane) and on the surface.
-    Surface s;
-    const int n = 4;
-    auto pid = [&](int i, int j, int k) {
-        s.points.emplace_back(double(i) / n, double(j) / n, double(k) / n);
-        return static_cast<std::int32_t>(s.points.size() - 1);
-    };
-    std::map<std::array<int, 3>, std::int32_t> id;
-    auto P = [&](int i, int j, int k) {
-        auto it = id.find({i, j, k});
-        return it != id.end() ? it->second : id[{i, j, k}] = pid(i, j, k);
-    };
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int a = 0; a < n; ++a)
-                for (int b = 0; b < n; ++b) {
-                    auto Q = [&](int aa, int bb) {
-                        int c[3];
-                        c[axis] = side * n, c[(axis + 1) % 3] = aa, c[(axis + 2) % 3] = bb;
-                        return P(c[0], c[1], c[2]);
-                    };
-                    const std::int32_t q0 = Q(a, b), q1 = Q(a + 1, b), q2 = Q(a + 1, b + 1), q3 = Q(a, b + 1);
-                    if (side) s.faces.push_back({q0, q1, q2, q3});
-                    else s.faces.push_back({q0, q3, q2, q1});
-                }
+    const Surface s = cubeSurface(4);
     const InsideTest inside(s.points, triangles(s));
     for (int i = -2; i <= 10; ++i)
         for (int j = -2; j <= 10; ++j)
