@@ -128,67 +128,46 @@ std::int32_t GradedSizeField::build(std::int32_t begin, std::int32_t end, int de
     return id;
 }
 
-double GradedSizeField::operator()(const Vec3& x, std::int64_t* argmin, double cap) const
+template <class NodeBound, class Score>
+double GradedSizeField::search(double best, std::int64_t* arg, const NodeBound& bound, const Score& score) const
 {
-    double best = std::max(cap, maxSize_);
-    std::int64_t arg = -1;
+    std::int64_t found = -1;
     if (!nodes_.empty()) {
         std::int32_t stack[128];
         int top = 0;
         stack[top++] = 0;
         while (top) {
             const Node& n = nodes_[stack[--top]];
-            if (n.minSize + rate_ * boxDistance(x, n.lo, n.hi) >= best) continue;
+            if (bound(n) >= best) continue;
             if (n.left < 0) {
                 for (std::int32_t i = n.begin; i < n.end; ++i) {
-                    const std::int32_t s = order_[i];
-                    const double h = size_[s] + rate_ * (x - pts_[s]).norm();
-                    if (h < best) best = h, arg = s;
+                    const double v = score(order_[i]);
+                    if (v < best) best = v, found = order_[i];
                 }
                 continue;
             }
             // nearer child last, so that it is searched first and tightens `best`
-            const Node& L = nodes_[n.left];
-            const Node& R = nodes_[n.right];
-            const double dl = L.minSize + rate_ * boxDistance(x, L.lo, L.hi);
-            const double dr = R.minSize + rate_ * boxDistance(x, R.lo, R.hi);
             if (top + 2 > 128) throw std::logic_error("GradedSizeField: k-d tree too deep");
-            if (dl < dr) stack[top++] = n.right, stack[top++] = n.left;
+            if (bound(nodes_[n.left]) < bound(nodes_[n.right])) stack[top++] = n.right, stack[top++] = n.left;
             else stack[top++] = n.left, stack[top++] = n.right;
         }
     }
-    if (argmin) *argmin = arg;
+    if (arg) *arg = found;
     return best;
+}
+
+double GradedSizeField::operator()(const Vec3& x, std::int64_t* argmin, double cap) const
+{
+    return search(
+        std::max(cap, maxSize_), argmin, [&](const Node& n) { return n.minSize + rate_ * boxDistance(x, n.lo, n.hi); },
+        [&](std::int32_t s) { return size_[s] + rate_ * (x - pts_[s]).norm(); });
 }
 
 double GradedSizeField::nearestSource(const Vec3& x, std::int64_t* index, std::int64_t exclude) const
 {
-    double best = std::numeric_limits<double>::infinity();
-    std::int64_t arg = -1;
-    if (!nodes_.empty()) {
-        std::int32_t stack[128];
-        int top = 0;
-        stack[top++] = 0;
-        while (top) {
-            const Node& n = nodes_[stack[--top]];
-            if (boxDistance(x, n.lo, n.hi) >= best) continue;
-            if (n.left < 0) {
-                for (std::int32_t i = n.begin; i < n.end; ++i) {
-                    if (order_[i] == exclude) continue;
-                    const double d = (x - pts_[order_[i]]).norm();
-                    if (d < best) best = d, arg = order_[i];
-                }
-                continue;
-            }
-            const Node& L = nodes_[n.left];
-            const Node& R = nodes_[n.right];
-            if (top + 2 > 128) throw std::logic_error("GradedSizeField: k-d tree too deep");
-            if (boxDistance(x, L.lo, L.hi) < boxDistance(x, R.lo, R.hi)) stack[top++] = n.right, stack[top++] = n.left;
-            else stack[top++] = n.left, stack[top++] = n.right;
-        }
-    }
-    if (index) *index = arg;
-    return best;
+    return search(
+        std::numeric_limits<double>::infinity(), index, [&](const Node& n) { return boxDistance(x, n.lo, n.hi); },
+        [&](std::int32_t s) { return s == exclude ? std::numeric_limits<double>::infinity() : (x - pts_[s]).norm(); });
 }
 
 BackgroundPoints backgroundPoints(const GradedSizeField& field, const Vec3& lo0, const Vec3& hi0, double cellFactor)

@@ -47,6 +47,10 @@ private:
         std::int32_t left = -1, right = -1;
     };
     std::int32_t build(std::int32_t begin, std::int32_t end, int depth);
+    /// Branch and bound over the k-d tree: the least score(source) below `best`, skipping nodes whose
+    /// bound(node) (a lower bound of every score below it) is no better; `arg` receives the source.
+    template <class NodeBound, class Score>
+    double search(double best, std::int64_t* arg, const NodeBound& bound, const Score& score) const;
 
     std::vector<Vec3> pts_;
     std::vector<double> size_;
