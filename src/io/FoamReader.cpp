@@ -7,14 +7,13 @@
 #include "io/MeshIO.h"
 
 #include "common/Error.h"
+#include "io/ReadWholeFile.h"
 #include "mesh/MeshCheck.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -25,11 +24,7 @@ namespace {
 /// are refused (eikomesh writes ascii; `foamFormatConvert -ascii` converts others).
 std::string body(const fs::path& file)
 {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file.string(), "cannot open the file for reading");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string raw = ss.str();
+    const std::string raw = readWholeFile(file.string());
     std::string s;
     s.reserve(raw.size());
     for (std::size_t i = 0; i < raw.size(); ++i) {

@@ -5,6 +5,7 @@
 // pointing away from the top; HybridMesh (and Gmsh) towards it, hence the wedge permutation.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/MeshIO.h"
+#include "io/ReadWholeFile.h"
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -24,10 +25,6 @@ namespace fs = std::filesystem;
 
 namespace eiko {
 
-namespace {
-
-// --- streaming helpers --------------------------------------------------------------------------
-
 /// The whole file as one string, read straight into it: one copy of the file in memory (a
 /// stringstream + str() held two at the peak).
 std::string readWholeFile(const std::string& path)
@@ -41,6 +38,10 @@ std::string readWholeFile(const std::string& path)
     if (!in.read(data.data(), size)) throw InputError(path, "read error");
     return data;
 }
+
+namespace {
+
+// --- streaming helpers --------------------------------------------------------------------------
 
 /// Appends numbers to a line buffer with std::to_chars (shortest round-trip form for doubles).
 struct Line {
