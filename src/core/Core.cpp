@@ -542,8 +542,13 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
         }
     };
+    // The plain PLC (no seeds) only when a fallback needs it: at 10 M triangles it is a GB more.
     tetgenio in;
-    fillPlc(in, false);
+    bool inFilled = false;
+    auto plainPlc = [&]() -> tetgenio& {
+        if (!inFilled) fillPlc(in, false), inFilled = true;
+        return in;
+    };
 
     const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
     std::ostringstream sw;
@@ -566,13 +571,13 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         if (out.status != 0) // the seeds are an optimisation: never the reason a mesh is not made
             logInfo("core fill: TetGen failed with interior seeds (" + reason(out.status) + "); without them:");
     }
-    if (seeds.empty() || out.status != 0) out = runTetgen(switches, in, bg);
+    if (seeds.empty() || out.status != 0) out = runTetgen(switches, plainPlc(), bg);
     out.bind();
     if (geometric(out.status)) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
         // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
         // intersection check already passed, so retry with a tolerance near round-off first.
-        TetOutput retry = runTetgen(switches + "T1e-15", in, bg);
+        TetOutput retry = runTetgen(switches + "T1e-15", plainPlc(), bg);
         if (retry.status == 0) {
             logInfo("core fill: TetGen failed (" + reason(out.status) + ") with its default tolerance; succeeded with -T1e-15");
             out = std::move(retry);
@@ -585,7 +590,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                           (code < 0 ? "TetGen crashed (signal " + std::to_string(-code) + ")" : tetgenReason(code));
         if (geometric(code)) {
             // Locate the offending faces with TetGen's -d (detect intersections) on the same PLC.
-            const TetOutput diag = runTetgen("pdQ", in);
+            const TetOutput diag = runTetgen("pdQ", plainPlc());
             if (diag.numberoftrifaces > 0) {
                 msg = "core fill (TetGen) failed: the core surface (layer top + un-layered patches) intersects "
                       "itself (TetGen -d finds " + std::to_string(diag.numberoftrifaces) + " intersecting faces); near";
@@ -766,7 +771,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         logInfo("core fill: the seeded core keeps a tet at " + std::to_string(sliverReport.worstAfter) +
                 " × the sliver target; trying the core without seeds");
         Stopwatch again;
-        TetOutput plain = runTetgen(switches, in, bg);
+        TetOutput plain = runTetgen(switches, plainPlc(), bg);
         plain.bind();
         if (tetgenSeconds) *tetgenSeconds += again.seconds();
         if (plain.status == 0) {
