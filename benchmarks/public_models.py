@@ -78,12 +78,18 @@ def main():
         t = j['timings']
         share = t.get('core (TetGen alone)', 0) / max(t['total'], 1e-9)
         vtu = os.path.join(work, name + '.vtu')
+        # --remesh / --defeature change the surface: check against the one meshed, not the input.
+        meshed = m
+        extra = a.extra.split()
+        if '--remesh' in extra or '--defeature' in extra:
+            meshed = os.path.join(work, name + '_meshed.stl')
+            extra += ['--write-surface', meshed]
         try:
-            subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + a.extra.split(), capture_output=True,
+            subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + extra, capture_output=True,
                            timeout=a.timeout)
         except subprocess.TimeoutExpired:
             pass
-        chk = subprocess.run([a.eikomesh, 'check', vtu, '--surface', m, '-q'], capture_output=True, text=True)
+        chk = subprocess.run([a.eikomesh, 'check', vtu, '--surface', meshed, '-q'], capture_output=True, text=True)
         verdict = 'ok' if chk.returncode == 0 else 'FAIL: ' + ' '.join(
             l.strip() for l in chk.stdout.splitlines() if l.strip().startswith('FAIL'))[:100]
         lay = j['layers']

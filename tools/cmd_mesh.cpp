@@ -28,6 +28,7 @@ struct MeshArgs {
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
     double defeature = 0;
+    std::string remesh;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
@@ -94,6 +95,7 @@ int runMesh(const MeshArgs& a)
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
     prep.defeature = a.defeature;
+    prep.remesh = a.remesh.empty() ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
@@ -377,8 +379,21 @@ void registerMesh(CLI::App& app)
                     "collapse surface edges shorter than this length (tiny chamfers and steps; moves the surface "
                     "by up to it)")
         ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--remesh", a->remesh,
+                    "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces) "
+                    "keeping creases, corners and patches: for sliver triangles no cell can fix")
+        ->check([](const std::string& v) -> std::string {
+            if (v == "auto") return {};
+            try {
+                std::size_t used = 0;
+                const double x = std::stod(v, &used);
+                if (used == v.size() && x > 0 && std::isfinite(x)) return {};
+            } catch (...) {
+            }
+            return "--remesh takes a positive length or 'auto', not '" + v + "'";
+        });
     cmd->add_option("--write-surface", a->writeSurfaceTo,
-                    "also write the surface as meshed (after cap flips and --defeature): .stl .obj .off .ply, for "
+                    "also write the surface as meshed (after cap flips, --defeature and --remesh): .stl .obj .off .ply, for "
                     "`eikomesh check --surface`");
     cmd->add_flag("--no-core-seeds", a->noCoreSeeds,
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "

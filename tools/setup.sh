@@ -10,7 +10,7 @@ build="${EIKO_BUILD_DIR:-$here/build}"
 
 pkgs=(build-essential cmake ninja-build pkg-config
       libopenvdb-dev libboost-iostreams-dev libtbb-dev libtet1.5-dev libeigen3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcgns-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcgns-dev libcgal-dev)
 if [[ "${1:-}" == "--test" ]]; then
   pkgs+=(openfoam python3 python3-numpy python3-scipy python3-meshio python3-matplotlib gmsh clang
          libclang-rt-14-dev libopenvdb-tools cgns-convert)

@@ -3,6 +3,7 @@
 #include "surface/SurfaceCheck.h"
 #include "surface/Caps.h"
 #include "surface/Defeature.h"
+#include "surface/Remesh.h"
 
 #include "common/Error.h"
 #include "common/Log.h"
@@ -34,6 +35,19 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     if (options.flipCaps) {
         const std::size_t flips = flipFlatCaps(s);
         if (flips) logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles (surface/Caps.h)");
+    }
+    // Remeshing first: it cuts long slivers into pieces whose short edges the collapses can then take.
+    if (options.remesh >= 0) {
+        RemeshOptions ro;
+        ro.targetLength = options.remesh;
+        if (options.featureAngle > 0) ro.featureAngle = options.featureAngle;
+        const RemeshReport r = remeshIsotropic(s, ro);
+        std::ostringstream m;
+        m << path << ": --remesh " << r.targetLength << ": " << r.facesBefore << " -> " << r.facesAfter << " faces ("
+          << r.featureEdges << " feature edges and " << r.corners << " corners kept), worst triangle aspect "
+          << r.worstAspectBefore << " -> " << r.worstAspectAfter << ", points within " << r.maxDistance
+          << " of the input (farthest at " << r.maxDistanceAt.transpose() << ")";
+        logInfo(m.str());
     }
     if (options.defeature > 0) {
         const DefeatureReport d = collapseShortEdges(s, options.defeature);

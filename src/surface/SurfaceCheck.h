@@ -63,6 +63,7 @@ struct PrepareOptions {
     bool checkSelfIntersections = true;
     bool flipCaps = true;          ///< flip the long edge of flat cap triangles (surface/Caps.h)
     double defeature = 0;          ///< >0: collapse edges shorter than this (surface/Defeature.h)
+    double remesh = -1;            ///< <0 off, 0 auto length, >0 target edge length (surface/Remesh.h)
 };
 
 /// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and

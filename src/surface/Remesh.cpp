@@ -1,0 +1,179 @@
+// eikomesh — isotropic remeshing through CGAL (see Remesh.h).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/Remesh.h"
+
+#include "common/Error.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace eiko {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using VD = Mesh::Vertex_index;
+using FD = Mesh::Face_index;
+using ED = Mesh::Edge_index;
+
+Vec3 toVec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+
+double aspectOf(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    const double l2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    const double twiceArea = (b - a).cross(c - a).norm();
+    return twiceArea > 0 ? l2 / twiceArea : std::numeric_limits<double>::infinity();
+}
+
+double worstAspect(const Surface& s)
+{
+    double w = 0;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) w = std::max(w, triangleAspect(s, f));
+    return w;
+}
+
+} // namespace
+
+double triangleAspect(const Surface& s, std::size_t f)
+{
+    const auto& F = s.faces[f];
+    const auto& p = s.points;
+    double a = aspectOf(p[F[0]], p[F[1]], p[F[2]]);
+    if (Surface::isQuad(F)) a = std::max(a, aspectOf(p[F[0]], p[F[2]], p[F[3]]));
+    return a;
+}
+
+double autoRemeshLength(const Surface& s)
+{
+    double area = 0;
+    std::size_t n = 0;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        area += s.faceArea(f);
+        n += Surface::arity(s.faces[f]) - 2;
+    }
+    if (n == 0) return 0;
+    return std::max(std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))), s.diagonal() / 1000.0);
+}
+
+RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
+{
+    RemeshReport rep;
+    rep.facesBefore = s.numFaces();
+    rep.worstAspectBefore = worstAspect(s);
+    rep.targetLength = options.targetLength > 0 ? options.targetLength : autoRemeshLength(s);
+    if (!(rep.targetLength > 0) || s.numFaces() == 0) return rep;
+
+    Mesh mesh;
+    std::vector<VD> vs;
+    vs.reserve(s.numPoints());
+    for (const Vec3& p : s.points) vs.push_back(mesh.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+    auto patch = mesh.add_property_map<FD, int>("f:patch", 0).first;
+    auto addTri = [&](std::int32_t a, std::int32_t b, std::int32_t c, int pid) {
+        const FD f = mesh.add_face(vs[a], vs[b], vs[c]);
+        if (f == Mesh::null_face())
+            throw InputError(s.source, "cannot remesh: faces " + std::to_string(a) + "-" + std::to_string(b) + "-" +
+                                           std::to_string(c) + " do not form a manifold oriented surface");
+        patch[f] = pid;
+    };
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const auto& F = s.faces[f];
+        const int pid = s.facePatch.size() == s.numFaces() ? s.facePatch[f] : 0;
+        if (!Surface::isQuad(F)) {
+            addTri(F[0], F[1], F[2], pid);
+        } else if ((s.points[F[0]] - s.points[F[2]]).squaredNorm() <= (s.points[F[1]] - s.points[F[3]]).squaredNorm()) {
+            addTri(F[0], F[1], F[2], pid), addTri(F[0], F[2], F[3], pid);
+        } else {
+            addTri(F[0], F[1], F[3], pid), addTri(F[1], F[2], F[3], pid);
+        }
+    }
+    const Mesh input = mesh; // what new points are measured against
+
+    // Creases and patch borders are constrained; their corners are fixed.
+    auto constrainedEdge = mesh.add_property_map<ED, bool>("e:constrained", false).first;
+    auto constrainedVertex = mesh.add_property_map<VD, bool>("v:constrained", false).first;
+    const double cosFeature = std::cos(options.featureAngle * M_PI / 180.0);
+    auto normal = [&](FD f) {
+        const auto h = mesh.halfedge(f);
+        const Vec3 a = toVec(mesh.point(mesh.source(h))), b = toVec(mesh.point(mesh.target(h))),
+                   c = toVec(mesh.point(mesh.target(mesh.next(h))));
+        return (b - a).cross(c - a).normalized();
+    };
+    std::vector<std::vector<VD>> featureNeighbours(mesh.number_of_vertices());
+    for (ED e : mesh.edges()) {
+        const auto h = mesh.halfedge(e), o = mesh.opposite(h);
+        if (mesh.is_border(h) || mesh.is_border(o)) continue; // a closed surface has none
+        const FD f0 = mesh.face(h), f1 = mesh.face(o);
+        if (patch[f0] != patch[f1] || normal(f0).dot(normal(f1)) < cosFeature) {
+            constrainedEdge[e] = true;
+            ++rep.featureEdges;
+            featureNeighbours[mesh.source(h).idx()].push_back(mesh.target(h));
+            featureNeighbours[mesh.target(h).idx()].push_back(mesh.source(h));
+        }
+    }
+    for (VD v : mesh.vertices()) {
+        const auto& nb = featureNeighbours[v.idx()];
+        bool corner = nb.size() == 1 || nb.size() >= 3;
+        if (nb.size() == 2) {
+            const Vec3 p = toVec(mesh.point(v));
+            const Vec3 a = (p - toVec(mesh.point(nb[0]))).normalized(), b = (toVec(mesh.point(nb[1])) - p).normalized();
+            // A turn by more than 60°: CGAL 5.5's relaxation leaves those where they are on its own (and moves
+            // the others along the polyline while its projection skips every constrained vertex, so a vertex
+            // fixed here at a gentler turn would leave the surface).
+            corner = a.dot(b) < 0.5;
+        }
+        if (corner) constrainedVertex[v] = true, ++rep.corners;
+    }
+
+    namespace PMP = CGAL::Polygon_mesh_processing;
+    PMP::isotropic_remeshing(mesh.faces(), rep.targetLength, mesh,
+                             CGAL::parameters::number_of_iterations(options.iterations)
+                                 .edge_is_constrained_map(constrainedEdge)
+                                 .vertex_is_constrained_map(constrainedVertex)
+                                 .face_patch_map(patch) // updated for the new faces
+                                 .protect_constraints(false)
+                                 // CGAL 5.5 never projects a point on a constrained polyline, so points
+                                 // sliding along a curved crease would leave it (cheese.off: hole rims
+                                 // shrank by 0.8 L): they stay, new ones go on the input's crease edges.
+                                 .relax_constraints(false)
+                                 .number_of_relaxation_steps(1));
+    mesh.collect_garbage();
+
+    // Back to a Surface; every point's distance from the input surface.
+    using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+    Tree tree(input.faces().begin(), input.faces().end(), input);
+    tree.accelerate_distance_queries();
+    Surface out;
+    out.source = s.source;
+    out.patchNames = s.patchNames;
+    out.points.reserve(mesh.number_of_vertices());
+    for (VD v : mesh.vertices()) {
+        out.points.push_back(toVec(mesh.point(v)));
+        const double d = std::sqrt(tree.squared_distance(mesh.point(v)));
+        if (d > rep.maxDistance) rep.maxDistance = d, rep.maxDistanceAt = out.points.back();
+    }
+    out.faces.reserve(mesh.number_of_faces());
+    out.facePatch.reserve(mesh.number_of_faces());
+    for (FD f : mesh.faces()) {
+        Surface::Face F{-1, -1, -1, -1};
+        int k = 0;
+        for (VD v : mesh.vertices_around_face(mesh.halfedge(f))) F[k++] = static_cast<std::int32_t>(v.idx());
+        out.faces.push_back(F);
+        out.facePatch.push_back(patch[f]);
+    }
+    if (s.facePatch.size() != s.numFaces()) out.facePatch.clear(); // it had none: keep it that way
+    rep.facesAfter = out.numFaces();
+    rep.worstAspectAfter = worstAspect(out);
+    s = std::move(out);
+    return rep;
+}
+
+} // namespace eiko

@@ -1,0 +1,53 @@
+// eikomesh — isotropic surface remeshing with sharp features kept, before the layers are grown.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Botsch & Kobbelt, "A remeshing approach to multiresolution modeling" (SGP 2004): split edges longer
+// than 4/3 L, collapse edges shorter than 4/5 L, flip towards valence 6, tangential relaxation, project
+// back onto the input; iterated. The implementation is CGAL's (Polygon_mesh_processing::
+// isotropic_remeshing); this file decides what it must keep: feature edges (dihedral above featureAngle)
+// and patch borders are constrained polylines (split and collapsed along themselves, their points slide
+// along them), corners (one or three or more feature edges, or a polyline turning by more than 60°)
+// stay fixed, and the patch of every new face is the patch it was cut from.
+//
+// Why: a prism's aspect ratio is its triangle's length over min(its width, the first layer height), and
+// a core tet on a boundary triangle inherits the triangle's shape, so a surface of slivers (NACA0012.obj:
+// triangles 1 long and 3e-6 wide; cheese.off: 0.46-long bevel strips) gives cells no solver accepts
+// however the layers and the core are built. Opt-in (`eikomesh mesh --remesh LENGTH|auto`): the mesh
+// boundary is then the remeshed surface (on the input to within its projection, corners and creases
+// where they were), not the input's triangles.
+#pragma once
+
+#include "surface/Surface.h"
+
+#include <cstddef>
+
+namespace eiko {
+
+struct RemeshOptions {
+    double targetLength = 0;   ///< edge length L; 0 = autoRemeshLength(surface)
+    double featureAngle = 30;  ///< dihedral (degrees) above which an edge is kept as a crease
+    unsigned iterations = 5;   ///< split/collapse/flip/relax/project rounds
+};
+
+struct RemeshReport {
+    std::size_t facesBefore = 0, facesAfter = 0;
+    std::size_t featureEdges = 0, corners = 0; ///< constrained edges and fixed points of the input
+    double targetLength = 0;
+    double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face
+    double maxDistance = 0;    ///< largest distance of a new point from the input surface
+    Vec3 maxDistanceAt = Vec3::Zero(); ///< where
+};
+
+/// Equal-area equilateral edge: sqrt(4 A / (√3 N)) for total area A and N faces, so the face count stays
+/// about the same; at least diagonal / 1000.
+double autoRemeshLength(const Surface& surface);
+
+/// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first).
+/// Patches and patch names are kept; points and faces are renumbered. Throws InputError(surface.source)
+/// when the remesher cannot run on it (not a valid polygon mesh).
+RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});
+
+/// Longest edge over shortest altitude of face f (a triangle; quads as their worst half); +inf if flat.
+double triangleAspect(const Surface& surface, std::size_t f);
+
+} // namespace eiko

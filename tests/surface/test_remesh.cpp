@@ -1,0 +1,142 @@
+// Isotropic remeshing (surface/Remesh.h): slivers become well-shaped triangles while the surface stays
+// a closed, manifold, outward surface on the input, with its corners, creases and patches.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "surface/Remesh.h"
+#include "surface/Primitives.h"
+#include "surface/SurfaceCheck.h"
+
+#include "common/Error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace eiko;
+
+namespace {
+
+/// The box [-1,1]^3 whose four faces parallel to x are each cut into n strips spanning the face
+/// (triangles 2 long and 2/n wide, aspect ~n); the two x faces are two triangles each. One patch per face.
+Surface sliveredBox(int n)
+{
+    Surface s;
+    s.source = "slivered box";
+    // The four long edges parallel to x, in order around x: (y,z) = (-1,-1), (1,-1), (1,1), (-1,1).
+    const double yz[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int e = 0; e < 4; ++e)
+        for (int i = 0; i <= n; ++i) s.points.emplace_back(-1.0 + 2.0 * i / n, yz[e][0], yz[e][1]);
+    auto at = [&](int e, int i) { return static_cast<std::int32_t>((e % 4) * (n + 1) + i); };
+    const char* names[6] = {"zmin", "ymax", "zmax", "ymin", "xmin", "xmax"};
+    for (const char* nm : names) s.patchNames.push_back(nm);
+    auto add = [&](std::int32_t a, std::int32_t b, std::int32_t c, int patch) {
+        s.faces.push_back({a, b, c, -1});
+        s.facePatch.push_back(patch);
+    };
+    for (int e = 0; e < 4; ++e) // the face between long edges e and e+1
+        for (int i = 0; i < n; ++i) add(at(e, i), at(e, i + 1), at(e + 1, i), e), add(at(e, i + 1), at(e + 1, i + 1), at(e + 1, i), e);
+    for (int side = 0; side < 2; ++side) {
+        const int i = side ? n : 0;
+        add(at(0, i), at(1, i), at(2, i), 4 + side), add(at(0, i), at(2, i), at(3, i), 4 + side);
+    }
+    // Orient every face outward (its normal along its centroid, the box being centred at 0).
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (s.faceAreaVector(f).dot(s.faceCentroid(f)) < 0) std::swap(s.faces[f][1], s.faces[f][2]);
+    return s;
+}
+
+void expectSound(const Surface& s)
+{
+    const SurfaceReport r = checkSurface(s, CheckOptions{true, 30.0});
+    EXPECT_TRUE(r.closed);
+    EXPECT_TRUE(r.manifold);
+    EXPECT_TRUE(r.oriented);
+    EXPECT_TRUE(r.outward);
+    EXPECT_EQ(r.selfIntersections, 0u);
+    EXPECT_EQ(r.degenerateFaces, 0u);
+}
+
+} // namespace
+
+TEST(Remesh, SliversOfABoxBecomeWellShapedAndTheBoxStaysExact)
+{
+    Surface s = sliveredBox(40);
+    ASSERT_GT(triangleAspect(s, 0), 20.0); // the input really is slivers
+    expectSound(s);
+    const double volumeBefore = s.signedVolume();
+
+    const RemeshReport r = remeshIsotropic(s, RemeshOptions{0.25});
+    expectSound(s);
+    EXPECT_EQ(r.facesAfter, s.numFaces());
+    EXPECT_GT(r.worstAspectBefore, 20.0);
+    EXPECT_LT(r.worstAspectAfter, 4.0);
+    EXPECT_EQ(r.corners, 8u);
+    EXPECT_LT(r.maxDistance, 1e-12);
+    EXPECT_NEAR(s.signedVolume(), volumeBefore, 1e-9 * volumeBefore); // planar faces, straight creases
+
+    // Every point on the box, each of the 8 corners still a point, and each patch on its own plane.
+    int corners = 0;
+    for (const Vec3& p : s.points) {
+        EXPECT_NEAR(p.cwiseAbs().maxCoeff(), 1.0, 1e-12);
+        corners += (p.cwiseAbs() - Vec3::Ones()).norm() < 1e-12;
+    }
+    EXPECT_EQ(corners, 8);
+    ASSERT_EQ(s.facePatch.size(), s.numFaces());
+    ASSERT_EQ(s.numPatches(), 6u);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const Vec3 n = s.faceAreaVector(f).normalized();
+        const std::string& patch = s.patchNames[s.facePatch[f]];
+        const int axis = patch[0] == 'x' ? 0 : patch[0] == 'y' ? 1 : 2;
+        EXPECT_NEAR(std::abs(n[axis]), 1.0, 1e-9) << patch;
+    }
+    // Edges near the target: none beyond 4/3 L (with slack for the creases' own division).
+    double longest = 0;
+    for (const auto& F : s.faces)
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm());
+    EXPECT_LT(longest, 4.0 / 3.0 * 0.25 * 1.01);
+}
+
+TEST(Remesh, ASphereKeepsItsShapeAndGetsTheTargetEdge)
+{
+    Surface s = icosphere(3, 1.0);
+    const double L = 0.08;
+    const RemeshReport r = remeshIsotropic(s, RemeshOptions{L});
+    expectSound(s);
+    EXPECT_EQ(r.featureEdges, 0u);
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& F : s.faces)
+        for (int k = 0; k < 3; ++k, ++n) sum += (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm();
+    EXPECT_GT(sum / n, 0.7 * L);
+    EXPECT_LT(sum / n, 1.3 * L);
+    // On the input polyhedron, so inside the unit sphere by at most the input's own chord sagitta.
+    for (const Vec3& p : s.points) {
+        EXPECT_LE(p.norm(), 1.0 + 1e-9);
+        EXPECT_GT(p.norm(), 0.98);
+    }
+    EXPECT_LT(r.worstAspectAfter, 4.0);
+}
+
+TEST(Remesh, AutoLengthKeepsTheFaceCountOfTheSameOrder)
+{
+    Surface s = sliveredBox(40);
+    const std::size_t before = s.numFaces();
+    const RemeshReport r = remeshIsotropic(s);
+    EXPECT_NEAR(r.targetLength, autoRemeshLength(sliveredBox(40)), 1e-15);
+    EXPECT_GT(s.numFaces(), before / 4);
+    EXPECT_LT(s.numFaces(), before * 4);
+    expectSound(s);
+}
+
+TEST(Remesh, ANonManifoldInputIsRefusedNamingTheFile)
+{
+    Surface s = cubeSurface(2, 1.0, false, true);
+    s.faces.push_back(s.faces[0]); // a face twice: edges with three faces
+    s.facePatch.push_back(s.facePatch.empty() ? 0 : s.facePatch[0]);
+    s.source = "twice.stl";
+    try {
+        remeshIsotropic(s, RemeshOptions{0.3});
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("twice.stl"), std::string::npos) << e.what();
+    }
+}
