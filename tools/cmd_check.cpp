@@ -19,7 +19,7 @@ void registerCheck(CLI::App& app)
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = addCommand(app, "check",
-                               "validate a volume mesh (.vtu .msh .su2): conformity, positive Jacobians, closed "
+                               "validate a volume mesh (.vtu .msh .su2 .cgns): conformity, positive Jacobians, closed "
                                "boundary, volume balance; exit 3 if any check fails",
                                [a]() -> int {
                                    logInfo("reading " + a->mesh);
@@ -45,7 +45,7 @@ void registerCheck(CLI::App& app)
                                    }
                                    return r.ok() ? kExitOk : kExitMeshingFailed;
                                });
-    cmd->add_option("mesh", a->mesh, "volume mesh written by eikomesh (.vtu, .msh, .su2, or an OpenFOAM case / polyMesh directory)")->required();
+    cmd->add_option("mesh", a->mesh, "volume mesh written by eikomesh (.vtu, .msh, .su2, .cgns, or an OpenFOAM case / polyMesh directory)")->required();
     cmd->add_option("--surface", a->surface, "the input surface: the mesh boundary (without farfield) must equal it");
     cmd->add_option("--volume-tolerance", a->tolerance, "relative tolerance of the volume balance")
         ->capture_default_str();

@@ -798,7 +798,13 @@ HybridMesh readMesh(const std::string& path)
         if (f == "vtu") m = readVtu(path);
         else if (f == "msh") m = readMsh(path);
         else if (f == "su2") m = readSu2(path);
-        else if (f == "cgns") throw InputError(path, "reading CGNS is not supported (write .vtu, .msh, .su2 or a polyMesh to check)");
+        else if (f == "cgns") {
+#ifdef EIKO_HAVE_CGNS
+            m = readCgns(path);
+#else
+            throw InputError(path, "this eikomesh was built without CGNS, so it cannot read .cgns (install libcgns-dev and rebuild)");
+#endif
+        }
         else m = readFoamCase(path);
     } catch (const InputError&) {
         throw;

@@ -1,4 +1,4 @@
-// eikomesh — volume mesh writers and readers: VTK XML (.vtu), Gmsh MSH 4.1 / 2.2, SU2, OpenFOAM polyMesh.
+// eikomesh — volume mesh writers and readers: VTK XML (.vtu), Gmsh MSH 4.1 / 2.2, SU2, OpenFOAM polyMesh, CGNS.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #pragma once
 
@@ -24,8 +24,8 @@ std::string meshFormatFor(const std::string& path, const std::string& format = "
 void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format = "",
                const std::vector<std::pair<std::string, std::vector<double>>>& cellData = {});
 
-/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2, an ascii OpenFOAM polyMesh). Throws
-/// InputError.
+/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2, an ascii OpenFOAM polyMesh, .cgns when
+/// built with CGNS). Throws InputError.
 HybridMesh readMesh(const std::string& path);
 
 /// An ascii OpenFOAM polyMesh (`path`: a case directory or its constant/polyMesh): points, faces, owner,
@@ -44,6 +44,13 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path);
 /// zone, one section per cell kind, per patch a boundary section and a BC (wall/inflow/outflow/farfield by
 /// name) at FaceCenter, a cell-centred "region" field. Atomic (temp + rename).
 void writeCgns(const HybridMesh& mesh, const std::string& path);
+
+/// A CGNS file with one base and one unstructured zone (src/io/CgnsReader.cpp; only with EIKO_HAVE_CGNS):
+/// what writeCgns writes, and more generally CoordinateX/Y/Z, sections of TETRA_4, PYRA_5, PENTA_6, HEXA_8,
+/// TRI_3, QUAD_4 or MIXED of them. Cells in element-number order with the cell-centred "region" field if
+/// there is one (else core), cellPatch -1; boundary faces named by the BC that points at them as elements,
+/// else by their section. Anything else is an InputError naming the file.
+HybridMesh readCgns(const std::string& path);
 
 /// OpenFOAM patch type for a patch name: "patch" for inlet/outlet/farfield-like names, else "wall".
 std::string foamPatchType(const std::string& name);

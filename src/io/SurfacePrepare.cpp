@@ -43,18 +43,29 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         if (options.featureAngle > 0) ro.featureAngle = options.featureAngle;
         const RemeshReport r = remeshIsotropic(s, ro);
         std::ostringstream m;
-        m << path << ": --remesh " << r.targetLength << ": " << r.facesBefore << " -> " << r.facesAfter << " faces ("
-          << r.featureEdges << " feature edges and " << r.corners << " corners kept), worst triangle aspect "
-          << r.worstAspectBefore << " -> " << r.worstAspectAfter << ", points within " << r.maxDistance
-          << " of the input (farthest at " << r.maxDistanceAt.transpose() << ")";
-        logInfo(m.str());
+        if (r.kept) {
+            m << path << ": --remesh: every attempt (down to length " << r.targetLength
+              << ") made the surface cut through itself; meshing the surface as it was";
+            logWarning(m.str());
+        } else {
+            m << path << ": --remesh " << r.targetLength << ": " << r.facesBefore << " -> " << r.facesAfter
+              << " faces (" << r.featureEdges << " feature edges and " << r.corners
+              << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
+              << ", the two surfaces' points within " << r.maxDistance << " of the other (farthest at "
+              << r.maxDistanceAt.transpose() << ")";
+            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself)";
+            logInfo(m.str());
+        }
     }
     if (options.defeature > 0) {
         const DefeatureReport d = collapseShortEdges(s, options.defeature);
         std::ostringstream m;
-        m << path << ": --defeature " << options.defeature << " collapsed " << d.collapsed << " short edges (points moved by up to "
-          << d.maxMove << ")";
+        m << path << ": --defeature " << options.defeature << ": ";
+        if (d.split) m << "split " << d.split << " edges across strip slivers, ";
+        m << "collapsed " << d.collapsed << " short edges (the two surfaces' points within " << d.maxMove
+          << " of the other)";
         if (d.refused) m << "; " << d.refused << " shorter edges kept (a collapse there would fold or tear the surface)";
+        if (d.undoneRounds) m << "; the last round was undone (it made the surface cut through itself)";
         logInfo(m.str());
     }
     if (options.featureAngle > 0 && s.numPatches() <= 1) {

@@ -2,6 +2,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Defeature.h"
 
+#include "surface/Remesh.h"
+#include "surface/SelfIntersection.h"
+
 #include "common/Keys.h"
 
 #include <algorithm>
@@ -19,9 +22,74 @@ Vec3 normalOf(const std::vector<Vec3>& p, const Surface::Face& f, std::int32_t m
     return (at(f[1]) - at(f[0])).cross(at(f[2]) - at(f[0]));
 }
 
-} // namespace
+/// Splits, at the foot of its altitude, the edge opposite every triangle corner closer than minLength to
+/// that edge (a strip sliver: a narrow bevel between two creases has no short edge to collapse, but the
+/// edge from the corner to the foot is short). Each edge and each face at most once per call; the two
+/// faces on the edge are both split, keeping their orientation and patch. Returns the splits made.
+std::size_t splitAtShortAltitudes(Surface& s, double minLength)
+{
+    const std::size_t nf = s.numFaces();
+    std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> edgeFaces;
+    edgeFaces.reserve(nf * 2);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const auto& F = s.faces[f];
+        const int n = Surface::arity(F);
+        for (int k = 0; k < n; ++k) {
+            auto& e = edgeFaces.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 2>{-1, -1}).first->second;
+            (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(f);
+        }
+    }
+    struct Cut {
+        double h;
+        std::int32_t a, b;
+        Vec3 foot;
+    };
+    std::vector<Cut> cuts;
+    for (std::size_t f = 0; f < nf; ++f) {
+        const auto& F = s.faces[f];
+        if (Surface::isQuad(F)) continue;
+        for (int k = 0; k < 3; ++k) {
+            const std::int32_t a = F[k], b = F[(k + 1) % 3], v = F[(k + 2) % 3];
+            const Vec3 ab = s.points[b] - s.points[a];
+            const double len2 = ab.squaredNorm();
+            if (!(len2 > 0)) continue;
+            const double t = (s.points[v] - s.points[a]).dot(ab) / len2;
+            const Vec3 foot = s.points[a] + t * ab;
+            const double h = (s.points[v] - foot).norm(), len = std::sqrt(len2);
+            // Near an end the corner-to-end edge is already (almost) short: the collapses take it.
+            if (h < minLength && t * len > 0.5 * minLength && (1 - t) * len > 0.5 * minLength) cuts.push_back({h, a, b, foot});
+        }
+    }
+    if (cuts.empty()) return 0;
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.h < y.h; });
+    std::vector<char> touched(nf, 0);
+    std::size_t made = 0;
+    for (const Cut& c : cuts) {
+        const auto it = edgeFaces.find(edgeKey(c.a, c.b));
+        if (it == edgeFaces.end()) continue;
+        const auto fs = it->second;
+        if (fs[0] < 0 || fs[1] < 0 || touched[fs[0]] || touched[fs[1]]) continue;
+        if (Surface::isQuad(s.faces[fs[0]]) || Surface::isQuad(s.faces[fs[1]])) continue;
+        const auto m = static_cast<std::int32_t>(s.points.size());
+        s.points.push_back(c.foot);
+        for (const std::int32_t f : fs) {
+            touched[f] = 1;
+            Surface::Face F = s.faces[f];
+            int k = 0;
+            while (!((F[k] == c.a && F[(k + 1) % 3] == c.b) || (F[k] == c.b && F[(k + 1) % 3] == c.a))) ++k;
+            const std::int32_t p = F[k], q = F[(k + 1) % 3], r = F[(k + 2) % 3];
+            s.faces[f] = {p, m, r, -1};
+            s.faces.push_back({m, q, r, -1});
+            if (s.facePatch.size() + 1 == s.faces.size()) s.facePatch.push_back(s.facePatch[f]);
+            touched.push_back(1);
+        }
+        ++made;
+    }
+    return made;
+}
 
-DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureAngle, double maxTurn)
+/// One round of short-edge collapses (see Defeature.h).
+DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, double maxTurn)
 {
     DefeatureReport rep;
     const std::size_t np = s.numPoints(), nf = s.numFaces();
@@ -179,6 +247,35 @@ DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureA
     s.points = std::move(pts);
     s.faces = std::move(faces);
     if (s.facePatch.size() == nf) s.facePatch = std::move(patch);
+    return rep;
+}
+
+} // namespace
+
+DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureAngle, double maxTurn)
+{
+    DefeatureReport rep;
+    if (!(minLength > 0) || s.numFaces() < 5) return rep;
+    const Surface input = s;
+    // The collapses look at the faces around the merged point only; a round that makes the surface cut
+    // through itself elsewhere (a strip folded onto a face across a thin wall) is undone whole.
+    const bool cleanBefore = findSelfIntersections(s).pairs.empty();
+    for (int round = 0; round < 4; ++round) {
+        Surface before = s;
+        const std::size_t split = splitAtShortAltitudes(s, minLength);
+        const DefeatureReport r = collapseOnce(s, minLength, featureAngle, maxTurn);
+        if ((split || r.collapsed) && cleanBefore && !findSelfIntersections(s).pairs.empty()) {
+            s = std::move(before);
+            rep.undoneRounds = 1;
+            break;
+        }
+        rep.split += split;
+        rep.collapsed += r.collapsed;
+        rep.refused = r.refused;
+        if (!r.collapsed) break;
+    }
+    // Both ways: a collapsed bevel leaves every new point on the input, but the bevel's own points off it.
+    if (rep.collapsed) rep.maxMove = std::max(farthestPointDistance(s, input), farthestPointDistance(input, s));
     return rep;
 }
 

@@ -24,13 +24,18 @@
 namespace eiko {
 
 struct DefeatureReport {
+    std::size_t split = 0;     ///< edges split at the foot of a short altitude (strip slivers)
     std::size_t collapsed = 0; ///< edges collapsed
     std::size_t refused = 0;   ///< short edges left: topology, a fold, or a quad next to them
-    double maxMove = 0;        ///< largest distance a point moved
+    double maxMove = 0;        ///< largest distance of a point of either surface from the other (vertex Hausdorff)
+    std::size_t undoneRounds = 0; ///< 1 when the last round was undone because it made the surface self-intersect
 };
 
 /// Collapses every edge of the closed manifold surface shorter than minLength that can be collapsed
-/// as above (faces next to a quad are left alone). Points and faces are renumbered; patches are kept.
+/// as above (faces next to a quad are left alone). A strip sliver (a corner closer than minLength to the
+/// opposite edge, as across a narrow bevel) first gets that edge split at the altitude's foot, so the
+/// corner-to-foot edge collapses too (Botsch & Kobbelt's cap case, by split and collapse). Up to four
+/// split-and-collapse rounds; a round after which a surface that did not cut itself does is undone. Points and faces are renumbered; patches are kept.
 DefeatureReport collapseShortEdges(Surface& surface, double minLength, double featureAngle = 30.0,
                                    double maxTurn = 60.0);
 

@@ -2,10 +2,12 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Remesh.h"
 
+#include "surface/SelfIntersection.h"
+
 #include "common/Error.h"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -51,6 +53,29 @@ double triangleAspect(const Surface& s, std::size_t f)
     return a;
 }
 
+double farthestPointDistance(const Surface& from, const Surface& to, Vec3* where)
+{
+    std::vector<K::Triangle_3> tris;
+    tris.reserve(to.numFaces() * 2);
+    auto P = [&](std::int32_t i) { return K::Point_3(to.points[i].x(), to.points[i].y(), to.points[i].z()); };
+    for (const auto& F : to.faces) {
+        tris.emplace_back(P(F[0]), P(F[1]), P(F[2]));
+        if (Surface::isQuad(F)) tris.emplace_back(P(F[0]), P(F[2]), P(F[3]));
+    }
+    using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
+    CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(tris.cbegin(), tris.cend());
+    tree.accelerate_distance_queries();
+    double worst = 0;
+    for (const Vec3& p : from.points) {
+        const double d = std::sqrt(tree.squared_distance(K::Point_3(p.x(), p.y(), p.z())));
+        if (d > worst) {
+            worst = d;
+            if (where) *where = p;
+        }
+    }
+    return worst;
+}
+
 double autoRemeshLength(const Surface& s)
 {
     double area = 0;
@@ -63,7 +88,9 @@ double autoRemeshLength(const Surface& s)
     return std::max(std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))), s.diagonal() / 1000.0);
 }
 
-RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
+namespace {
+
+RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
 {
     RemeshReport rep;
     rep.facesBefore = s.numFaces();
@@ -94,7 +121,6 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
             addTri(F[0], F[1], F[3], pid), addTri(F[1], F[2], F[3], pid);
         }
     }
-    const Mesh input = mesh; // what new points are measured against
 
     // Creases and patch borders are constrained; their corners are fixed.
     auto constrainedEdge = mesh.add_property_map<ED, bool>("e:constrained", false).first;
@@ -146,20 +172,11 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
                                  .number_of_relaxation_steps(1));
     mesh.collect_garbage();
 
-    // Back to a Surface; every point's distance from the input surface.
-    using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
-    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-    Tree tree(input.faces().begin(), input.faces().end(), input);
-    tree.accelerate_distance_queries();
     Surface out;
     out.source = s.source;
     out.patchNames = s.patchNames;
     out.points.reserve(mesh.number_of_vertices());
-    for (VD v : mesh.vertices()) {
-        out.points.push_back(toVec(mesh.point(v)));
-        const double d = std::sqrt(tree.squared_distance(mesh.point(v)));
-        if (d > rep.maxDistance) rep.maxDistance = d, rep.maxDistanceAt = out.points.back();
-    }
+    for (VD v : mesh.vertices()) out.points.push_back(toVec(mesh.point(v)));
     out.faces.reserve(mesh.number_of_faces());
     out.facePatch.reserve(mesh.number_of_faces());
     for (FD f : mesh.faces()) {
@@ -172,7 +189,36 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     if (s.facePatch.size() != s.numFaces()) out.facePatch.clear(); // it had none: keep it that way
     rep.facesAfter = out.numFaces();
     rep.worstAspectAfter = worstAspect(out);
+    rep.maxDistance = farthestPointDistance(out, s, &rep.maxDistanceAt);
+    Vec3 at;
+    if (const double back = farthestPointDistance(s, out, &at); back > rep.maxDistance) rep.maxDistance = back, rep.maxDistanceAt = at;
     s = std::move(out);
+    return rep;
+}
+
+} // namespace
+
+RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
+{
+    // CGAL projects each point onto its own patch and checks only the faces around a move, so on thin
+    // walls a coarse target can fold the surface through itself: then finer, and else the input as it was.
+    const bool cleanBefore = findSelfIntersections(s).pairs.empty();
+    RemeshOptions o = options;
+    if (!(o.targetLength > 0)) o.targetLength = autoRemeshLength(s);
+    RemeshReport rep;
+    for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5) {
+        Surface trial = s;
+        rep = remeshOnce(trial, o);
+        rep.attempts = attempt + 1;
+        if (!cleanBefore || findSelfIntersections(trial).pairs.empty()) {
+            s = std::move(trial);
+            return rep;
+        }
+    }
+    rep.kept = true;
+    rep.facesAfter = rep.facesBefore;
+    rep.worstAspectAfter = rep.worstAspectBefore;
+    rep.maxDistance = 0;
     return rep;
 }
 

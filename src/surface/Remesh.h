@@ -32,9 +32,11 @@ struct RemeshOptions {
 struct RemeshReport {
     std::size_t facesBefore = 0, facesAfter = 0;
     std::size_t featureEdges = 0, corners = 0; ///< constrained edges and fixed points of the input
-    double targetLength = 0;
+    double targetLength = 0;   ///< the length used (halved after an attempt that self-intersected)
+    int attempts = 0;
+    bool kept = false;         ///< every attempt made a clean surface cut itself: the input is left as it was
     double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face
-    double maxDistance = 0;    ///< largest distance of a new point from the input surface
+    double maxDistance = 0;    ///< largest distance of a point of either surface from the other (vertex Hausdorff)
     Vec3 maxDistanceAt = Vec3::Zero(); ///< where
 };
 
@@ -43,9 +45,15 @@ struct RemeshReport {
 double autoRemeshLength(const Surface& surface);
 
 /// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first).
-/// Patches and patch names are kept; points and faces are renumbered. Throws InputError(surface.source)
+/// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
+/// never comes back cutting itself: such an attempt is redone at half the length, twice, and then the
+/// surface is left unchanged (`kept`). Throws InputError(surface.source)
 /// when the remesher cannot run on it (not a valid polygon mesh).
 RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});
+
+/// Largest distance of a point of `from` from the surface `to` (exact point-triangle distances over a
+/// CGAL AABB tree of `to`'s triangles); `where` receives that point. For how far a repair moved a surface.
+double farthestPointDistance(const Surface& from, const Surface& to, Vec3* where = nullptr);
 
 /// Longest edge over shortest altitude of face f (a triangle; quads as their worst half); +inf if flat.
 double triangleAspect(const Surface& surface, std::size_t f);

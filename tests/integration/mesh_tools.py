@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # Integration checks of eikomesh's volume meshes with the real tools: OpenFOAM checkMesh (on our
 # polyMesh, and on gmshToFoam's conversion of our .msh 2.2), meshio and gmsh reading our files back
-# with the same cell counts, and `eikomesh check` agreeing / failing on meshes broken on purpose.
+# with the same cell counts, and `eikomesh check` agreeing / failing on meshes broken on purpose
+# (and reading the .cgns that `eikomesh mesh` wrote).
 #
 #   mesh_tools.py MODE --eikomesh BIN --core-fill BIN --data DIR --work DIR
 #   MODE: foam-core | foam-layers | foam-external | foam-gmsh | meshio | gmsh | check-cli
@@ -154,6 +155,18 @@ def foam_layers(args):
     case = os.path.join(args.work, "layers_lever_defeatured")
     j = mesh_json(args, model(args, "lever.stl"), case, "--defeature", "0.05")
     ok &= j["cells"]["prism"] > 0 and check_mesh(case, "lever.stl, --defeature 0.05")
+    # Surfaces of slivers no cell can fix, remeshed first (surface/Remesh.h): NACA0012.obj (triangles 1
+    # long and 3e-6 wide) and cheese.off (1.3e-4 bevels, whose strips the defeaturing then collapses);
+    # the mesh's boundary is the surface written by --write-surface, which `eikomesh check` compares.
+    for name, extra in (("NACA0012.obj", ["--remesh", "auto"]),
+                        ("cheese.off", ["--remesh", "auto", "--defeature", "3e-4"])):
+        case = os.path.join(args.work, "layers_remeshed_" + name.split(".")[0])
+        meshed = case + "_surface.stl"
+        j = mesh_json(args, model(args, name), case, *extra, "--write-surface", meshed)
+        ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", " + " ".join(extra))
+        p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
+        print("eikomesh check %s against the remeshed surface: exit %d" % (name, p.returncode))
+        ok &= p.returncode == 0
     return ok
 
 
@@ -311,6 +324,16 @@ def check_cli(args):
     p = run([args.eikomesh, "check", case, "--surface", surf, "--json"], ok=(0, 3))
     print("eikomesh check on the polyMesh: exit %d" % p.returncode)
     ok &= p.returncode == 0 and check_mesh(case, "the same polyMesh")
+    # a .cgns written by `eikomesh mesh`, read back by `eikomesh check` (a build without CGNS refuses both)
+    cgns = os.path.join(args.work, "good.cgns")
+    p = run([args.eikomesh, "mesh", surf, "-o", cgns, "-q"], ok=(0, 1))
+    if p.returncode and "without CGNS" in p.stdout:
+        print("eikomesh check on a .cgns: not run, this eikomesh has no CGNS")
+    else:
+        ok &= p.returncode == 0
+        p = run([args.eikomesh, "check", cgns, "--surface", surf, "--json"], ok=(0, 1, 3))
+        print("eikomesh check on the .cgns: exit %d" % p.returncode)
+        ok &= p.returncode == 0
     ok &= bool(broken("flipped-prism", flip))
     ok &= bool(broken("duplicated-cell", duplicate))
     ok &= bool(broken("boundary-hole", hole))

@@ -1,5 +1,5 @@
-// Mesh writers/readers: round trips keep points bit for bit, cells, regions, boundary faces and
-// patches; the OpenFOAM polyMesh obeys its ordering rules; errors are InputErrors; writes are atomic.
+// Mesh writers/readers: round trips (CGNS included) keep points bit for bit, cells, regions, boundary
+// faces and patches; the OpenFOAM polyMesh obeys its ordering rules; errors are InputErrors; writes are atomic.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Error.h"
 #include "core/Core.h"
@@ -328,9 +328,222 @@ TEST(MeshIO, CgnsHoldsTheWholeMesh)
         cg_close(fn);
     }
 }
+
+namespace {
+
+/// Boundary faces per patch name.
+std::map<std::string, std::size_t> facesPerPatch(const HybridMesh& m)
+{
+    std::map<std::string, std::size_t> n;
+    for (auto p : m.boundaryPatch) ++n[m.patchNames[p]];
+    return n;
+}
+
+/// readMesh(p) must throw an InputError whose message names p; returns the message.
+std::string inputErrorOf(const fs::path& p)
+{
+    try {
+        readMesh(p.string());
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+        return e.what();
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << p << ": not an InputError: " << e.what();
+        return "";
+    }
+    ADD_FAILURE() << p << " was read";
+    return "";
+}
+
+/// One tet and its four outward faces (patch "wall", BC by PointRange at FaceCenter), broken as `how`
+/// says: "" (valid), "nobase", "structured", "nocoords", "bar2" (an extra BAR_2 section), "badnode" (a
+/// vertex past the last), "bconcell" (the BC's range takes in the tet).
+void tinyCgns(const fs::path& p, const std::string& how)
+{
+    int fn = 0, B = 0, Z = 0, C = 0, S = 0, bc = 0;
+    ASSERT_EQ(cg_open(p.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
+    if (how != "nobase") {
+        ASSERT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
+        if (how == "structured") {
+            cgsize_t size[9] = {2, 2, 2, 1, 1, 1, 0, 0, 0};
+            ASSERT_EQ(cg_zone_write(fn, B, "Block", size, CGNS_ENUMV(Structured), &Z), CG_OK);
+        } else {
+            cgsize_t size[3] = {4, 1, 0};
+            ASSERT_EQ(cg_zone_write(fn, B, "Zone", size, CGNS_ENUMV(Unstructured), &Z), CG_OK);
+            const double xyz[3][4] = {{0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+            const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+            for (int k = 0; k < 3 && how != "nocoords"; ++k)
+                ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), names[k], xyz[k], &C), CG_OK);
+            const cgsize_t tet[4] = {1, 2, 3, how == "badnode" ? 5 : 4};
+            ASSERT_EQ(cg_section_write(fn, B, Z, "Tetrahedra", CGNS_ENUMV(TETRA_4), 1, 1, 0, tet, &S), CG_OK);
+            const CellFaceTable& T = cellFaces(CellType::Tet);
+            std::vector<cgsize_t> tri;
+            for (int f = 0; f < T.numFaces; ++f)
+                for (int k = 0; k < 3; ++k) tri.push_back(T.node[f][k] + 1);
+            ASSERT_EQ(cg_section_write(fn, B, Z, "wall", CGNS_ENUMV(TRI_3), 2, 5, 0, tri.data(), &S), CG_OK);
+            if (how == "bar2") {
+                const cgsize_t bar[2] = {1, 2};
+                ASSERT_EQ(cg_section_write(fn, B, Z, "Edges", CGNS_ENUMV(BAR_2), 6, 6, 0, bar, &S), CG_OK);
+            }
+            const cgsize_t range[2] = {how == "bconcell" ? 1 : 2, 5};
+            ASSERT_EQ(cg_boco_write(fn, B, Z, "wall", CGNS_ENUMV(BCWall), CGNS_ENUMV(PointRange), 2, range, &bc), CG_OK);
+            ASSERT_EQ(cg_boco_gridlocation_write(fn, B, Z, bc, CGNS_ENUMV(FaceCenter)), CG_OK);
+        }
+    }
+    ASSERT_EQ(cg_close(fn), CG_OK);
+}
+
+} // namespace
+
+// The reader: what the writer wrote comes back as the same points (bit for bit), the same cells with
+// their regions (as multisets: the file groups cells by kind), the same boundary faces in the same
+// patches, and passes the check with the same volume.
+TEST(MeshIO, CgnsReadBackIsTheSameMesh)
+{
+    for (const HybridMesh* m : {&hybrid(), &external()}) {
+        const fs::path p = tmpDir() / "rt.cgns";
+        writeMesh(*m, p.string());
+        const HybridMesh r = readMesh(p.string());
+        ASSERT_EQ(r.numPoints(), m->numPoints());
+        for (CellType t : {CellType::Tet, CellType::Pyramid, CellType::Wedge, CellType::Hex}) EXPECT_EQ(r.count(t), m->count(t));
+        EXPECT_EQ(facesPerPatch(r), facesPerPatch(*m));
+        expectSameMesh(*m, r, true);
+        const MeshCheckReport rep = checkMesh(r);
+        EXPECT_TRUE(rep.ok()) << rep.text();
+        EXPECT_NEAR(rep.cellVolume, checkMesh(*m).cellVolume, 1e-12 * rep.cellVolume);
+    }
+    tinyCgns(tmpDir() / "tiny.cgns", "");
+    const HybridMesh t = readCgns((tmpDir() / "tiny.cgns").string());
+    EXPECT_EQ(t.numCells(), 1u);
+    EXPECT_EQ(t.cellRegion, std::vector<Region>{kCoreRegion}) << "no region field: core";
+    EXPECT_EQ(t.patchNames, std::vector<std::string>{"wall"});
+    EXPECT_TRUE(checkMesh(t).ok()) << checkMesh(t).text();
+}
+
+// Another writer's layout: coordinates in single precision, the boundary faces first, cells and faces
+// each in one MIXED section, BCs by PointList; the faces of a patch without a BC keep their section's name.
+TEST(MeshIO, CgnsReadsMixedSectionsAndPointLists)
+{
+    const HybridMesh& m = hybrid();
+    const fs::path p = tmpDir() / "mixed.cgns";
+    int fn = 0, B = 0, Z = 0, C = 0, S = 0, bc = 0;
+    ASSERT_EQ(cg_open(p.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
+    ASSERT_EQ(cg_base_write(fn, "Base", 3, 3, &B), CG_OK);
+    cgsize_t size[3] = {static_cast<cgsize_t>(m.numPoints()), static_cast<cgsize_t>(m.numCells()), 0};
+    ASSERT_EQ(cg_zone_write(fn, B, "Zone", size, CGNS_ENUMV(Unstructured), &Z), CG_OK);
+    const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+    for (int k = 0; k < 3; ++k) {
+        std::vector<float> x;
+        for (const Vec3& q : m.points) x.push_back(static_cast<float>(q[k]));
+        ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealSingle), names[k], x.data(), &C), CG_OK);
+    }
+    auto mixed = [&](const char* name, cgsize_t start, std::size_t n, auto element) {
+        std::vector<cgsize_t> conn, offsets{0};
+        for (std::size_t i = 0; i < n; ++i) {
+            element(i, conn);
+            offsets.push_back(static_cast<cgsize_t>(conn.size()));
+        }
+        const cgsize_t end = start + static_cast<cgsize_t>(n) - 1;
+#if CGNS_VERSION >= 3400
+        ASSERT_EQ(cg_poly_section_write(fn, B, Z, name, CGNS_ENUMV(MIXED), start, end, 0, conn.data(), offsets.data(), &S), CG_OK)
+            << cg_get_error();
+#else
+        ASSERT_EQ(cg_section_write(fn, B, Z, name, CGNS_ENUMV(MIXED), start, end, 0, conn.data(), &S), CG_OK) << cg_get_error();
+#endif
+    };
+    const std::size_t nf = m.boundaryFaces.size();
+    mixed("Boundary", 1, nf, [&](std::size_t f, std::vector<cgsize_t>& conn) {
+        const auto& F = m.boundaryFaces[f];
+        conn.push_back(Surface::arity(F) == 3 ? CGNS_ENUMV(TRI_3) : CGNS_ENUMV(QUAD_4));
+        for (int k = 0; k < Surface::arity(F); ++k) conn.push_back(F[k] + 1);
+    });
+    mixed("Cells", static_cast<cgsize_t>(nf) + 1, m.numCells(), [&](std::size_t c, std::vector<cgsize_t>& conn) {
+        const CellType t = m.cellType[c];
+        conn.push_back(t == CellType::Tet       ? CGNS_ENUMV(TETRA_4)
+                       : t == CellType::Pyramid ? CGNS_ENUMV(PYRA_5)
+                       : t == CellType::Wedge   ? CGNS_ENUMV(PENTA_6)
+                                                : CGNS_ENUMV(HEXA_8));
+        for (int k = 0; k < cellNodeCount(t); ++k) conn.push_back(m.cell(c)[k] + 1);
+    });
+    // a BC for every patch but the last
+    for (std::size_t q = 0; q + 1 < m.patchNames.size(); ++q) {
+        std::vector<cgsize_t> list;
+        for (std::size_t f = 0; f < nf; ++f)
+            if (m.boundaryPatch[f] == static_cast<std::int32_t>(q)) list.push_back(static_cast<cgsize_t>(f) + 1);
+        if (list.empty()) continue;
+        ASSERT_EQ(cg_boco_write(fn, B, Z, m.patchNames[q].c_str(), CGNS_ENUMV(BCWall), CGNS_ENUMV(PointList),
+                                static_cast<cgsize_t>(list.size()), list.data(), &bc),
+                  CG_OK);
+        ASSERT_EQ(cg_boco_gridlocation_write(fn, B, Z, bc, CGNS_ENUMV(FaceCenter)), CG_OK);
+    }
+    ASSERT_EQ(cg_close(fn), CG_OK);
+
+    const HybridMesh r = readMesh(p.string());
+    ASSERT_EQ(r.numPoints(), m.numPoints());
+    const auto single = [](double x) { return static_cast<double>(static_cast<float>(x)); };
+    for (std::size_t i = 0; i < r.numPoints(); ++i)
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(r.points[i][k], single(m.points[i][k])) << "point " << i;
+    ASSERT_EQ(r.numCells(), m.numCells());
+    for (std::size_t c = 0; c < r.numCells(); ++c) {
+        ASSERT_EQ(r.cellType[c], m.cellType[c]) << "cells in element order";
+        ASSERT_TRUE(std::equal(r.cell(c), r.cell(c) + cellNodeCount(r.cellType[c]), m.cell(c))) << c;
+    }
+    std::map<std::string, std::size_t> want = facesPerPatch(m);
+    want["Boundary"] = want[m.patchNames.back()];
+    want.erase(m.patchNames.back());
+    EXPECT_EQ(facesPerPatch(r), want);
+    const MeshCheckReport rep = checkMesh(r);
+    EXPECT_TRUE(rep.ok()) << rep.text();
+    EXPECT_NEAR(rep.cellVolume, checkMesh(m).cellVolume, 1e-6 * rep.cellVolume);
+}
+
+// Every bad file is an InputError naming it, the problem in words; the library never crashes on it.
+TEST(MeshIO, CgnsReadErrorsAreInputErrors)
+{
+    const fs::path d = tmpDir();
+    const fs::path text = d / "text.cgns";
+    std::ofstream(text) << "solid x\nendsolid x\n";
+    EXPECT_NE(inputErrorOf(text).find("not a CGNS file"), std::string::npos);
+    const fs::path empty = d / "empty.cgns";
+    std::ofstream{empty};
+    inputErrorOf(empty);
+    // truncated copies of a real file
+    const fs::path src = d / "src.cgns";
+    writeMesh(hybrid(), src.string());
+    std::ifstream in(src, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string full = ss.str();
+    for (double cut : {0.02, 0.1, 0.5, 0.93}) {
+        const fs::path t = d / "trunc.cgns";
+        std::ofstream(t, std::ios::binary) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
+        inputErrorOf(t);
+    }
+    // well-formed CGNS that is no mesh we can read
+    const std::pair<const char*, const char*> broken[] = {{"nobase", "0 CGNS bases"},
+                                                          {"structured", "not unstructured"},
+                                                          {"nocoords", "no GridCoordinates"},
+                                                          {"bar2", "BAR_2 is not supported"},
+                                                          {"badnode", "refers to vertex 5 of 4"},
+                                                          {"bconcell", "refers to element 1"}};
+    for (const auto& [how, says] : broken) {
+        const fs::path p = d / (std::string(how) + ".cgns");
+        tinyCgns(p, how);
+        const std::string what = inputErrorOf(p);
+        EXPECT_NE(what.find(says), std::string::npos) << how << ": " << what;
+    }
+}
 #else
 TEST(MeshIO, CgnsWithoutTheLibraryIsAClearError)
 {
     EXPECT_THROW(writeMesh(hybrid(), (tmpDir() / "m.cgns").string()), InputError);
+    const fs::path p = tmpDir() / "m.cgns";
+    std::ofstream(p) << "not read";
+    try {
+        readMesh(p.string());
+        ADD_FAILURE() << "read without CGNS";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("without CGNS"), std::string::npos) << e.what();
+    }
 }
 #endif

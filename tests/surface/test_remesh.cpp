@@ -140,3 +140,18 @@ TEST(Remesh, ANonManifoldInputIsRefusedNamingTheFile)
         EXPECT_NE(std::string(e.what()).find("twice.stl"), std::string::npos) << e.what();
     }
 }
+
+TEST(Remesh, AThinSlabNeverComesBackCuttingItself)
+{
+    // A 1 x 1 x 0.01 slab, its faces one patch, remeshed far coarser than it is thick: whatever CGAL
+    // does on the thin walls, the result is clean (or the slab is left as it was).
+    for (double L : {0.05, 0.3, 1.0}) {
+        Surface s = cubeSurface(6, 1.0, false, true);
+        for (Vec3& p : s.points) p.z() *= 0.01;
+        const std::size_t before = s.numFaces();
+        const RemeshReport r = remeshIsotropic(s, RemeshOptions{L});
+        expectSound(s);
+        if (r.kept) EXPECT_EQ(s.numFaces(), before);
+        EXPECT_GE(r.attempts, 1);
+    }
+}
