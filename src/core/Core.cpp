@@ -755,7 +755,9 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
                     std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
                     std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +
-                    std::to_string(sr.addedPoints) + " points added (" + std::to_string(sliverWatch.seconds()) + " s)");
+                    std::to_string(sr.addedPoints) + " points added" +
+                    (sr.hopeless ? ", " + std::to_string(sr.hopeless) + " not tried (on sliver boundary triangles)" : std::string()) +
+                    " (" + std::to_string(sliverWatch.seconds()) + " s)");
         }
         return sr;
     };

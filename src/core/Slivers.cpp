@@ -362,9 +362,26 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
             if (m.alive[t]) worst = std::max(worst, bad[t]), n += bad[t] > 1;
     };
     count(r.worstBefore, r.badBefore);
+    // A tet on a boundary triangle far thinner than the target stays as thin whatever replaces it (the
+    // triangle is kept): trying costs a cavity search each and, on a surface of slivers, minutes.
+    const double hopelessAspect = 10 * options.aspectTarget;
+    auto hopeless = [&](std::int32_t t) {
+        for (int i = 0; i < 4; ++i) {
+            if (m.nb[t][i] >= 0) continue;
+            const Vec3& a = m.pts[m.tets[t][(i + 1) % 4]];
+            const Vec3& b = m.pts[m.tets[t][(i + 2) % 4]];
+            const Vec3& c = m.pts[m.tets[t][(i + 3) % 4]];
+            const double l2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+            if (l2 > hopelessAspect * (b - a).cross(c - a).norm()) return true; // longest / altitude
+        }
+        return false;
+    };
     std::vector<std::pair<double, std::int32_t>> queue;
     for (std::size_t t = 0; t < bad.size(); ++t)
-        if (bad[t] > 1) queue.emplace_back(-bad[t], static_cast<std::int32_t>(t));
+        if (bad[t] > 1) {
+            if (hopeless(static_cast<std::int32_t>(t))) ++r.hopeless;
+            else queue.emplace_back(-bad[t], static_cast<std::int32_t>(t));
+        }
     for (int pass = 0; pass < options.passes && !queue.empty(); ++pass) {
         std::sort(queue.begin(), queue.end());
         std::vector<std::pair<double, std::int32_t>> next;
@@ -409,7 +426,7 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
             bad.resize(m.tets.size());
             for (std::size_t u = first; u < m.tets.size(); ++u) {
                 bad[u] = badnessOf(static_cast<std::int32_t>(u));
-                if (bad[u] > 1) next.emplace_back(-bad[u], static_cast<std::int32_t>(u));
+                if (bad[u] > 1 && !hopeless(static_cast<std::int32_t>(u))) next.emplace_back(-bad[u], static_cast<std::int32_t>(u));
                 const std::int32_t o = m.nb[u][std::find(m.tets[u].begin(), m.tets[u].end(),
                                                          static_cast<std::int32_t>(m.pts.size() - 1)) - m.tets[u].begin()];
                 if (o >= 0) bad[o] = badnessOf(o); // its face towards the star changed neighbour
