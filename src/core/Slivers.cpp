@@ -364,7 +364,7 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
     count(r.worstBefore, r.badBefore);
     // A tet on a boundary triangle far thinner than the target stays as thin whatever replaces it (the
     // triangle is kept): trying costs a cavity search each and, on a surface of slivers, minutes.
-    const double hopelessAspect = 10 * options.aspectTarget;
+    const double hopelessAspect = 100 * options.aspectTarget; // 10^4: checkMesh fails past 10^3
     auto hopeless = [&](std::int32_t t) {
         for (int i = 0; i < 4; ++i) {
             if (m.nb[t][i] >= 0) continue;

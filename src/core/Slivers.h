@@ -40,7 +40,7 @@ struct SliverReport {
     std::size_t addedPoints = 0;
     double worstBefore = 0, worstAfter = 0; ///< worst badness
     std::size_t badBefore = 0, badAfter = 0; ///< tets with badness > 1
-    /// bad tets not tried: on a boundary triangle whose longest edge exceeds 10 × aspectTarget × its
+    /// bad tets not tried: on a boundary triangle whose longest edge exceeds 100 × aspectTarget × its
     /// altitude (kept face for face, so no star can make the tet better)
     std::size_t hopeless = 0;
 };
