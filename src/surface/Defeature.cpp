@@ -22,16 +22,12 @@ Vec3 normalOf(const std::vector<Vec3>& p, const Surface::Face& f, std::int32_t m
     return (at(f[1]) - at(f[0])).cross(at(f[2]) - at(f[0]));
 }
 
-/// Splits, at the foot of its altitude, the edge opposite every triangle corner closer than minLength to
-/// that edge (a strip sliver: a narrow bevel between two creases has no short edge to collapse, but the
-/// edge from the corner to the foot is short). Each edge and each face at most once per call; the two
-/// faces on the edge are both split, keeping their orientation and patch. Returns the splits made.
-std::size_t splitAtShortAltitudes(Surface& s, double minLength)
+/// The two faces of every edge (edgeKey), -1 where an edge has one.
+std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> facesOfEdges(const Surface& s)
 {
-    const std::size_t nf = s.numFaces();
     std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> edgeFaces;
-    edgeFaces.reserve(nf * 2);
-    for (std::size_t f = 0; f < nf; ++f) {
+    edgeFaces.reserve(s.numFaces() * 2);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
         const auto& F = s.faces[f];
         const int n = Surface::arity(F);
         for (int k = 0; k < n; ++k) {
@@ -39,6 +35,17 @@ std::size_t splitAtShortAltitudes(Surface& s, double minLength)
             (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(f);
         }
     }
+    return edgeFaces;
+}
+
+/// Splits, at the foot of its altitude, the edge opposite every triangle corner closer than minLength to
+/// that edge (a strip sliver: a narrow bevel between two creases has no short edge to collapse, but the
+/// edge from the corner to the foot is short). Each edge and each face at most once per call; the two
+/// faces on the edge are both split, keeping their orientation and patch. Returns the splits made.
+std::size_t splitAtShortAltitudes(Surface& s, double minLength)
+{
+    const std::size_t nf = s.numFaces();
+    const auto edgeFaces = facesOfEdges(s);
     struct Cut {
         double h;
         std::int32_t a, b;
@@ -96,16 +103,7 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
     if (!(minLength > 0) || nf < 5) return rep;
 
     // --- feature class of every point: 0 smooth, 1 crease, 2 corner --------------------------------
-    std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> edgeFaces;
-    edgeFaces.reserve(nf * 2);
-    for (std::size_t f = 0; f < nf; ++f) {
-        const auto& F = s.faces[f];
-        const int n = Surface::arity(F);
-        for (int k = 0; k < n; ++k) {
-            auto& e = edgeFaces.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 2>{-1, -1}).first->second;
-            (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(f);
-        }
-    }
+    const auto edgeFaces = facesOfEdges(s);
     const double cosFeature = std::cos(featureAngle * M_PI / 180.0);
     std::vector<int> featureEdges(np, 0);
     for (const auto& [key, fs] : edgeFaces) {
