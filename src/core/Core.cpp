@@ -523,7 +523,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         in.pointlist = new REAL[numIn * 3];
         for (std::size_t i = 0; i < numIn; ++i)
             for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = i < pts.size() ? pts[i][k] : seeds[i - pts.size()][k];
-        if (options.sizeMetric) {
+        if (options.sizeMetric && options.tetgenMetric) {
             in.numberofpointmtrs = 1;
             in.pointmtrlist = new REAL[numIn];
             for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
@@ -552,13 +552,18 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
 
     const double maxVolume = maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0));
     std::ostringstream sw;
-    sw << "pYq" << options.radiusEdge << "/" << options.minDihedral << (options.sizeMetric ? "m" : "") << "a" << maxVolume << "n"
+    sw << "pY";
+    if (options.tetgenRefine) {
+        if (options.radiusEdge > 0) sw << "q" << options.radiusEdge << "/" << options.minDihedral;
+        sw << (options.sizeMetric && options.tetgenMetric ? "m" : "") << "a" << maxVolume;
+    }
+    sw << "n"
        << (options.verbose ? "V" : "Q");
     std::string switches = sw.str();
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    const BackgroundPoints* bg = background.points.empty() ? nullptr : &background;
+    const BackgroundPoints* bg = background.points.empty() || !options.tetgenMetric ? nullptr : &background;
     auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
     auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
     TetOutput out;

@@ -30,7 +30,7 @@ FarfieldOptions::Kind parseFarfieldKind(const std::string& s);
 
 struct CoreOptions {
     double maxSize = 0;        ///< max tet edge length in the core; 0 = derived from the surface
-    double radiusEdge = 1.5;   ///< TetGen -q radius-edge bound
+    double radiusEdge = 1.5;   ///< TetGen -q radius-edge bound; 0: no -q (no Steiner refinement)
     double minDihedral = 10;   ///< TetGen -q dihedral bound (degrees)
     double growthRate = 1.3;   ///< size grows from the top layer's local edge length to maxSize (≥ 1.05)
     FarfieldOptions farfield;
@@ -44,6 +44,14 @@ struct CoreOptions {
     /// SizeField.h seedPoints()) is inserted before TetGen's refinement (-i), which then only repairs;
     /// its own cost per Steiner point grows with the mesh (issue #7).
     bool seedInterior = true;
+    /// With sizeMetric: hand TetGen the graded sizes too (-m over the background mesh). false: the seeds
+    /// alone carry the sizes and TetGen refines for quality and the volume bound only (issue #7: its
+    /// refinement phase, not the point count, is the superlinear part).
+    bool tetgenMetric = true;
+    /// false: TetGen only tetrahedralises (-pY: the PLC points and the seeds, no refinement), the seeds
+    /// carry the sizes and sliver removal the quality. Its refinement phase grows about quadratically with
+    /// the core at a fixed number of added points (issue #7).
+    bool tetgenRefine = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

@@ -198,6 +198,26 @@ TEST(CoreSizing, NoMetricIgnoresTheField)
     EXPECT_EQ(ma.count(CellType::Tet), mb.count(CellType::Tet));
 }
 
+TEST(CoreSizing, SeedsAloneCarryTheGradingWithoutTetgensMetric)
+{
+    // tetgenMetric = false (TetGen refines for quality and volume only) still grades from the wall to
+    // maxSize, because the seeds are placed at the graded size; the boundary stays the input's.
+    const Surface s = test::icosphere(4);
+    const double h = meanEdge(s);
+    CoreOptions o;
+    o.maxSize = 6 * h;
+    o.tetgenMetric = false;
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
+    const EdgeStats e = edgeStats(m, 0.3);
+    EXPECT_GE(e.meanMiddle, 0.5 * o.maxSize);
+    EXPECT_LE(e.longest, 1.6 * o.maxSize);
+    EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
+    MeshCheckOptions co;
+    co.surface = &s;
+    const MeshCheckReport r = checkMesh(m, co);
+    EXPECT_TRUE(r.ok()) << r.text();
+}
+
 // Seeds (seedPoints): inside the domain only, clear of the wall, covering it at the field's density.
 TEST(CoreSizing, SeedPointsCoverTheDomainAtTheFieldsDensity)
 {
