@@ -150,10 +150,7 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
         if (nb.size() == 2) {
             const Vec3 p = toVec(mesh.point(v));
             const Vec3 a = (p - toVec(mesh.point(nb[0]))).normalized(), b = (toVec(mesh.point(nb[1])) - p).normalized();
-            // A turn by more than 60°: CGAL 5.5's relaxation leaves those where they are on its own (and moves
-            // the others along the polyline while its projection skips every constrained vertex, so a vertex
-            // fixed here at a gentler turn would leave the surface).
-            corner = a.dot(b) < 0.5;
+            corner = a.dot(b) < cosFeature; // the crease turns sharply here: no collapse may take it
         }
         if (corner) constrainedVertex[v] = true, ++rep.corners;
     }

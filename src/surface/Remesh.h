@@ -6,7 +6,7 @@
 // back onto the input; iterated. The implementation is CGAL's (Polygon_mesh_processing::
 // isotropic_remeshing); this file decides what it must keep: feature edges (dihedral above featureAngle)
 // and patch borders are constrained polylines (split and collapsed along themselves, their points slide
-// along them), corners (one or three or more feature edges, or a polyline turning by more than 60°)
+// along them), corners (one or three or more feature edges, or a crease turning by more than featureAngle)
 // stay fixed, and the patch of every new face is the patch it was cut from.
 //
 // Why: a prism's aspect ratio is its triangle's length over min(its width, the first layer height), and
