@@ -12,9 +12,6 @@
 #include <sstream>
 
 namespace eiko {
-namespace {
-constexpr double kSliverAspect = 1000;
-}
 
 Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report)
 {
@@ -75,29 +72,11 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         const std::size_t n = splitPatchesByFeatureAngle(s, options.featureAngle);
         logInfo(path + ": split into " + std::to_string(n) + " patches at feature angle " + std::to_string(options.featureAngle));
     }
-    if (options.remesh < 0) {
-        // A triangle this thin is a face of a cell at least as thin (checkMesh fails aspect ratios past
-        // 1000) whatever the layers and the core do: say so, and what changes it.
-        std::size_t slivers = 0;
-        double worst = 0;
-        std::size_t worstFace = 0;
-        for (std::size_t f = 0; f < s.numFaces(); ++f) {
-            const double a = triangleAspect(s, f);
-            if (a > kSliverAspect) ++slivers;
-            if (a > worst) worst = a, worstFace = f;
-        }
-        if (slivers) {
-            std::ostringstream m;
-            m << path << ": " << slivers << " sliver triangles (longest edge over 1000 x their altitude; worst "
-              << worst << " at " << s.faceCentroid(worstFace).transpose()
-              << "): the cells on them will fail solvers' aspect-ratio checks; --remesh auto remeshes the "
-                 "surface first (--defeature LENGTH for tiny steps and chamfers)";
-            logWarning(m.str());
-        }
-    }
     SurfaceReport r = checkSurface(s, check);
     for (const SurfaceProblem& p : r.problems)
-        if (!p.fatal) logWarning(path + ": " + p.message());
+        if (!p.fatal)
+            logWarning(path + ": " + p.message() + (p.where.empty() ? "" : " (first: " + p.where[0] + ")") +
+                       (p.hint.empty() ? "" : "; " + p.hint));
     if (report) *report = r;
     if (!r.meshable()) {
         std::ostringstream msg;

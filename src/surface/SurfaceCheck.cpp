@@ -8,6 +8,7 @@
 
 #include "common/Error.h"
 #include "surface/Predicates.h"
+#include "surface/Remesh.h"
 #include "surface/SelfIntersection.h"
 
 #include <algorithm>
@@ -231,6 +232,9 @@ std::string SurfaceProblem::message() const
     if (p.kind == "inside-out") return "the surface is inside out: its normals point into the solid (negative enclosed volume)";
     if (p.kind == "inward-shells") return n + " shell(s) oriented inward while the others point outward";
     if (p.kind == "self-intersections") return n + " pairs of faces intersect each other";
+    if (p.kind == "sliver-triangles")
+        return n + " sliver triangles (longest edge over " + std::to_string(static_cast<int>(kSliverAspect)) +
+               " x their altitude): the cells on them will fail solvers' aspect-ratio checks";
     if (p.kind == "several-shells") return "the surface has " + n + " separate shells (each is meshed as its own body)";
     return n + " " + p.kind;
 }
@@ -360,6 +364,24 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
                 ++p.count;
             }
         r.degenerateFaces = p.count;
+        if (p.count) r.problems.push_back(p);
+    }
+    {
+        // Meshable, but every cell on such a triangle is at least as thin (checkMesh fails aspect ratios
+        // past 1000) whatever the layers and the core do.
+        SurfaceProblem p = problem("sliver-triangles", 0, false,
+                                   "eikomesh mesh --remesh auto remeshes the surface first (--defeature LENGTH for tiny "
+                                   "steps and chamfers)");
+        std::vector<std::pair<double, std::size_t>> worst;
+        for (std::size_t f = 0; f < s.faces.size(); ++f) {
+            if (degenerate[f]) continue;
+            const double a = triangleAspect(s, f);
+            if (a > kSliverAspect) ++p.count, worst.emplace_back(-a, f);
+        }
+        std::sort(worst.begin(), worst.end());
+        for (std::size_t i = 0; i < worst.size() && i < kMaxWhere; ++i)
+            p.where.push_back("face " + std::to_string(worst[i].second) + " at " + fmt(s.faceCentroid(worst[i].second)) +
+                              ", " + std::to_string(static_cast<long long>(-worst[i].first)) + " : 1");
         if (p.count) r.problems.push_back(p);
     }
     {

@@ -15,6 +15,9 @@
 namespace eiko {
 
 /// One kind of defect found by checkSurface.
+/// A triangle whose longest edge exceeds this many times its altitude is reported as a sliver.
+constexpr double kSliverAspect = 1000;
+
 struct SurfaceProblem {
     std::string kind;        ///< e.g. "open-edges", "non-manifold-edges", "self-intersections"
     std::size_t count = 0;

@@ -330,3 +330,29 @@ TEST(SurfaceWeld, AgreesWithBruteForceAcrossCellSides)
     weldPoints(s, tol);
     EXPECT_EQ(s.points.size(), clusters);
 }
+
+TEST(SurfaceCheck, ASliverTriangleIsReportedButMeshable)
+{
+    // A tetrahedron whose base is 1 long and 1e-4 high (10^4 : 1): meshable, reported with where it is.
+    Surface s;
+    s.source = "sliver.stl";
+    s.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1e-4, 0), Vec3(0.5, 0.5, 1)};
+    s.faces = {{0, 2, 1, -1}, {0, 1, 3, -1}, {1, 2, 3, -1}, {2, 0, 3, -1}};
+    s.facePatch = {0, 0, 0, 0};
+    s.patchNames = {"wall"};
+    const SurfaceReport r = checkSurface(s, CheckOptions{true, 30.0});
+    EXPECT_TRUE(r.meshable());
+    const auto it = std::find_if(r.problems.begin(), r.problems.end(),
+                                 [](const SurfaceProblem& p) { return p.kind == "sliver-triangles"; });
+    ASSERT_NE(it, r.problems.end()) << r.text();
+    EXPECT_EQ(it->count, 1u);
+    EXPECT_FALSE(it->fatal);
+    ASSERT_FALSE(it->where.empty());
+    EXPECT_NE(it->where[0].find("face 0"), std::string::npos) << it->where[0];
+    EXPECT_NE(it->hint.find("--remesh"), std::string::npos);
+    // the same tetrahedron with a fat base: nothing to report
+    s.points[2] = Vec3(0.5, 0.8, 0);
+    const SurfaceReport fat = checkSurface(s, CheckOptions{true, 30.0});
+    EXPECT_TRUE(std::none_of(fat.problems.begin(), fat.problems.end(),
+                             [](const SurfaceProblem& p) { return p.kind == "sliver-triangles"; }));
+}
