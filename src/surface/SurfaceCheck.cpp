@@ -379,9 +379,12 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
             if (a > kSliverAspect) ++p.count, worst.emplace_back(-a, f);
         }
         std::sort(worst.begin(), worst.end());
-        for (std::size_t i = 0; i < worst.size() && i < kMaxWhere; ++i)
+        for (std::size_t i = 0; i < worst.size() && i < kMaxWhere; ++i) {
+            char ratio[32]; // %g: a fuzzed file's ratio can exceed any integer type
+            std::snprintf(ratio, sizeof ratio, "%.4g", -worst[i].first);
             p.where.push_back("face " + std::to_string(worst[i].second) + " at " + fmt(s.faceCentroid(worst[i].second)) +
-                              ", " + std::to_string(static_cast<long long>(-worst[i].first)) + " : 1");
+                              ", " + ratio + " : 1");
+        }
         if (p.count) r.problems.push_back(p);
     }
     {
