@@ -35,13 +35,6 @@ double aspectOf(const Vec3& a, const Vec3& b, const Vec3& c)
     return twiceArea > 0 ? l2 / twiceArea : std::numeric_limits<double>::infinity();
 }
 
-double worstAspect(const Surface& s)
-{
-    double w = 0;
-    for (std::size_t f = 0; f < s.numFaces(); ++f) w = std::max(w, triangleAspect(s, f));
-    return w;
-}
-
 } // namespace
 
 double triangleAspect(const Surface& s, std::size_t f)
@@ -76,6 +69,13 @@ double farthestPointDistance(const Surface& from, const Surface& to, Vec3* where
     return worst;
 }
 
+double worstTriangleAspect(const Surface& s)
+{
+    double w = 0;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) w = std::max(w, triangleAspect(s, f));
+    return w;
+}
+
 double autoRemeshLength(const Surface& s)
 {
     double area = 0;
@@ -94,7 +94,7 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
 {
     RemeshReport rep;
     rep.facesBefore = s.numFaces();
-    rep.worstAspectBefore = worstAspect(s);
+    rep.worstAspectBefore = worstTriangleAspect(s);
     rep.targetLength = options.targetLength > 0 ? options.targetLength : autoRemeshLength(s);
     if (!(rep.targetLength > 0) || s.numFaces() == 0) return rep;
 
@@ -185,7 +185,7 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
     }
     if (s.facePatch.size() != s.numFaces()) out.facePatch.clear(); // it had none: keep it that way
     rep.facesAfter = out.numFaces();
-    rep.worstAspectAfter = worstAspect(out);
+    rep.worstAspectAfter = worstTriangleAspect(out);
     rep.maxDistance = farthestPointDistance(out, s, &rep.maxDistanceAt);
     Vec3 at;
     if (const double back = farthestPointDistance(s, out, &at); back > rep.maxDistance) rep.maxDistance = back, rep.maxDistanceAt = at;

@@ -58,4 +58,7 @@ double farthestPointDistance(const Surface& from, const Surface& to, Vec3* where
 /// Longest edge over shortest altitude of face f (a triangle; quads as their worst half); +inf if flat.
 double triangleAspect(const Surface& surface, std::size_t f);
 
+/// The largest triangleAspect over all faces (0 for no faces).
+double worstTriangleAspect(const Surface& surface);
+
 } // namespace eiko

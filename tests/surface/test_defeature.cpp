@@ -7,6 +7,8 @@
 #include "surface/Remesh.h"
 #include "surface/SurfaceCheck.h"
 
+#include "ExpectSound.h"
+
 #include <gtest/gtest.h>
 
 
@@ -22,17 +24,7 @@ double shortestEdge(const Surface& s)
     return m;
 }
 
-void expectSound(const Surface& s)
-{
-    const SurfaceReport r = checkSurface(s, CheckOptions{true, 30.0});
-    EXPECT_TRUE(r.closed);
-    EXPECT_TRUE(r.manifold);
-    EXPECT_TRUE(r.oriented);
-    EXPECT_TRUE(r.outward);
-    EXPECT_EQ(r.selfIntersections, 0u);
-    EXPECT_EQ(r.degenerateFaces, 0u);
-    EXPECT_EQ(r.duplicateFaces, 0u);
-}
+using test::expectSound;
 
 } // namespace
 
@@ -138,13 +130,6 @@ Surface bevelledBox(double w)
     for (std::size_t f = 0; f < s.numFaces(); ++f)
         if (s.faceAreaVector(f).dot(s.faceCentroid(f) - centre) < 0) std::swap(s.faces[f][1], s.faces[f][2]);
     return s;
-}
-
-double worstTriangleAspect(const Surface& s)
-{
-    double w = 0;
-    for (std::size_t f = 0; f < s.numFaces(); ++f) w = std::max(w, triangleAspect(s, f));
-    return w;
 }
 
 } // namespace

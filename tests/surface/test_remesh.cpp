@@ -5,6 +5,8 @@
 #include "surface/Primitives.h"
 #include "surface/SurfaceCheck.h"
 
+#include "ExpectSound.h"
+
 #include "common/Error.h"
 
 #include <gtest/gtest.h>
@@ -44,16 +46,7 @@ Surface sliveredBox(int n)
     return s;
 }
 
-void expectSound(const Surface& s)
-{
-    const SurfaceReport r = checkSurface(s, CheckOptions{true, 30.0});
-    EXPECT_TRUE(r.closed);
-    EXPECT_TRUE(r.manifold);
-    EXPECT_TRUE(r.oriented);
-    EXPECT_TRUE(r.outward);
-    EXPECT_EQ(r.selfIntersections, 0u);
-    EXPECT_EQ(r.degenerateFaces, 0u);
-}
+using test::expectSound;
 
 } // namespace
 
