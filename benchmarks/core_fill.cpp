@@ -4,6 +4,7 @@
 //   core_fill SURFACE OUT [--farfield box|sphere] [--padding P] [--max-size H] [--format F] [--json]
 //             [--no-metric] [--growth G] [--verbose] [--extrude d1,d2,...]
 //             [--radius-edge R] [--min-dihedral D] [--no-seeds] [--no-tetgen-metric] [--no-tetgen-refine]
+//             [--subdomain-faces N]
 // --growth: the core size field's growth rate (CoreOptions::growthRate); --verbose: TetGen's own output.
 // --extrude: hand-made prism layers at the given distances along the area-weighted vertex normals
 // (valid for smooth convex bodies only, e.g. a sphere): prisms + tets without the layers stage, for
@@ -99,6 +100,7 @@ int main(int argc, char** argv)
             else if (a == "--min-dihedral") co.minDihedral = std::stod(next());
             else if (a == "--no-seeds") co.seedInterior = false;
             else if (a == "--no-tetgen-metric") co.tetgenMetric = false;
+            else if (a == "--subdomain-faces") co.subdomainFaces = std::stoul(next());
             else if (a == "--no-tetgen-refine") co.tetgenRefine = false;
             else if (a == "--verbose") co.verbose = true;
             else if (a == "--extrude") {

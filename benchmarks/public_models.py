@@ -78,12 +78,10 @@ def main():
         t = j['timings']
         share = t.get('core (TetGen alone)', 0) / max(t['total'], 1e-9)
         vtu = os.path.join(work, name + '.vtu')
-        # --remesh / --defeature change the surface: check against the one meshed, not the input.
-        meshed = m
-        extra = a.extra.split()
-        if '--remesh' in extra or '--defeature' in extra:
-            meshed = os.path.join(work, name + '_meshed.stl')
-            extra += ['--write-surface', meshed]
+        # A surface of slivers is remeshed by default, --remesh / --defeature change it too: check
+        # against the surface meshed, not the input.
+        meshed = os.path.join(work, name + '_meshed.stl')
+        extra = a.extra.split() + ['--write-surface', meshed]
         try:
             subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + extra, capture_output=True,
                            timeout=a.timeout)

@@ -28,7 +28,8 @@ struct MeshArgs {
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
     double defeature = 0;
-    std::string remesh;
+    std::string remesh = "slivers";
+    std::size_t subdomainFaces = 0;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
@@ -95,7 +96,8 @@ int runMesh(const MeshArgs& a)
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
     prep.defeature = a.defeature;
-    prep.remesh = a.remesh.empty() ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
+    prep.remeshSlivers = a.remesh == "slivers";
+    prep.remesh = a.remesh == "slivers" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
@@ -203,6 +205,7 @@ int runMesh(const MeshArgs& a)
     co.maxSize = a.maxSize;
     co.farfield = far;
     co.seedInterior = !a.noCoreSeeds;
+    co.subdomainFaces = a.subdomainFaces;
     co.verbose = a.verboseCore;
     logInfo("core: TetGen");
     double tetgenSeconds = 0;
@@ -381,16 +384,18 @@ void registerMesh(CLI::App& app)
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--remesh", a->remesh,
                     "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces) "
-                    "keeping creases, corners and patches: for sliver triangles no cell can fix")
+                    "keeping creases, corners and patches: for sliver triangles no cell can fix. 'slivers' "
+                    "(the default) does 'auto' only when the surface has sliver triangles, 'off' never")
+        ->capture_default_str()
         ->check([](const std::string& v) -> std::string {
-            if (v == "auto") return {};
+            if (v == "auto" || v == "slivers" || v == "off") return {};
             try {
                 std::size_t used = 0;
                 const double x = std::stod(v, &used);
                 if (used == v.size() && x > 0 && std::isfinite(x)) return {};
             } catch (...) {
             }
-            return "--remesh takes a positive length or 'auto', not '" + v + "'";
+            return "--remesh takes a positive length, 'auto', 'slivers' or 'off', not '" + v + "'";
         });
     cmd->add_option("--write-surface", a->writeSurfaceTo,
                     "also write the surface as meshed (after cap flips, --defeature and --remesh): .stl .obj .off .ply, for "
@@ -398,6 +403,10 @@ void registerMesh(CLI::App& app)
     cmd->add_flag("--no-core-seeds", a->noCoreSeeds,
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
                   "a lattice at the graded size first");
+    cmd->add_option("--core-subdomain-faces", a->subdomainFaces,
+                    "refine a core of more surface triangles than N in subdomains of about N, two TetGen runs at a "
+                    "time (large surfaces: TetGen's refinement slows down as the mesh grows); 0: one run")
+        ->capture_default_str();
     cmd->add_flag("--verbose-core", a->verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--report", a->report, "write an HTML report: quality histograms, layers, a cut through the mesh");

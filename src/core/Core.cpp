@@ -11,12 +11,14 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "core/Partition.h"
 #include "core/Seeds.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <array>
@@ -228,13 +230,19 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
     tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
 }
 
-/// Runs tetrahedralizeWith(switches, in, bg) in a forked child process and brings the result back
-/// through a pipe: TetGen 1.5 reports errors by `throw int` after freeing its pools, and some error
-/// paths then crash in its destructor (a double free), which must not take eikomesh down. Falls
-/// back to an in-process call when fork() is unavailable.
-TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
+/// A TetGen run in a forked child process (startTetgen), collected by finishTetgen: TetGen 1.5
+/// reports errors by `throw int` after freeing its pools, and some error paths then crash in its
+/// destructor (a double free), which must not take eikomesh down. Two jobs can run at once (the core
+/// by subdomains). Without fork() the run happens in startTetgen, in process.
+struct TetgenJob {
+    pid_t pid = -1;
+    int fd = -1;
+    TetOutput done; ///< the in-process result when fork() was unavailable
+};
+
+TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
 {
-    TetOutput r;
+    TetgenJob job;
     std::string sw = switches;
     int fds[2];
     std::cout.flush();
@@ -244,16 +252,16 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
         tetgenio out;
         try {
             tetrahedralizeWith(sw, in, out, bg);
-            copyOut(out, r);
+            copyOut(out, job.done);
         } catch (int code) {
-            r.status = code > 0 ? code : 2;
+            job.done.status = code > 0 ? code : 2;
         }
-        r.bind();
-        return r;
+        return job;
     }
     if (pid == 0) { // child: never returns
         ::close(fds[0]);
         std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
+        TetOutput r;
         std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
@@ -276,8 +284,21 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
         ::_exit(ok ? 0 : 1);
     }
     ::close(fds[1]);
+    job.pid = pid;
+    job.fd = fds[0];
+    return job;
+}
+
+TetOutput finishTetgen(TetgenJob& job)
+{
+    TetOutput r;
+    if (job.pid < 0) {
+        r = std::move(job.done);
+        r.bind();
+        return r;
+    }
     std::int64_t head[6];
-    bool ok = readAll(fds[0], head, 6);
+    bool ok = readAll(job.fd, head, 6);
     if (ok) {
         r.status = static_cast<int>(head[0]);
         r.points.resize(static_cast<std::size_t>(head[1]));
@@ -286,14 +307,15 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
         r.numAttributes = static_cast<int>(head[4]);
         r.attributes.resize(r.tets.size() / 4 * static_cast<std::size_t>(std::max(0, r.numAttributes)));
         r.neighbors.resize(static_cast<std::size_t>(head[5]));
-        ok = readAll(fds[0], r.neighbors.data(), r.neighbors.size()) && readAll(fds[0], r.points.data(), r.points.size()) && readAll(fds[0], r.tets.data(), r.tets.size()) &&
-             readAll(fds[0], r.trifaces.data(), r.trifaces.size()) &&
-             readAll(fds[0], r.attributes.data(), r.attributes.size());
+        ok = readAll(job.fd, r.neighbors.data(), r.neighbors.size()) && readAll(job.fd, r.points.data(), r.points.size()) && readAll(job.fd, r.tets.data(), r.tets.size()) &&
+             readAll(job.fd, r.trifaces.data(), r.trifaces.size()) &&
+             readAll(job.fd, r.attributes.data(), r.attributes.size());
     }
-    ::close(fds[0]);
+    ::close(job.fd);
     int wstatus = 0;
-    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
     }
+    job.pid = -1;
     if (WIFSIGNALED(wstatus)) {
         r = TetOutput{};
         r.status = -WTERMSIG(wstatus);
@@ -303,6 +325,251 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
     }
     r.bind();
     return r;
+}
+
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
+{
+    TetgenJob job = startTetgen(switches, in, bg);
+    return finishTetgen(job);
+}
+
+using Tri = std::array<std::int32_t, 3>;
+
+/// The fluid side of a TetGen output: 1 for the tets in the fluid, −1 behind a PLC face. Every PLC
+/// triangle (points < numPlcPoints) is oriented out of the fluid (core faces, pyramid sides, far
+/// field, subdomain interfaces), so the tet behind it is fluid and the one in front is not; fluid
+/// spreads across every non-PLC face. This needs no hole or region point, so it holds for thin and
+/// nested bodies alike. Throws MeshingError where the fluid leaks through the PLC.
+std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>& tris, int numPlcPoints,
+                                   const std::string& where)
+{
+    std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
+    plcFace.reserve(tris.size());
+    for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
+    auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
+    auto plcFaceOf = [&](const int* v, int opposite) -> int {
+        int a[3], k = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != opposite) a[k++] = v[i];
+        if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
+        auto it = plcFace.find(triKey(a[0], a[1], a[2]));
+        return it == plcFace.end() ? -1 : it->second;
+    };
+    if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
+    std::vector<std::int8_t> side(out.numberoftetrahedra, 0);
+    std::vector<int> stack;
+    for (int t = 0; t < out.numberoftetrahedra; ++t) {
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int f = plcFaceOf(v, i);
+            if (f < 0) continue;
+            const Vec3 a = tetPoint(tris[f][0]);
+            const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
+            const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
+            if (fluid && side[t] == 0) stack.push_back(t);
+            if (fluid) side[t] = 1;
+            else if (side[t] == 0) side[t] = -1;
+        }
+    }
+    while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int u = out.neighborlist[4 * t + i];
+            if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
+            if (side[u] == -1) {
+                const int* w = out.tetrahedronlist + 4 * u;
+                throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
+                                   "inconsistently oriented) near " +
+                                   fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
+                                   (where.empty() ? "" : " [" + where + "]"));
+            }
+            if (side[u] == 0) {
+                side[u] = 1;
+                stack.push_back(u);
+            }
+        }
+    }
+    return side;
+}
+
+/// Issue #7, the core by subdomains: TetGen's refinement costs more per point as the mesh grows
+/// (benchmarks/scale_NOTES.md), so a large core is refined in `parts` pieces. `whole` is the unrefined
+/// tetrahedralization of the whole PLC `tris` (-pY, the seeds inserted); its fluid tets are split by
+/// partitionTets (core/Partition.h), and each piece — its boundary triangles (PLC faces and
+/// interfaces, oriented out of the piece) and its interior points — is refined by TetGen with
+/// `switches` (-Y: interfaces kept like the PLC, so the pieces conform), two at a time. Returns the
+/// union as one TetOutput (points 0.. = whole's, then each piece's Steiner points; neighbours across
+/// interfaces joined), or a non-zero status when a piece failed.
+TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
+                             const std::string& switches, int parts, int jobs, const std::string& where)
+{
+    Stopwatch watch;
+    const std::vector<std::int8_t> side = fluidSide(whole, tris, numPlcPoints, where);
+    std::vector<Vec3> points(whole.numberofpoints);
+    for (int v = 0; v < whole.numberofpoints; ++v)
+        points[v] = Vec3(whole.pointlist[3 * v], whole.pointlist[3 * v + 1], whole.pointlist[3 * v + 2]);
+    std::vector<std::int32_t> index(whole.numberoftetrahedra, -1);
+    std::vector<std::array<std::int32_t, 4>> tets;
+    for (int t = 0; t < whole.numberoftetrahedra; ++t)
+        if (side[t] == 1) {
+            index[t] = static_cast<std::int32_t>(tets.size());
+            const int* v = whole.tetrahedronlist + 4 * t;
+            tets.push_back({v[0], v[1], v[2], v[3]});
+        }
+    std::vector<std::array<std::int32_t, 4>> nbs(tets.size());
+    for (int t = 0; t < whole.numberoftetrahedra; ++t)
+        if (index[t] >= 0)
+            for (int j = 0; j < 4; ++j) {
+                const int u = whole.neighborlist[4 * t + j];
+                nbs[index[t]][j] = u >= 0 && u < whole.numberoftetrahedra ? index[u] : -1;
+            }
+    PartitionReport pr;
+    const std::vector<std::int32_t> part = partitionTets(points, tets, nbs, parts, 2.0, 6, &pr);
+    std::ostringstream msg;
+    msg << "core fill: " << parts << " subdomains of " << tets.size() << " unrefined tets, " << pr.interfaceFaces
+        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge 2, " << pr.moved
+        << " tets moved)";
+    logInfo(msg.str());
+
+    std::vector<std::vector<std::int32_t>> members(parts);
+    for (std::size_t t = 0; t < tets.size(); ++t) members[part[t]].push_back(static_cast<std::int32_t>(t));
+
+    // One piece's PLC: local point ids (its vertices, boundary ones and interior ones alike), its
+    // boundary triangles oriented away from its tets.
+    struct Piece {
+        std::vector<std::int32_t> global; // local -> whole's point id
+        std::vector<Tri> tris;            // local ids
+    };
+    auto makePiece = [&](int p) {
+        Piece pc;
+        std::unordered_map<std::int32_t, std::int32_t> local;
+        auto id = [&](std::int32_t g) {
+            auto it = local.emplace(g, static_cast<std::int32_t>(pc.global.size()));
+            if (it.second) pc.global.push_back(g);
+            return it.first->second;
+        };
+        for (const std::int32_t t : members[p])
+            for (int j = 0; j < 4; ++j) {
+                const std::int32_t u = nbs[t][j];
+                id(tets[t][j]);
+                if (u >= 0 && part[u] == p) continue;
+                std::int32_t f[3], k = 0;
+                for (int i = 0; i < 4; ++i)
+                    if (i != j) f[k++] = tets[t][i];
+                const Vec3 n = (points[f[1]] - points[f[0]]).cross(points[f[2]] - points[f[0]]);
+                if (n.dot(points[tets[t][j]] - points[f[0]]) > 0) std::swap(f[1], f[2]);
+                pc.tris.push_back({id(f[0]), id(f[1]), id(f[2])});
+            }
+        return pc;
+    };
+    auto fill = [](const Piece& pc, const std::vector<Vec3>& pts, tetgenio& in) {
+        in.firstnumber = 0;
+        in.numberofpoints = static_cast<int>(pc.global.size());
+        in.pointlist = new REAL[pc.global.size() * 3];
+        for (std::size_t i = 0; i < pc.global.size(); ++i)
+            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[pc.global[i]][k];
+        in.numberoffacets = static_cast<int>(pc.tris.size());
+        in.facetlist = new tetgenio::facet[pc.tris.size()];
+        for (std::size_t f = 0; f < pc.tris.size(); ++f) {
+            tetgenio::facet& F = in.facetlist[f];
+            tetgenio::init(&F);
+            F.numberofpolygons = 1;
+            F.polygonlist = new tetgenio::polygon[1];
+            tetgenio::init(&F.polygonlist[0]);
+            F.polygonlist[0].numberofvertices = 3;
+            F.polygonlist[0].vertexlist = new int[3]{pc.tris[f][0], pc.tris[f][1], pc.tris[f][2]};
+        }
+    };
+
+    TetOutput all;
+    all.points = whole.points;
+    std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
+    std::size_t steiner = 0;
+    for (int first = 0; first < parts; first += jobs) {
+        const int last = std::min(parts, first + jobs);
+        std::vector<Piece> pieces;
+        std::vector<TetgenJob> running;
+        for (int p = first; p < last; ++p) {
+            pieces.push_back(makePiece(p));
+            if (members[p].empty()) {
+                running.emplace_back();
+                running.back().done.status = 0; // nothing to mesh: an empty output
+                continue;
+            }
+            tetgenio in;
+            fill(pieces.back(), points, in);
+            running.push_back(startTetgen(switches, in)); // the child has its copy: `in` can go
+        }
+        for (int p = first; p < last; ++p) {
+            const Piece& pc = pieces[p - first];
+            TetOutput r = finishTetgen(running[p - first]);
+            if (members[p].empty()) continue;
+            if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
+                // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
+                tetgenio in;
+                fill(pc, points, in);
+                r = runTetgen(switches + "T1e-15", in);
+            }
+            if (r.status == 0 && r.numberofpoints < static_cast<int>(pc.global.size())) r.status = 2;
+            for (std::size_t v = 0; r.status == 0 && v < pc.global.size(); ++v)
+                for (int k = 0; k < 3; ++k)
+                    if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
+            if (r.status != 0) {
+                for (int q = p + 1; q < last; ++q) finishTetgen(running[q - first]);
+                logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
+                TetOutput failed;
+                failed.status = r.status;
+                return failed;
+            }
+            const int nLocal = static_cast<int>(pc.global.size());
+            const std::vector<std::int8_t> keep = fluidSide(r, pc.tris, nLocal, where);
+            std::vector<std::int32_t> toGlobal(r.numberofpoints);
+            for (int v = 0; v < r.numberofpoints; ++v) {
+                if (v < nLocal) {
+                    toGlobal[v] = pc.global[v];
+                    continue;
+                }
+                toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
+                all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
+                ++steiner;
+            }
+            std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
+            const std::int64_t base = static_cast<std::int64_t>(all.tets.size() / 4);
+            std::int64_t next = base;
+            for (int t = 0; t < r.numberoftetrahedra; ++t)
+                if (keep[t] == 1) tetId[t] = static_cast<std::int32_t>(next++);
+            for (int t = 0; t < r.numberoftetrahedra; ++t) {
+                if (tetId[t] < 0) continue;
+                const int* v = r.tetrahedronlist + 4 * t;
+                for (int j = 0; j < 4; ++j) all.tets.push_back(toGlobal[v[j]]);
+                for (int j = 0; j < 4; ++j) {
+                    const int u = r.neighborlist[4 * t + j];
+                    const std::int32_t nb = u >= 0 && u < r.numberoftetrahedra ? tetId[u] : -1;
+                    all.neighbors.push_back(nb);
+                    if (nb >= 0) continue;
+                    std::int32_t f[3], k = 0;
+                    for (int i = 0; i < 4; ++i)
+                        if (i != j) f[k++] = toGlobal[v[i]];
+                    const TriKey key = triKey(f[0], f[1], f[2]);
+                    auto it = open.find(key);
+                    if (it == open.end()) { // a PLC face, or the first side of an interface
+                        open.emplace(key, 4 * static_cast<std::int64_t>(tetId[t]) + j);
+                    } else {
+                        all.neighbors.back() = static_cast<int>(it->second / 4);
+                        all.neighbors[it->second] = tetId[t];
+                        open.erase(it);
+                    }
+                }
+            }
+        }
+    }
+    all.status = 0;
+    all.bind();
+    logInfo("core fill: " + std::to_string(parts) + " subdomains refined: " + std::to_string(all.numberoftetrahedra) +
+            " tets, " + std::to_string(steiner) + " Steiner points (" + std::to_string(watch.seconds()) + " s)");
+    return all;
 }
 
 } // namespace
@@ -568,7 +835,35 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
     TetOutput out;
     bool seededOut = false;
-    if (!seeds.empty()) {
+    // Issue #7: a large core is refined by subdomains of one unrefined tetrahedralization
+    // (refineBySubdomains), the seeds carrying the sizes (no -m), two TetGen runs at a time.
+    const std::size_t perPart = options.subdomainFaces;
+    const int parts = perPart > 0 && tris.size() > perPart && options.tetgenRefine
+                          ? static_cast<int>((tris.size() + perPart - 1) / perPart)
+                          : 1;
+    bool split = false;
+    if (parts > 1) {
+        {
+            tetgenio whole;
+            fillPlc(whole, !seeds.empty());
+            out = runTetgen(std::string("pYn") + (options.verbose ? "V" : "Q"), whole);
+        }
+        if (out.status == 0) {
+            std::ostringstream ps;
+            ps << "pY";
+            if (options.radiusEdge > 0) ps << "q" << options.radiusEdge << "/" << options.minDihedral;
+            ps << "a" << maxVolume << "nQ";
+            const int jobs = static_cast<int>(std::max<std::size_t>(
+                1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
+            TetOutput whole = std::move(out);
+            whole.bind();
+            out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where);
+        }
+        split = out.status == 0;
+        seededOut = split && !seeds.empty();
+        if (!split) logInfo("core fill: by subdomains failed (" + reason(out.status) + "); one TetGen run instead:");
+    }
+    if (!split && !seeds.empty()) {
         tetgenio seeded;
         fillPlc(seeded, true);
         out = runTetgen(switches, seeded, bg);
@@ -576,7 +871,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         if (out.status != 0) // the seeds are an optimisation: never the reason a mesh is not made
             logInfo("core fill: TetGen failed with interior seeds (" + reason(out.status) + "); without them:");
     }
-    if (seeds.empty() || out.status != 0) out = runTetgen(switches, plainPlc(), bg);
+    if (!split && (seeds.empty() || out.status != 0)) out = runTetgen(switches, plainPlc(), bg);
     out.bind();
     if (geometric(out.status)) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
@@ -628,58 +923,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // removal adds) and kept (positively oriented). Throws MeshingError when -Y was not honoured.
     auto fluidTets = [&](const TetOutput& out, std::vector<Vec3>& tetPts,
                          std::vector<std::array<std::int32_t, 4>>& kept) -> SliverReport {
-        // --- the fluid: flood fill from the PLC faces' fluid sides ----------------------------------------
-        // Every PLC triangle is oriented out of the fluid (core faces, pyramid sides, far field), so the
-        // tet behind it is fluid and the one in front is not; fluid spreads across every non-PLC face.
-        // This needs no hole or region point, so it holds for thin and nested bodies alike.
-        std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
-        plcFace.reserve(tris.size());
-        for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
-        auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
-        auto plcFaceOf = [&](const int* v, int opposite) -> int {
-            int a[3], k = 0;
-            for (int i = 0; i < 4; ++i)
-                if (i != opposite) a[k++] = v[i];
-            if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
-            auto it = plcFace.find(triKey(a[0], a[1], a[2]));
-            return it == plcFace.end() ? -1 : it->second;
-        };
-        if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
-        std::vector<std::int8_t> side(out.numberoftetrahedra, 0); // 1 fluid, -1 solid (behind a PLC face)
-        std::vector<int> stack;
-        for (int t = 0; t < out.numberoftetrahedra; ++t) {
-            const int* v = out.tetrahedronlist + 4 * t;
-            for (int i = 0; i < 4; ++i) {
-                const int f = plcFaceOf(v, i);
-                if (f < 0) continue;
-                const Vec3 a = tetPoint(tris[f][0]);
-                const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
-                const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
-                if (fluid && side[t] == 0) stack.push_back(t);
-                if (fluid) side[t] = 1;
-                else if (side[t] == 0) side[t] = -1;
-            }
-        }
-        while (!stack.empty()) {
-            const int t = stack.back();
-            stack.pop_back();
-            const int* v = out.tetrahedronlist + 4 * t;
-            for (int i = 0; i < 4; ++i) {
-                const int u = out.neighborlist[4 * t + i];
-                if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
-                if (side[u] == -1) {
-                    const int* w = out.tetrahedronlist + 4 * u;
-                    throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
-                                       "inconsistently oriented) near " +
-                                       fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
-                                       (where.empty() ? "" : " [" + where + "]"));
-                }
-                if (side[u] == 0) {
-                    side[u] = 1;
-                    stack.push_back(u);
-                }
-            }
-        }
+        const std::vector<std::int8_t> side = fluidSide(out, tris, numPlcPoints, where);
 
         // --- tets: keep the fluid, orient positively, and check -Y held -------------------------------
         // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
@@ -730,7 +974,8 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
 
         // --- slivers TetGen leaves against the kept surface (core/Slivers.h) ---------------------------
         tetPts.resize(out.numberofpoints);
-        for (int v = 0; v < out.numberofpoints; ++v) tetPts[v] = tetPoint(v);
+        for (int v = 0; v < out.numberofpoints; ++v)
+            tetPts[v] = Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]);
         SliverReport sr;
         if (options.removeSlivers) {
             Stopwatch sliverWatch;
@@ -774,7 +1019,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without). Not when bad tets are
     // everywhere (a surface of slivers such as NACA0012's: no core helps, and the run costs minutes).
     const bool fewBad = sliverReport.badAfter <= std::max<std::size_t>(500, kept.size() / 200);
-    if (seededOut && sliverReport.worstAfter > 2.0 && fewBad) {
+    if (seededOut && !split && sliverReport.worstAfter > 2.0 && fewBad) {
         logInfo("core fill: the seeded core keeps a tet at " + std::to_string(sliverReport.worstAfter) +
                 " × the sliver target; trying the core without seeds");
         Stopwatch again;

@@ -9,6 +9,7 @@
 #include "common/Log.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace eiko {
@@ -36,10 +37,25 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         const std::size_t flips = flipFlatCaps(s);
         if (flips) logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles (surface/Caps.h)");
     }
+    double remesh = options.remesh;
+    if (remesh < 0 && options.remeshSlivers) {
+        std::size_t slivers = 0;
+        for (std::size_t f = 0; f < s.faces.size(); ++f) {
+            const double a = triangleAspect(s, f);
+            slivers += std::isfinite(a) && a > kSliverAspect; // degenerate faces are the check's fatal problem
+        }
+        if (slivers) {
+            logWarning(path + ": " + std::to_string(slivers) + " sliver triangles (longest edge over " +
+                       std::to_string(static_cast<int>(kSliverAspect)) +
+                       " x altitude; every cell on one fails checkMesh): remeshing the surface (--remesh auto; "
+                       "--remesh off keeps it as it is, --write-surface FILE saves what is meshed)");
+            remesh = 0;
+        }
+    }
     // Remeshing first: it cuts long slivers into pieces whose short edges the collapses can then take.
-    if (options.remesh >= 0) {
+    if (remesh >= 0) {
         RemeshOptions ro;
-        ro.targetLength = options.remesh;
+        ro.targetLength = remesh;
         if (options.featureAngle > 0) ro.featureAngle = options.featureAngle;
         const RemeshReport r = remeshIsotropic(s, ro);
         std::ostringstream m;

@@ -67,6 +67,9 @@ struct PrepareOptions {
     bool flipCaps = true;          ///< flip the long edge of flat cap triangles (surface/Caps.h)
     double defeature = 0;          ///< >0: collapse edges shorter than this (surface/Defeature.h)
     double remesh = -1;            ///< <0 off, 0 auto length, >0 target edge length (surface/Remesh.h)
+    /// With remesh < 0: remesh at the auto length anyway when the surface has sliver triangles (kSliverAspect),
+    /// since no cell on them can pass checkMesh's aspect-ratio bound.
+    bool remeshSlivers = false;
 };
 
 /// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and

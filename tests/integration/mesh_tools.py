@@ -151,19 +151,21 @@ def foam_layers(args):
         j = mesh_json(args, model(args, name), case, "--layers", "3")
         ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", 3 layers")
     # lever.stl: a 0.0025 step on a 217-long part makes needle cells checkMesh rejects (aspect ratio
-    # 2265) whatever the core does; --defeature collapses it (surface/Defeature.h)
+    # 2265) whatever the core does; --defeature collapses it (surface/Defeature.h), with the default
+    # remeshing of sliver surfaces turned off to test the collapses alone.
     case = os.path.join(args.work, "layers_lever_defeatured")
-    j = mesh_json(args, model(args, "lever.stl"), case, "--defeature", "0.05")
-    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "lever.stl, --defeature 0.05")
+    j = mesh_json(args, model(args, "lever.stl"), case, "--remesh", "off", "--defeature", "0.05")
+    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "lever.stl, --remesh off --defeature 0.05")
     # Surfaces of slivers no cell can fix, remeshed first (surface/Remesh.h): NACA0012.obj (triangles 1
-    # long and 3e-6 wide) and cheese.off (1.3e-4 bevels, whose strips the defeaturing then collapses);
-    # the mesh's boundary is the surface written by --write-surface, which `eikomesh check` compares.
-    for name, extra in (("NACA0012.obj", ["--remesh", "auto"]),
+    # long and 3e-6 wide) and lever.stl by default (--remesh slivers), cheese.off (1.3e-4 bevels,
+    # whose strips the defeaturing then collapses) when asked; the mesh's boundary is the surface
+    # written by --write-surface, which `eikomesh check` compares.
+    for name, extra in (("NACA0012.obj", []), ("lever.stl", []),
                         ("cheese.off", ["--remesh", "auto", "--defeature", "3e-4"])):
         case = os.path.join(args.work, "layers_remeshed_" + name.split(".")[0])
         meshed = case + "_surface.stl"
         j = mesh_json(args, model(args, name), case, *extra, "--write-surface", meshed)
-        ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", " + " ".join(extra))
+        ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", " + (" ".join(extra) or "defaults"))
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s against the remeshed surface: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
