@@ -31,6 +31,7 @@
 
 #include <cerrno>
 #include <iostream>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -402,8 +403,14 @@ std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>&
 /// `switches` (-Y: interfaces kept like the PLC, so the pieces conform), two at a time. Returns the
 /// union as one TetOutput (points 0.. = whole's, then each piece's Steiner points; neighbours across
 /// interfaces joined), or a non-zero status when a piece failed.
+/// Interface faces worse than this (circumradius / shortest edge; the seed lattice's faces: 0.61; 1.0 left
+/// more bad tets on homer L3, 160 against 106 after sliver removal) are
+/// moved off the interface: TetGen cannot refine next to them.
+constexpr double kInterfaceRadiusEdge = 2.0;
+
 TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
-                             const std::string& switches, int parts, int jobs, const std::string& where)
+                             const std::string& switches, int parts, int jobs, const std::string& where,
+                             bool verbose)
 {
     Stopwatch watch;
     const std::vector<std::int8_t> side = fluidSide(whole, tris, numPlcPoints, where);
@@ -426,10 +433,10 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
                 nbs[index[t]][j] = u >= 0 && u < whole.numberoftetrahedra ? index[u] : -1;
             }
     PartitionReport pr;
-    const std::vector<std::int32_t> part = partitionTets(points, tets, nbs, parts, 2.0, 6, &pr);
+    const std::vector<std::int32_t> part = partitionTets(points, tets, nbs, parts, kInterfaceRadiusEdge, 6, &pr);
     std::ostringstream msg;
     msg << "core fill: " << parts << " subdomains of " << tets.size() << " unrefined tets, " << pr.interfaceFaces
-        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge 2, " << pr.moved
+        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge " << kInterfaceRadiusEdge << ", " << pr.moved
         << " tets moved)";
     logInfo(msg.str());
 
@@ -487,25 +494,61 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
     all.points = whole.points;
     std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
     std::size_t steiner = 0;
-    for (int first = 0; first < parts; first += jobs) {
-        const int last = std::min(parts, first + jobs);
-        std::vector<Piece> pieces;
-        std::vector<TetgenJob> running;
-        for (int p = first; p < last; ++p) {
-            pieces.push_back(makePiece(p));
+    // A pool of `jobs` TetGen children: the next piece starts as soon as one finishes (the pieces'
+    // times differ 20-fold: the refinement is slow where kept walls face each other across a narrow
+    // gap); outputs are merged in piece order, so the mesh does not depend on which finished first.
+    struct Slot {
+        int p;
+        TetgenJob job;
+    };
+    std::vector<Slot> slots;
+    std::vector<Piece> pieces(parts);
+    std::vector<TetOutput> finished(parts);
+    std::vector<char> isFinished(parts, 0);
+    int nextStart = 0;
+    auto launch = [&]() {
+        while (static_cast<int>(slots.size()) < jobs && nextStart < parts) {
+            const int p = nextStart++;
+            pieces[p] = makePiece(p);
             if (members[p].empty()) {
-                running.emplace_back();
-                running.back().done.status = 0; // nothing to mesh: an empty output
+                isFinished[p] = 1; // nothing to mesh: an empty output
                 continue;
             }
             tetgenio in;
-            fill(pieces.back(), points, in);
-            running.push_back(startTetgen(switches, in)); // the child has its copy: `in` can go
+            fill(pieces[p], points, in);
+            slots.push_back({p, startTetgen(switches, in)}); // the child has its copy: `in` can go
         }
-        for (int p = first; p < last; ++p) {
-            const Piece& pc = pieces[p - first];
-            TetOutput r = finishTetgen(running[p - first]);
-            if (members[p].empty()) continue;
+    };
+    auto waitAny = [&]() -> std::size_t { // the slot whose child is done (it writes only at the end)
+        std::vector<pollfd> fds(slots.size());
+        for (std::size_t i = 0; i < slots.size(); ++i) {
+            if (slots[i].job.pid < 0) return i; // ran in process
+            fds[i] = {slots[i].job.fd, POLLIN, 0};
+        }
+        while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
+        }
+        for (std::size_t i = 0; i < fds.size(); ++i)
+            if (fds[i].revents) return i;
+        return 0;
+    };
+    auto abandon = [&]() {
+        for (Slot& sl : slots) finishTetgen(sl.job);
+        slots.clear();
+    };
+    launch();
+    for (int p = 0; p < parts; ++p) {
+        while (!isFinished[p]) {
+            const std::size_t k = waitAny();
+            Slot sl = std::move(slots[k]);
+            slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
+            finished[sl.p] = finishTetgen(sl.job);
+            isFinished[sl.p] = 1;
+            launch();
+        }
+        if (members[p].empty()) continue;
+        {
+            const Piece& pc = pieces[p];
+            TetOutput r = std::move(finished[p]);
             if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
                 // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
                 tetgenio in;
@@ -517,13 +560,20 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
                 for (int k = 0; k < 3; ++k)
                     if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
             if (r.status != 0) {
-                for (int q = p + 1; q < last; ++q) finishTetgen(running[q - first]);
+                abandon();
                 logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
                 TetOutput failed;
                 failed.status = r.status;
                 return failed;
             }
             const int nLocal = static_cast<int>(pc.global.size());
+            if (verbose) {
+                Vec3 lo = points[pc.global[0]], hi = lo;
+                for (const std::int32_t g : pc.global) lo = lo.cwiseMin(points[g]), hi = hi.cwiseMax(points[g]);
+                logInfo("core fill: subdomain " + std::to_string(p) + ": " + std::to_string(members[p].size()) +
+                        " unrefined tets, " + std::to_string(pc.tris.size()) + " boundary triangles, " +
+                        std::to_string(r.numberofpoints - nLocal) + " Steiner points, box " + fmt(lo) + " – " + fmt(hi));
+            }
             const std::vector<std::int8_t> keep = fluidSide(r, pc.tris, nLocal, where);
             std::vector<std::int32_t> toGlobal(r.numberofpoints);
             for (int v = 0; v < r.numberofpoints; ++v) {
@@ -564,6 +614,7 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
                 }
             }
         }
+        pieces[p] = Piece{};
     }
     all.status = 0;
     all.bind();
@@ -852,12 +903,14 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             std::ostringstream ps;
             ps << "pY";
             if (options.radiusEdge > 0) ps << "q" << options.radiusEdge << "/" << options.minDihedral;
-            ps << "a" << maxVolume << "nQ";
-            const int jobs = static_cast<int>(std::max<std::size_t>(
+            ps << "a" << maxVolume << "n" << (options.verbose ? "V" : "Q");
+            // Verbose: one at a time, so that TetGen's phase reports do not interleave.
+            const int jobs = options.verbose ? 1 : static_cast<int>(std::max<std::size_t>(
                 1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
             TetOutput whole = std::move(out);
             whole.bind();
-            out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where);
+            out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where,
+                                     options.verbose);
         }
         split = out.status == 0;
         seededOut = split && !seeds.empty();

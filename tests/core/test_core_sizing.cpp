@@ -284,3 +284,42 @@ TEST(CoreSizing, CoreSeedsStayInTheFluidAndKeepEveryTriangleDelaunay)
         }
     }
 }
+
+// The core by subdomains (CoreOptions::subdomainFaces, core/Partition.h): the pieces, refined one by
+// one with their interfaces kept, conform to each other and to the surface, inside and outside.
+TEST(CoreSubdomains, PiecesConformAndKeepTheSurface)
+{
+    const Surface s = test::icosphere(4); // 5120 triangles
+    const double h = meanEdge(s);
+    CoreOptions o;
+    o.maxSize = 6 * h;
+    o.subdomainFaces = 1500; // 4 pieces
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
+    EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
+    MeshCheckOptions co;
+    co.surface = &s;
+    const MeshCheckReport r = checkMesh(m, co);
+    EXPECT_TRUE(r.ok()) << r.text(); // conformity across the interfaces: no face shared by 1 or 3 cells
+    const EdgeStats e = edgeStats(m, 0.3);
+    EXPECT_GE(e.meanMiddle, 0.5 * o.maxSize); // the seeds still carry the grading
+    EXPECT_LE(e.longest, 1.6 * o.maxSize);
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * s.signedVolume());
+}
+
+TEST(CoreSubdomains, ExternalFlowByPieces)
+{
+    const Surface s = test::icosphere(3);
+    CoreOptions o;
+    o.maxSize = 1.0;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 2.0;
+    o.subdomainFaces = 600; // the body and the far field: 3 pieces
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    MeshCheckOptions co;
+    co.surface = &s;
+    co.volumeTolerance = 1e-9;
+    const MeshCheckReport r = checkMesh(m, co);
+    EXPECT_TRUE(r.ok()) << r.text(); // the body's inside stays out although its faces are in one piece
+}
