@@ -11,10 +11,11 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
-#include "core/Partition.h"
 #include "core/Seeds.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
+#include "core/Subdomains.h"
+#include "core/TetgenRun.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -29,37 +30,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include <cerrno>
-#include <iostream>
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 namespace eiko {
 
 namespace {
-
-std::string fmt(const Vec3& p)
-{
-    char b[96];
-    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
-    return b;
-}
-
-
-/// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
-std::string tetgenReason(int code)
-{
-    switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error";
-    case 3: return "the core surface (layer top + un-layered patches) intersects itself";
-    case 4: return "a very small input feature size was detected (faces closer than TetGen's tolerance)";
-    case 5: return "two nearly coincident input facets";
-    case 10: return "an input error (degenerate or duplicated facets)";
-    default: return "TetGen error code " + std::to_string(code);
-    }
-}
 
 /// The far-field boundary triangles (outward), appended to pts/tris; returns the point where the
 /// fluid region lies for TetGen -A (inside the far field, outside the body).
@@ -126,501 +99,6 @@ Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, doub
     for (const auto& tr : sphere.faces) tris.push_back({base + tr[0], base + tr[1], base + tr[2]});
     // midway between the body's bounding sphere and the far field
     return c + Vec3(0.5 * (0.5 * diag + R * std::cos(std::asin(std::min(1.0, edgeLen() / R)))), 0, 0);
-}
-
-/// What the core needs from TetGen's output, owned (so that it can come back from a child process).
-struct TetOutput {
-    int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
-    std::vector<REAL> points;
-    std::vector<int> tets, trifaces, neighbors;
-    std::vector<REAL> attributes;
-    int numAttributes = 0;
-    int numberofpoints = 0, numberoftetrahedra = 0, numberoftrifaces = 0, numberoftetrahedronattributes = 0;
-    const REAL* pointlist = nullptr;
-    const int* tetrahedronlist = nullptr;
-    const int* trifacelist = nullptr;
-    const int* neighborlist = nullptr;
-    const REAL* tetrahedronattributelist = nullptr;
-    void bind()
-    {
-        numberofpoints = static_cast<int>(points.size() / 3);
-        numberoftetrahedra = static_cast<int>(tets.size() / 4);
-        numberoftrifaces = static_cast<int>(trifaces.size() / 3);
-        numberoftetrahedronattributes = numAttributes;
-        pointlist = points.data();
-        tetrahedronlist = tets.data();
-        trifacelist = trifaces.data();
-        neighborlist = neighbors.size() == tets.size() ? neighbors.data() : nullptr;
-        tetrahedronattributelist = attributes.empty() ? nullptr : attributes.data();
-    }
-};
-
-void copyOut(const tetgenio& o, TetOutput& r)
-{
-    r.points.assign(o.pointlist, o.pointlist + 3 * static_cast<std::size_t>(o.numberofpoints));
-    if (o.tetrahedronlist)
-        r.tets.assign(o.tetrahedronlist, o.tetrahedronlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
-    if (o.neighborlist)
-        r.neighbors.assign(o.neighborlist, o.neighborlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
-    if (o.trifacelist) r.trifaces.assign(o.trifacelist, o.trifacelist + 3 * static_cast<std::size_t>(o.numberoftrifaces));
-    r.numAttributes = o.numberoftetrahedronattributes;
-    if (o.tetrahedronattributelist && r.numAttributes > 0)
-        r.attributes.assign(o.tetrahedronattributelist,
-                            o.tetrahedronattributelist + static_cast<std::size_t>(o.numberoftetrahedra) * r.numAttributes);
-}
-
-template <class T> bool writeAll(int fd, const T* data, std::size_t n)
-{
-    const char* p = reinterpret_cast<const char*>(data);
-    std::size_t left = n * sizeof(T);
-    while (left) {
-        const ssize_t w = ::write(fd, p, left);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) return false;
-        p += w, left -= static_cast<std::size_t>(w);
-    }
-    return true;
-}
-template <class T> bool readAll(int fd, T* data, std::size_t n)
-{
-    char* p = reinterpret_cast<char*>(data);
-    std::size_t left = n * sizeof(T);
-    while (left) {
-        const ssize_t r = ::read(fd, p, left);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        p += r, left -= static_cast<std::size_t>(r);
-    }
-    return true;
-}
-
-/// tetrahedralize(switches, in, out), with a background mesh for -m when `bg` is given: the
-/// Delaunay tetrahedralization of bg's points (TetGen without -p), carrying bg's sizes as its
-/// pointmtrlist. TetGen then locates every point of the mesh in it (the PLC points are vertices of
-/// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
-/// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
-/// insertpoint() with assignmeshsize). Throws int like TetGen.
-void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
-{
-    if (!bg) {
-        tetrahedralize(&switches[0], &in, &out);
-        return;
-    }
-    const std::size_t n = bg->points.size();
-    tetgenio bgMesh;
-    {
-        tetgenio bgIn; // freed before the main run
-        bgIn.firstnumber = 0;
-        bgIn.numberofpoints = static_cast<int>(n);
-        bgIn.pointlist = new REAL[3 * n];
-        for (std::size_t i = 0; i < n; ++i)
-            for (int k = 0; k < 3; ++k) bgIn.pointlist[3 * i + k] = bg->points[i][k];
-        char delaunay[] = "Q";
-        tetrahedralize(delaunay, &bgIn, &bgMesh);
-    }
-    if (bgMesh.numberofpoints != static_cast<int>(n) || bgMesh.numberoftetrahedra <= 0) throw 2;
-    // Only the tets are needed; hull faces would become subfaces of the background mesh.
-    delete[] bgMesh.trifacelist;
-    bgMesh.trifacelist = nullptr;
-    delete[] bgMesh.trifacemarkerlist;
-    bgMesh.trifacemarkerlist = nullptr;
-    bgMesh.numberoftrifaces = 0;
-    bgMesh.numberofpointmtrs = 1;
-    bgMesh.pointmtrlist = new REAL[n];
-    for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
-    tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
-}
-
-/// A TetGen run in a forked child process (startTetgen), collected by finishTetgen: TetGen 1.5
-/// reports errors by `throw int` after freeing its pools, and some error paths then crash in its
-/// destructor (a double free), which must not take eikomesh down. Two jobs can run at once (the core
-/// by subdomains). Without fork() the run happens in startTetgen, in process.
-struct TetgenJob {
-    pid_t pid = -1;
-    int fd = -1;
-    TetOutput done; ///< the in-process result when fork() was unavailable
-};
-
-TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
-{
-    TetgenJob job;
-    std::string sw = switches;
-    int fds[2];
-    std::cout.flush();
-    std::fflush(nullptr);
-    const pid_t pid = ::pipe(fds) == 0 ? ::fork() : -1;
-    if (pid < 0) {
-        tetgenio out;
-        try {
-            tetrahedralizeWith(sw, in, out, bg);
-            copyOut(out, job.done);
-        } catch (int code) {
-            job.done.status = code > 0 ? code : 2;
-        }
-        return job;
-    }
-    if (pid == 0) { // child: never returns
-        ::close(fds[0]);
-        std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
-        TetOutput r;
-        std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
-        tetgenio out;
-        try {
-            tetrahedralizeWith(sw, in, out, bg);
-            copyOut(out, r);
-        } catch (int code) {
-            head[0] = code > 0 ? code : 2;
-        } catch (...) {
-            head[0] = 1;
-        }
-        head[1] = static_cast<std::int64_t>(r.points.size());
-        head[2] = static_cast<std::int64_t>(r.tets.size());
-        head[3] = static_cast<std::int64_t>(r.trifaces.size());
-        head[4] = r.numAttributes;
-        head[5] = static_cast<std::int64_t>(r.neighbors.size());
-        bool ok = writeAll(fds[1], head, 6) && writeAll(fds[1], r.neighbors.data(), r.neighbors.size()) && writeAll(fds[1], r.points.data(), r.points.size()) &&
-                  writeAll(fds[1], r.tets.data(), r.tets.size()) && writeAll(fds[1], r.trifaces.data(), r.trifaces.size()) &&
-                  writeAll(fds[1], r.attributes.data(), r.attributes.size());
-        std::fflush(nullptr);
-        ::_exit(ok ? 0 : 1);
-    }
-    ::close(fds[1]);
-    job.pid = pid;
-    job.fd = fds[0];
-    return job;
-}
-
-TetOutput finishTetgen(TetgenJob& job)
-{
-    TetOutput r;
-    if (job.pid < 0) {
-        r = std::move(job.done);
-        r.bind();
-        return r;
-    }
-    std::int64_t head[6];
-    bool ok = readAll(job.fd, head, 6);
-    if (ok) {
-        r.status = static_cast<int>(head[0]);
-        r.points.resize(static_cast<std::size_t>(head[1]));
-        r.tets.resize(static_cast<std::size_t>(head[2]));
-        r.trifaces.resize(static_cast<std::size_t>(head[3]));
-        r.numAttributes = static_cast<int>(head[4]);
-        r.attributes.resize(r.tets.size() / 4 * static_cast<std::size_t>(std::max(0, r.numAttributes)));
-        r.neighbors.resize(static_cast<std::size_t>(head[5]));
-        ok = readAll(job.fd, r.neighbors.data(), r.neighbors.size()) && readAll(job.fd, r.points.data(), r.points.size()) && readAll(job.fd, r.tets.data(), r.tets.size()) &&
-             readAll(job.fd, r.trifaces.data(), r.trifaces.size()) &&
-             readAll(job.fd, r.attributes.data(), r.attributes.size());
-    }
-    ::close(job.fd);
-    int wstatus = 0;
-    while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
-    }
-    job.pid = -1;
-    if (WIFSIGNALED(wstatus)) {
-        r = TetOutput{};
-        r.status = -WTERMSIG(wstatus);
-    } else if (!ok) {
-        r = TetOutput{};
-        r.status = 2;
-    }
-    r.bind();
-    return r;
-}
-
-TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr)
-{
-    TetgenJob job = startTetgen(switches, in, bg);
-    return finishTetgen(job);
-}
-
-using Tri = std::array<std::int32_t, 3>;
-
-/// The fluid side of a TetGen output: 1 for the tets in the fluid, −1 behind a PLC face. Every PLC
-/// triangle (points < numPlcPoints) is oriented out of the fluid (core faces, pyramid sides, far
-/// field, subdomain interfaces), so the tet behind it is fluid and the one in front is not; fluid
-/// spreads across every non-PLC face. This needs no hole or region point, so it holds for thin and
-/// nested bodies alike. Throws MeshingError where the fluid leaks through the PLC.
-std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>& tris, int numPlcPoints,
-                                   const std::string& where)
-{
-    std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
-    plcFace.reserve(tris.size());
-    for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
-    auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
-    auto plcFaceOf = [&](const int* v, int opposite) -> int {
-        int a[3], k = 0;
-        for (int i = 0; i < 4; ++i)
-            if (i != opposite) a[k++] = v[i];
-        if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
-        auto it = plcFace.find(triKey(a[0], a[1], a[2]));
-        return it == plcFace.end() ? -1 : it->second;
-    };
-    if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
-    std::vector<std::int8_t> side(out.numberoftetrahedra, 0);
-    std::vector<int> stack;
-    for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        const int* v = out.tetrahedronlist + 4 * t;
-        for (int i = 0; i < 4; ++i) {
-            const int f = plcFaceOf(v, i);
-            if (f < 0) continue;
-            const Vec3 a = tetPoint(tris[f][0]);
-            const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
-            const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
-            if (fluid && side[t] == 0) stack.push_back(t);
-            if (fluid) side[t] = 1;
-            else if (side[t] == 0) side[t] = -1;
-        }
-    }
-    while (!stack.empty()) {
-        const int t = stack.back();
-        stack.pop_back();
-        const int* v = out.tetrahedronlist + 4 * t;
-        for (int i = 0; i < 4; ++i) {
-            const int u = out.neighborlist[4 * t + i];
-            if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
-            if (side[u] == -1) {
-                const int* w = out.tetrahedronlist + 4 * u;
-                throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
-                                   "inconsistently oriented) near " +
-                                   fmt(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
-                                   (where.empty() ? "" : " [" + where + "]"));
-            }
-            if (side[u] == 0) {
-                side[u] = 1;
-                stack.push_back(u);
-            }
-        }
-    }
-    return side;
-}
-
-/// Issue #7, the core by subdomains: TetGen's refinement costs more per point as the mesh grows
-/// (benchmarks/scale_NOTES.md), so a large core is refined in `parts` pieces. `whole` is the unrefined
-/// tetrahedralization of the whole PLC `tris` (-pY, the seeds inserted); its fluid tets are split by
-/// partitionTets (core/Partition.h), and each piece — its boundary triangles (PLC faces and
-/// interfaces, oriented out of the piece) and its interior points — is refined by TetGen with
-/// `switches` (-Y: interfaces kept like the PLC, so the pieces conform), two at a time. Returns the
-/// union as one TetOutput (points 0.. = whole's, then each piece's Steiner points; neighbours across
-/// interfaces joined), or a non-zero status when a piece failed.
-/// Interface faces worse than this (circumradius / shortest edge; the seed lattice's faces: 0.61; 1.0 left
-/// more bad tets on homer L3, 160 against 106 after sliver removal) are
-/// moved off the interface: TetGen cannot refine next to them.
-constexpr double kInterfaceRadiusEdge = 2.0;
-
-TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
-                             const std::string& switches, int parts, int jobs, const std::string& where,
-                             bool verbose)
-{
-    Stopwatch watch;
-    const std::vector<std::int8_t> side = fluidSide(whole, tris, numPlcPoints, where);
-    std::vector<Vec3> points(whole.numberofpoints);
-    for (int v = 0; v < whole.numberofpoints; ++v)
-        points[v] = Vec3(whole.pointlist[3 * v], whole.pointlist[3 * v + 1], whole.pointlist[3 * v + 2]);
-    std::vector<std::int32_t> index(whole.numberoftetrahedra, -1);
-    std::vector<std::array<std::int32_t, 4>> tets;
-    for (int t = 0; t < whole.numberoftetrahedra; ++t)
-        if (side[t] == 1) {
-            index[t] = static_cast<std::int32_t>(tets.size());
-            const int* v = whole.tetrahedronlist + 4 * t;
-            tets.push_back({v[0], v[1], v[2], v[3]});
-        }
-    std::vector<std::array<std::int32_t, 4>> nbs(tets.size());
-    for (int t = 0; t < whole.numberoftetrahedra; ++t)
-        if (index[t] >= 0)
-            for (int j = 0; j < 4; ++j) {
-                const int u = whole.neighborlist[4 * t + j];
-                nbs[index[t]][j] = u >= 0 && u < whole.numberoftetrahedra ? index[u] : -1;
-            }
-    PartitionReport pr;
-    const std::vector<std::int32_t> part = partitionTets(points, tets, nbs, parts, kInterfaceRadiusEdge, 6, &pr);
-    std::ostringstream msg;
-    msg << "core fill: " << parts << " subdomains of " << tets.size() << " unrefined tets, " << pr.interfaceFaces
-        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge " << kInterfaceRadiusEdge << ", " << pr.moved
-        << " tets moved)";
-    logInfo(msg.str());
-
-    std::vector<std::vector<std::int32_t>> members(parts);
-    for (std::size_t t = 0; t < tets.size(); ++t) members[part[t]].push_back(static_cast<std::int32_t>(t));
-
-    // One piece's PLC: local point ids (its vertices, boundary ones and interior ones alike), its
-    // boundary triangles oriented away from its tets.
-    struct Piece {
-        std::vector<std::int32_t> global; // local -> whole's point id
-        std::vector<Tri> tris;            // local ids
-    };
-    auto makePiece = [&](int p) {
-        Piece pc;
-        std::unordered_map<std::int32_t, std::int32_t> local;
-        auto id = [&](std::int32_t g) {
-            auto it = local.emplace(g, static_cast<std::int32_t>(pc.global.size()));
-            if (it.second) pc.global.push_back(g);
-            return it.first->second;
-        };
-        for (const std::int32_t t : members[p])
-            for (int j = 0; j < 4; ++j) {
-                const std::int32_t u = nbs[t][j];
-                id(tets[t][j]);
-                if (u >= 0 && part[u] == p) continue;
-                std::int32_t f[3], k = 0;
-                for (int i = 0; i < 4; ++i)
-                    if (i != j) f[k++] = tets[t][i];
-                const Vec3 n = (points[f[1]] - points[f[0]]).cross(points[f[2]] - points[f[0]]);
-                if (n.dot(points[tets[t][j]] - points[f[0]]) > 0) std::swap(f[1], f[2]);
-                pc.tris.push_back({id(f[0]), id(f[1]), id(f[2])});
-            }
-        return pc;
-    };
-    auto fill = [](const Piece& pc, const std::vector<Vec3>& pts, tetgenio& in) {
-        in.firstnumber = 0;
-        in.numberofpoints = static_cast<int>(pc.global.size());
-        in.pointlist = new REAL[pc.global.size() * 3];
-        for (std::size_t i = 0; i < pc.global.size(); ++i)
-            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[pc.global[i]][k];
-        in.numberoffacets = static_cast<int>(pc.tris.size());
-        in.facetlist = new tetgenio::facet[pc.tris.size()];
-        for (std::size_t f = 0; f < pc.tris.size(); ++f) {
-            tetgenio::facet& F = in.facetlist[f];
-            tetgenio::init(&F);
-            F.numberofpolygons = 1;
-            F.polygonlist = new tetgenio::polygon[1];
-            tetgenio::init(&F.polygonlist[0]);
-            F.polygonlist[0].numberofvertices = 3;
-            F.polygonlist[0].vertexlist = new int[3]{pc.tris[f][0], pc.tris[f][1], pc.tris[f][2]};
-        }
-    };
-
-    TetOutput all;
-    all.points = whole.points;
-    std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
-    std::size_t steiner = 0;
-    // A pool of `jobs` TetGen children: the next piece starts as soon as one finishes (the pieces'
-    // times differ 20-fold: the refinement is slow where kept walls face each other across a narrow
-    // gap); outputs are merged in piece order, so the mesh does not depend on which finished first.
-    struct Slot {
-        int p;
-        TetgenJob job;
-    };
-    std::vector<Slot> slots;
-    std::vector<Piece> pieces(parts);
-    std::vector<TetOutput> finished(parts);
-    std::vector<char> isFinished(parts, 0);
-    int nextStart = 0;
-    auto launch = [&]() {
-        while (static_cast<int>(slots.size()) < jobs && nextStart < parts) {
-            const int p = nextStart++;
-            pieces[p] = makePiece(p);
-            if (members[p].empty()) {
-                isFinished[p] = 1; // nothing to mesh: an empty output
-                continue;
-            }
-            tetgenio in;
-            fill(pieces[p], points, in);
-            slots.push_back({p, startTetgen(switches, in)}); // the child has its copy: `in` can go
-        }
-    };
-    auto waitAny = [&]() -> std::size_t { // the slot whose child is done (it writes only at the end)
-        std::vector<pollfd> fds(slots.size());
-        for (std::size_t i = 0; i < slots.size(); ++i) {
-            if (slots[i].job.pid < 0) return i; // ran in process
-            fds[i] = {slots[i].job.fd, POLLIN, 0};
-        }
-        while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
-        }
-        for (std::size_t i = 0; i < fds.size(); ++i)
-            if (fds[i].revents) return i;
-        return 0;
-    };
-    auto abandon = [&]() {
-        for (Slot& sl : slots) finishTetgen(sl.job);
-        slots.clear();
-    };
-    launch();
-    for (int p = 0; p < parts; ++p) {
-        while (!isFinished[p]) {
-            const std::size_t k = waitAny();
-            Slot sl = std::move(slots[k]);
-            slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
-            finished[sl.p] = finishTetgen(sl.job);
-            isFinished[sl.p] = 1;
-            launch();
-        }
-        if (members[p].empty()) continue;
-        {
-            const Piece& pc = pieces[p];
-            TetOutput r = std::move(finished[p]);
-            if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
-                // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
-                tetgenio in;
-                fill(pc, points, in);
-                r = runTetgen(switches + "T1e-15", in);
-            }
-            if (r.status == 0 && r.numberofpoints < static_cast<int>(pc.global.size())) r.status = 2;
-            for (std::size_t v = 0; r.status == 0 && v < pc.global.size(); ++v)
-                for (int k = 0; k < 3; ++k)
-                    if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
-            if (r.status != 0) {
-                abandon();
-                logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
-                TetOutput failed;
-                failed.status = r.status;
-                return failed;
-            }
-            const int nLocal = static_cast<int>(pc.global.size());
-            if (verbose) {
-                Vec3 lo = points[pc.global[0]], hi = lo;
-                for (const std::int32_t g : pc.global) lo = lo.cwiseMin(points[g]), hi = hi.cwiseMax(points[g]);
-                logInfo("core fill: subdomain " + std::to_string(p) + ": " + std::to_string(members[p].size()) +
-                        " unrefined tets, " + std::to_string(pc.tris.size()) + " boundary triangles, " +
-                        std::to_string(r.numberofpoints - nLocal) + " Steiner points, box " + fmt(lo) + " – " + fmt(hi));
-            }
-            const std::vector<std::int8_t> keep = fluidSide(r, pc.tris, nLocal, where);
-            std::vector<std::int32_t> toGlobal(r.numberofpoints);
-            for (int v = 0; v < r.numberofpoints; ++v) {
-                if (v < nLocal) {
-                    toGlobal[v] = pc.global[v];
-                    continue;
-                }
-                toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
-                all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
-                ++steiner;
-            }
-            std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
-            const std::int64_t base = static_cast<std::int64_t>(all.tets.size() / 4);
-            std::int64_t next = base;
-            for (int t = 0; t < r.numberoftetrahedra; ++t)
-                if (keep[t] == 1) tetId[t] = static_cast<std::int32_t>(next++);
-            for (int t = 0; t < r.numberoftetrahedra; ++t) {
-                if (tetId[t] < 0) continue;
-                const int* v = r.tetrahedronlist + 4 * t;
-                for (int j = 0; j < 4; ++j) all.tets.push_back(toGlobal[v[j]]);
-                for (int j = 0; j < 4; ++j) {
-                    const int u = r.neighborlist[4 * t + j];
-                    const std::int32_t nb = u >= 0 && u < r.numberoftetrahedra ? tetId[u] : -1;
-                    all.neighbors.push_back(nb);
-                    if (nb >= 0) continue;
-                    std::int32_t f[3], k = 0;
-                    for (int i = 0; i < 4; ++i)
-                        if (i != j) f[k++] = toGlobal[v[i]];
-                    const TriKey key = triKey(f[0], f[1], f[2]);
-                    auto it = open.find(key);
-                    if (it == open.end()) { // a PLC face, or the first side of an interface
-                        open.emplace(key, 4 * static_cast<std::int64_t>(tetId[t]) + j);
-                    } else {
-                        all.neighbors.back() = static_cast<int>(it->second / 4);
-                        all.neighbors[it->second] = tetId[t];
-                        open.erase(it);
-                    }
-                }
-            }
-        }
-        pieces[p] = Piece{};
-    }
-    all.status = 0;
-    all.bind();
-    logInfo("core fill: " + std::to_string(parts) + " subdomains refined: " + std::to_string(all.numberoftetrahedra) +
-            " tets, " + std::to_string(steiner) + " Steiner points (" + std::to_string(watch.seconds()) + " s)");
-    return all;
 }
 
 } // namespace
@@ -741,7 +219,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             h += 0.25 * (pts[F[k]] - pts[F[(k + 1) % 4]]).norm();
         }
         nrm = 0.5 * (pts[F[2]] - pts[F[0]]).cross(pts[F[3]] - pts[F[1]]);
-        if (nrm.norm() <= 0) throw MeshingError("core fill: degenerate quad on the core surface at " + fmt(c));
+        if (nrm.norm() <= 0) throw MeshingError("core fill: degenerate quad on the core surface at " + formatPoint(c));
         const auto apex = static_cast<std::int32_t>(pts.size());
         pts.push_back(c - 0.25 * h * nrm.normalized());
         size.push_back(h);
@@ -954,7 +432,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                         if (v >= 0 && v < diag.numberofpoints)
                             c += Vec3(diag.pointlist[3 * v], diag.pointlist[3 * v + 1], diag.pointlist[3 * v + 2]) / 3.0;
                     }
-                    msg += " " + fmt(c);
+                    msg += " " + formatPoint(c);
                 }
             }
         }
@@ -970,7 +448,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     for (std::size_t i = 0; i < pts.size(); ++i)
         for (int k = 0; k < 3; ++k)
             if (out.pointlist[3 * i + k] != pts[i][k])
-                throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + fmt(pts[i]));
+                throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + formatPoint(pts[i]));
     const int numPlcPoints = static_cast<int>(pts.size());
     // The fluid tets of a TetGen output, slivers removed: tetPts (TetGen's points, plus those sliver
     // removal adds) and kept (positively oriented). Throws MeshingError when -Y was not honoured.
@@ -998,7 +476,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             const double det = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]));
             int order[4] = {0, 1, 2, 3};
             if (det < 0) std::swap(order[2], order[3]);
-            if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + fmt(0.25 * (p[0] + p[1] + p[2] + p[3])));
+            if (det == 0) throw MeshingError("core fill: TetGen returned a flat tet at " + formatPoint(0.25 * (p[0] + p[1] + p[2] + p[3])));
             for (int k = 0; k < 4; ++k) n[k] = v[order[k]];
             const int fv[4][3] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
             for (auto& f : fv) {
@@ -1016,7 +494,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         for (const auto& tr : tris) {
             auto it = faceUse.find(triKey(tr[0], tr[1], tr[2]));
             if (it == faceUse.end() || it->second != 1) {
-                if (!missing) firstMissing = fmt((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
+                if (!missing) firstMissing = formatPoint((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
                 ++missing;
             }
         }

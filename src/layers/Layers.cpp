@@ -37,14 +37,6 @@ namespace {
 using Face = Surface::Face;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string fmtPoint(const Vec3& p)
-{
-    std::ostringstream o;
-    o.precision(6);
-    o << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-    return o.str();
-}
-
 /// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, §5.1.5).
 Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
 {
@@ -1063,7 +1055,7 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
                 for (std::size_t f = 0; f < dropped.size(); ++f)
                     if (dropped[f]) {
                         logWarning("layers: " + std::to_string(nd) + " wall faces get no layers (no valid prism "
-                                   "possible there), first at " + fmtPoint(s.faceCentroid(f)) + " on patch '" +
+                                   "possible there), first at " + formatPoint(s.faceCentroid(f)) + " on patch '" +
                                    s.patchNames[s.facePatch[f]] + "'");
                         break;
                     }
@@ -1107,7 +1099,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             W.cornerSin[f][i] = l > 0 ? e1.cross(e2).norm() / l : 0.0;
             if (!(W.cornerSin[f][i] > 1e-12) || !(e1.norm() > 1e-14 * diag))
                 throw InputError(s.source, "degenerate wall face " + std::to_string(f) + " at " +
-                                               fmtPoint(s.faceCentroid(f)) + " on patch '" +
+                                               formatPoint(s.faceCentroid(f)) + " on patch '" +
                                                s.patchNames[s.facePatch[f]] + "': no prism can grow on it");
         }
     }
@@ -1170,7 +1162,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         for (const Guide& g : W.guide) {
             lo1 += g.visibility < 0.01;
             lo0 += g.visibility <= 0;
-            if (g.visibility < 0.01) logInfo("low visibility " + std::to_string(g.visibility) + " at " + fmtPoint(g.x0));
+            if (g.visibility < 0.01) logInfo("low visibility " + std::to_string(g.visibility) + " at " + formatPoint(g.x0));
         }
         logInfo("layers: visibility < 0.01 at " + std::to_string(lo1) + " nodes, <= 0 at " + std::to_string(lo0));
     }
@@ -1207,7 +1199,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 }
                 if (W.alpha[w] <= opt.minThicknessRatio)
                     throw MeshingError("layers: the field does not cover the marching path at " +
-                                       fmtPoint(W.guide[w].x0) + " even at " + std::to_string(W.alpha[w] * W.T) +
+                                       formatPoint(W.guide[w].x0) + " even at " + std::to_string(W.alpha[w] * W.T) +
                                        " thickness (is the band large enough?)");
                 W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
                 changed[w] = 1;
@@ -1222,7 +1214,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             int lim = 0;
             for (double a : W.alpha) amin = std::min(amin, a), lim += a < 1;
             logInfo("layers round " + std::to_string(it) + ": bad cells " + std::to_string(W.badCells) +
-                    " (first " + fmtPoint(W.firstBadCell) + "), no-layer faces " + std::to_string(W.badNoLayer) +
+                    " (first " + formatPoint(W.firstBadCell) + "), no-layer faces " + std::to_string(W.badNoLayer) +
                     ", core intersections " + std::to_string(W.coreHits) + ", mid-layer intersections " +
                     std::to_string(W.midHits) + ", skew faces " + std::to_string(W.skewFaces) + " (worst " +
                     std::to_string(W.worstSkew) + "); limited " + std::to_string(lim) + ", min ratio " +
@@ -1250,7 +1242,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         if (nb == 0) break;
         if (it >= opt.maxIterations)
             throw MeshingError("layers: no valid prism layer after " + std::to_string(it) +
-                               " thickness reductions; still invalid near " + fmtPoint(where) + " on patch '" +
+                               " thickness reductions; still invalid near " + formatPoint(where) + " on patch '" +
                                s.patchNames[wherePatch] + "'");
         std::fill(changed.begin(), changed.end(), 0);
         if (opt.dropRatio > 0) {
@@ -1300,7 +1292,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 continue;
             }
             if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))
-                throw MeshingError("layers: prisms stay invalid near " + fmtPoint(W.guide[w].x0) + " on patch '" +
+                throw MeshingError("layers: prisms stay invalid near " + formatPoint(W.guide[w].x0) + " on patch '" +
                                    s.patchNames[wherePatch] + "' even with the thickness reduced to " +
                                    std::to_string(W.alpha[w] * W.T) +
                                    " (folded or self-intersecting surface there?)");
@@ -1326,7 +1318,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             if (skew[f]) {
                 logWarning("layers: " + std::to_string(st.skewFaces) + " internal layer faces have OpenFOAM skewness > 4 "
                            "(worst " + std::to_string(st.worstSkewness) + "), first by the wall face at " +
-                           fmtPoint(s.faceCentroid(f)) + " (sharp concave edge? thin cells in a fluid wedge "
+                           formatPoint(s.faceCentroid(f)) + " (sharp concave edge? thin cells in a fluid wedge "
                            "below ~64 degrees exceed it whatever their thickness)");
                 break;
             }

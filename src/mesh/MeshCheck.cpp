@@ -69,13 +69,6 @@ FaceKey canonicalReversed(const std::int32_t* v, int n)
     return canonical(r, n);
 }
 
-std::string fmtPoint(const Vec3& p)
-{
-    char b[96];
-    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
-    return b;
-}
-
 void record(MeshCheckItem& item, const std::string& where)
 {
     if (item.where.size() < kMaxWhere) item.where.push_back(where);
@@ -92,7 +85,7 @@ Vec3 cellCentroid(const HybridMesh& m, std::size_t c)
 
 std::string cellWhere(const HybridMesh& m, std::size_t c)
 {
-    return "cell " + std::to_string(c) + " (" + cellTypeName(m.cellType[c]) + ") at " + fmtPoint(cellCentroid(m, c));
+    return "cell " + std::to_string(c) + " (" + cellTypeName(m.cellType[c]) + ") at " + formatPoint(cellCentroid(m, c));
 }
 
 /// Distance from p to the faces of `patch` of S (all faces when patch < 0); quads as two triangles.
@@ -133,7 +126,7 @@ std::string faceWhere(const HybridMesh& m, const std::int32_t* v, int n)
 {
     Vec3 s = Vec3::Zero();
     for (int i = 0; i < n; ++i) s += m.points[v[i]];
-    return fmtPoint(s / n);
+    return formatPoint(s / n);
 }
 
 /// Signed volume contribution of a face (fan from its centroid for quads), relative to `o`.

@@ -2,6 +2,7 @@
 #include "surface/Surface.h"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace eiko {
 
@@ -74,6 +75,13 @@ int Surface::patchIndex(const std::string& name) const
     for (std::size_t i = 0; i < patchNames.size(); ++i)
         if (patchNames[i] == name) return static_cast<int>(i);
     return -1;
+}
+
+std::string formatPoint(const Vec3& p)
+{
+    char b[96];
+    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+    return b;
 }
 
 } // namespace eiko

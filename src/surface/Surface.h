@@ -54,4 +54,7 @@ struct Surface {
     int patchIndex(const std::string& name) const;
 };
 
+/// "(x, y, z)" with 6 significant digits: how messages name a location.
+std::string formatPoint(const Vec3& p);
+
 } // namespace eiko

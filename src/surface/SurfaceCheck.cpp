@@ -24,13 +24,6 @@ namespace {
 constexpr std::size_t kMaxWhere = 5; // locations quoted per problem
 constexpr double kPi = 3.14159265358979323846;
 
-std::string fmt(const Vec3& p)
-{
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
-    return buf;
-}
-
 /// One directed edge of a face: from -> to, with its undirected key (lo, hi).
 struct HalfEdge {
     std::int32_t lo, hi, face;
@@ -283,7 +276,7 @@ std::string SurfaceReport::text() const
     auto yn = [](bool b) { return b ? "yes" : "no"; };
     o << "faces:          " << triangles + quads << " (" << triangles << " triangles, " << quads << " quads)\n";
     o << "vertices:       " << vertices << "\n";
-    o << "bounding box:   " << fmt(lo) << " .. " << fmt(hi) << " (diagonal " << (hi - lo).norm() << ")\n";
+    o << "bounding box:   " << formatPoint(lo) << " .. " << formatPoint(hi) << " (diagonal " << (hi - lo).norm() << ")\n";
     o << "shells:         " << shells << "\n";
     o << "closed:         " << yn(closed) << "\n";
     o << "manifold:       " << yn(manifold) << "\n";
@@ -360,7 +353,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         for (std::size_t f = 0; f < s.faces.size(); ++f)
             if (degenerateFace(s, s.faces[f])) {
                 degenerate[f] = 1;
-                if (p.where.size() < kMaxWhere) p.where.push_back("face " + std::to_string(f) + " at " + fmt(s.faceCentroid(f)));
+                if (p.where.size() < kMaxWhere) p.where.push_back("face " + std::to_string(f) + " at " + formatPoint(s.faceCentroid(f)));
                 ++p.count;
             }
         r.degenerateFaces = p.count;
@@ -382,7 +375,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         for (std::size_t i = 0; i < worst.size() && i < kMaxWhere; ++i) {
             char ratio[32]; // %g: a fuzzed file's ratio can exceed any integer type
             std::snprintf(ratio, sizeof ratio, "%.4g", -worst[i].first);
-            p.where.push_back("face " + std::to_string(worst[i].second) + " at " + fmt(s.faceCentroid(worst[i].second)) +
+            p.where.push_back("face " + std::to_string(worst[i].second) + " at " + formatPoint(s.faceCentroid(worst[i].second)) +
                               ", " + ratio + " : 1");
         }
         if (p.count) r.problems.push_back(p);
@@ -400,7 +393,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
             if (keys[i].first == keys[i - 1].first) {
                 if (p.where.size() < kMaxWhere)
                     p.where.push_back("face " + std::to_string(keys[i].second) + " repeats face " +
-                                      std::to_string(keys[i - 1].second) + " at " + fmt(s.faceCentroid(keys[i].second)));
+                                      std::to_string(keys[i - 1].second) + " at " + formatPoint(s.faceCentroid(keys[i].second)));
                 ++p.count;
             }
         r.duplicateFaces = p.count;
@@ -416,7 +409,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
     std::vector<std::int32_t> mate; // for each half-edge of a manifold edge: the other half-edge index
     mate.assign(t.half.size(), -1);
     auto edgeWhere = [&](const HalfEdge& h) {
-        return "edge " + std::to_string(h.lo) + "-" + std::to_string(h.hi) + " at " + fmt(0.5 * (s.points[h.lo] + s.points[h.hi]));
+        return "edge " + std::to_string(h.lo) + "-" + std::to_string(h.hi) + " at " + formatPoint(0.5 * (s.points[h.lo] + s.points[h.hi]));
     };
     for (std::size_t g = 0; g + 1 < t.groups.size(); ++g) {
         const std::size_t b = t.groups[g], e = t.groups[g + 1];
@@ -468,7 +461,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
                 if (fanOf[v] < 0) fanOf[v] = root;
                 else if (fanOf[v] != root && !counted[v]) {
                     counted[v] = 1;
-                    if (nmv.where.size() < kMaxWhere) nmv.where.push_back("vertex " + std::to_string(v) + " at " + fmt(s.points[v]));
+                    if (nmv.where.size() < kMaxWhere) nmv.where.push_back("vertex " + std::to_string(v) + " at " + formatPoint(s.points[v]));
                     ++nmv.count;
                 }
             }
@@ -499,7 +492,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
                 std::size_t f = 0;
                 while (t.shellOf[f] != static_cast<std::int32_t>(i)) ++f;
                 std::ostringstream w;
-                w << "shell " << i << " (face " << f << " at " << fmt(s.faceCentroid(f)) << ", signed volume " << vol[i] << ")";
+                w << "shell " << i << " (face " << f << " at " << formatPoint(s.faceCentroid(f)) << ", signed volume " << vol[i] << ")";
                 inward.where.push_back(w.str());
             }
             ++inward.count;
@@ -545,7 +538,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
             for (std::size_t k = 0; k < si.pairs.size() && k < kMaxWhere; ++k) {
                 const auto [f, g] = si.pairs[k];
                 p.where.push_back("faces " + std::to_string(f) + " and " + std::to_string(g) + " at " +
-                                  fmt(0.5 * (s.faceCentroid(f) + s.faceCentroid(g))));
+                                  formatPoint(0.5 * (s.faceCentroid(f) + s.faceCentroid(g))));
             }
             r.problems.push_back(p);
         }
@@ -581,7 +574,7 @@ std::size_t fixOrientation(Surface& s)
         if (e - b > 2) {
             const HalfEdge& h = t.half[b];
             throw InputError(src, "cannot fix orientation: edge " + std::to_string(h.lo) + "-" + std::to_string(h.hi) + " at " +
-                                      fmt(0.5 * (s.points[h.lo] + s.points[h.hi])) + " is shared by " + std::to_string(e - b) +
+                                      formatPoint(0.5 * (s.points[h.lo] + s.points[h.hi])) + " is shared by " + std::to_string(e - b) +
                                       " faces (non-manifold)");
         }
         if (e - b == 2) {
@@ -610,7 +603,7 @@ std::size_t fixOrientation(Surface& s)
                     q.push(g);
                 } else if (flip[g] != want) {
                     throw InputError(src, "cannot fix orientation: the surface is not orientable (Moebius-like) near face " +
-                                              std::to_string(g) + " at " + fmt(s.faceCentroid(g)));
+                                              std::to_string(g) + " at " + formatPoint(s.faceCentroid(g)));
                 }
             }
         }

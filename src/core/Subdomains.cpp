@@ -1,0 +1,332 @@
+// eikomesh — the core by subdomains (see Subdomains.h).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Subdomains.h"
+
+#include "common/Keys.h"
+#include "common/Log.h"
+#include "core/Partition.h"
+#include "quality/CellGeometry.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <sstream>
+#include <unordered_map>
+
+#include <poll.h>
+
+namespace eiko {
+
+TetSet toTetSet(const TetOutput& out, const std::vector<std::int8_t>& side)
+{
+    TetSet m;
+    m.points.resize(out.numberofpoints);
+    for (int v = 0; v < out.numberofpoints; ++v)
+        m.points[v] = Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]);
+    std::vector<std::int32_t> index(out.numberoftetrahedra, -1);
+    for (int t = 0; t < out.numberoftetrahedra; ++t)
+        if (side.empty() || side[t] == 1) {
+            index[t] = static_cast<std::int32_t>(m.tets.size());
+            const int* v = out.tetrahedronlist + 4 * t;
+            m.tets.push_back({v[0], v[1], v[2], v[3]});
+        }
+    m.nbs.resize(m.tets.size());
+    for (int t = 0; t < out.numberoftetrahedra; ++t)
+        if (index[t] >= 0)
+            for (int j = 0; j < 4; ++j) {
+                const int u = out.neighborlist ? out.neighborlist[4 * t + j] : -1;
+                m.nbs[index[t]][j] = u >= 0 && u < out.numberoftetrahedra ? index[u] : -1;
+            }
+    return m;
+}
+
+int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int parts, const std::vector<char>& refine,
+                 const std::string& switches, int jobs, const std::string& where, bool verbose, TetOutput& all)
+{
+    const std::vector<Vec3>& points = set.points;
+    const std::vector<std::array<std::int32_t, 4>>& tets = set.tets;
+    const std::vector<std::array<std::int32_t, 4>>& nbs = set.nbs;
+    std::vector<std::vector<std::int32_t>> members(parts);
+    for (std::size_t t = 0; t < tets.size(); ++t) members[part[t]].push_back(static_cast<std::int32_t>(t));
+
+    // One piece's PLC: local point ids (its vertices, boundary ones and interior ones alike), its
+    // boundary triangles oriented away from its tets.
+    struct Piece {
+        std::vector<std::int32_t> global; // local -> whole's point id
+        std::vector<Tri> tris;            // local ids
+    };
+    auto makePiece = [&](int p) {
+        Piece pc;
+        std::unordered_map<std::int32_t, std::int32_t> local;
+        auto id = [&](std::int32_t g) {
+            auto it = local.emplace(g, static_cast<std::int32_t>(pc.global.size()));
+            if (it.second) pc.global.push_back(g);
+            return it.first->second;
+        };
+        for (const std::int32_t t : members[p])
+            for (int j = 0; j < 4; ++j) {
+                const std::int32_t u = nbs[t][j];
+                id(tets[t][j]);
+                if (u >= 0 && part[u] == p) continue;
+                std::int32_t f[3], k = 0;
+                for (int i = 0; i < 4; ++i)
+                    if (i != j) f[k++] = tets[t][i];
+                const Vec3 n = (points[f[1]] - points[f[0]]).cross(points[f[2]] - points[f[0]]);
+                if (n.dot(points[tets[t][j]] - points[f[0]]) > 0) std::swap(f[1], f[2]);
+                pc.tris.push_back({id(f[0]), id(f[1]), id(f[2])});
+            }
+        return pc;
+    };
+    auto fill = [](const Piece& pc, const std::vector<Vec3>& pts, tetgenio& in) {
+        in.firstnumber = 0;
+        in.numberofpoints = static_cast<int>(pc.global.size());
+        in.pointlist = new REAL[pc.global.size() * 3];
+        for (std::size_t i = 0; i < pc.global.size(); ++i)
+            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[pc.global[i]][k];
+        in.numberoffacets = static_cast<int>(pc.tris.size());
+        in.facetlist = new tetgenio::facet[pc.tris.size()];
+        for (std::size_t f = 0; f < pc.tris.size(); ++f) {
+            tetgenio::facet& F = in.facetlist[f];
+            tetgenio::init(&F);
+            F.numberofpolygons = 1;
+            F.polygonlist = new tetgenio::polygon[1];
+            tetgenio::init(&F.polygonlist[0]);
+            F.polygonlist[0].numberofvertices = 3;
+            F.polygonlist[0].vertexlist = new int[3]{pc.tris[f][0], pc.tris[f][1], pc.tris[f][2]};
+        }
+    };
+
+    all = TetOutput{};
+    all.points.reserve(3 * points.size());
+    for (const Vec3& x : points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
+    std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
+    std::size_t steiner = 0;
+    // A pool of `jobs` TetGen children: the next piece starts as soon as one finishes (the pieces'
+    // times differ 20-fold: the refinement is slow where kept walls face each other across a narrow
+    // gap); outputs are merged in piece order, so the mesh does not depend on which finished first.
+    struct Slot {
+        int p;
+        TetgenJob job;
+    };
+    std::vector<Slot> slots;
+    std::vector<Piece> pieces(parts);
+    std::vector<TetOutput> finished(parts);
+    std::vector<char> isFinished(parts, 0);
+    int nextStart = 0;
+    auto launch = [&]() {
+        while (static_cast<int>(slots.size()) < jobs && nextStart < parts) {
+            const int p = nextStart++;
+            if (!refine[p]) continue; // copied as it is, below
+            pieces[p] = makePiece(p);
+            if (members[p].empty()) {
+                isFinished[p] = 1; // nothing to mesh: an empty output
+                continue;
+            }
+            tetgenio in;
+            fill(pieces[p], points, in);
+            slots.push_back({p, startTetgen(switches, in)}); // the child has its copy: `in` can go
+        }
+    };
+    auto waitAny = [&]() -> std::size_t { // the slot whose child is done (it writes only at the end)
+        std::vector<pollfd> fds(slots.size());
+        for (std::size_t i = 0; i < slots.size(); ++i) {
+            if (slots[i].job.pid < 0) return i; // ran in process
+            fds[i] = {slots[i].job.fd, POLLIN, 0};
+        }
+        while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
+        }
+        for (std::size_t i = 0; i < fds.size(); ++i)
+            if (fds[i].revents) return i;
+        return 0;
+    };
+    auto abandon = [&]() {
+        for (Slot& sl : slots) finishTetgen(sl.job);
+        slots.clear();
+    };
+    launch();
+    std::vector<std::int32_t> copiedId(refine.size() == static_cast<std::size_t>(parts) &&
+                                               std::find(refine.begin(), refine.end(), 0) != refine.end()
+                                           ? tets.size()
+                                           : 0,
+                                       -1);
+    for (int p = 0; p < parts; ++p) {
+        if (!refine[p]) {
+            // A piece kept as it is: its tets and their neighbours within it, joined at its boundary.
+            std::int64_t next = static_cast<std::int64_t>(all.tets.size() / 4);
+            for (const std::int32_t t : members[p]) copiedId[t] = static_cast<std::int32_t>(next++);
+            for (const std::int32_t t : members[p]) {
+                for (int j = 0; j < 4; ++j) all.tets.push_back(tets[t][j]);
+                for (int j = 0; j < 4; ++j) {
+                    const std::int32_t u = nbs[t][j];
+                    all.neighbors.push_back(u >= 0 && part[u] == p ? copiedId[u] : -1);
+                    if (u >= 0 && part[u] == p) continue;
+                    std::int32_t f[3], k = 0;
+                    for (int i = 0; i < 4; ++i)
+                        if (i != j) f[k++] = tets[t][i];
+                    const TriKey key = triKey(f[0], f[1], f[2]);
+                    auto it = open.find(key);
+                    if (it == open.end()) {
+                        open.emplace(key, 4 * static_cast<std::int64_t>(copiedId[t]) + j);
+                    } else {
+                        all.neighbors.back() = static_cast<int>(it->second / 4);
+                        all.neighbors[it->second] = copiedId[t];
+                        open.erase(it);
+                    }
+                }
+            }
+            continue;
+        }
+        while (!isFinished[p]) {
+            const std::size_t k = waitAny();
+            Slot sl = std::move(slots[k]);
+            slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
+            finished[sl.p] = finishTetgen(sl.job);
+            isFinished[sl.p] = 1;
+            launch();
+        }
+        if (members[p].empty()) continue;
+        {
+            const Piece& pc = pieces[p];
+            TetOutput r = std::move(finished[p]);
+            if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
+                // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
+                tetgenio in;
+                fill(pc, points, in);
+                r = runTetgen(switches + "T1e-15", in);
+            }
+            if (r.status == 0 && r.numberofpoints < static_cast<int>(pc.global.size())) r.status = 2;
+            for (std::size_t v = 0; r.status == 0 && v < pc.global.size(); ++v)
+                for (int k = 0; k < 3; ++k)
+                    if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
+            if (r.status != 0) {
+                abandon();
+                logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
+                return r.status;
+            }
+            const int nLocal = static_cast<int>(pc.global.size());
+            if (verbose) {
+                Vec3 lo = points[pc.global[0]], hi = lo;
+                for (const std::int32_t g : pc.global) lo = lo.cwiseMin(points[g]), hi = hi.cwiseMax(points[g]);
+                logInfo("core fill: subdomain " + std::to_string(p) + ": " + std::to_string(members[p].size()) +
+                        " tets before, " + std::to_string(pc.tris.size()) + " boundary triangles, " +
+                        std::to_string(r.numberofpoints - nLocal) + " Steiner points, box " + formatPoint(lo) + " – " + formatPoint(hi));
+            }
+            const std::vector<std::int8_t> keep = fluidSide(r, pc.tris, nLocal, where);
+            std::vector<std::int32_t> toGlobal(r.numberofpoints);
+            for (int v = 0; v < r.numberofpoints; ++v) {
+                if (v < nLocal) {
+                    toGlobal[v] = pc.global[v];
+                    continue;
+                }
+                toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
+                all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
+                ++steiner;
+            }
+            std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
+            const std::int64_t base = static_cast<std::int64_t>(all.tets.size() / 4);
+            std::int64_t next = base;
+            for (int t = 0; t < r.numberoftetrahedra; ++t)
+                if (keep[t] == 1) tetId[t] = static_cast<std::int32_t>(next++);
+            for (int t = 0; t < r.numberoftetrahedra; ++t) {
+                if (tetId[t] < 0) continue;
+                const int* v = r.tetrahedronlist + 4 * t;
+                for (int j = 0; j < 4; ++j) all.tets.push_back(toGlobal[v[j]]);
+                for (int j = 0; j < 4; ++j) {
+                    const int u = r.neighborlist[4 * t + j];
+                    const std::int32_t nb = u >= 0 && u < r.numberoftetrahedra ? tetId[u] : -1;
+                    all.neighbors.push_back(nb);
+                    if (nb >= 0) continue;
+                    std::int32_t f[3], k = 0;
+                    for (int i = 0; i < 4; ++i)
+                        if (i != j) f[k++] = toGlobal[v[i]];
+                    const TriKey key = triKey(f[0], f[1], f[2]);
+                    auto it = open.find(key);
+                    if (it == open.end()) { // a PLC face, or the first side of an interface
+                        open.emplace(key, 4 * static_cast<std::int64_t>(tetId[t]) + j);
+                    } else {
+                        all.neighbors.back() = static_cast<int>(it->second / 4);
+                        all.neighbors[it->second] = tetId[t];
+                        open.erase(it);
+                    }
+                }
+            }
+        }
+        pieces[p] = Piece{};
+    }
+    all.status = 0;
+    all.bind();
+    return 0;
+}
+
+TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
+                             const std::string& switches, int parts, int jobs, const std::string& where,
+                             bool verbose)
+{
+    Stopwatch watch;
+    TetSet set = toTetSet(whole, fluidSide(whole, tris, numPlcPoints, where));
+    PartitionReport pr;
+    const std::vector<std::int32_t> part = partitionTets(set.points, set.tets, set.nbs, parts, kInterfaceRadiusEdge, 6, &pr);
+    std::ostringstream msg;
+    msg << "core fill: " << parts << " subdomains of " << set.tets.size() << " unrefined tets, " << pr.interfaceFaces
+        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge " << kInterfaceRadiusEdge
+        << ", " << pr.moved << " tets moved)";
+    logInfo(msg.str());
+    std::vector<char> onInterface(set.points.size(), 0);
+    for (std::size_t t = 0; t < set.tets.size(); ++t)
+        for (int j = 0; j < 4; ++j) {
+            const std::int32_t u = set.nbs[t][j];
+            if (u < 0 || part[u] == part[t]) continue;
+            for (int i = 0; i < 4; ++i)
+                if (i != j) onInterface[set.tets[t][i]] = 1;
+        }
+    TetOutput all;
+    if (const int status = refinePieces(set, part, parts, std::vector<char>(parts, 1), switches, jobs, where, verbose, all)) {
+        TetOutput failed;
+        failed.status = status;
+        return failed;
+    }
+    logInfo("core fill: " + std::to_string(parts) + " subdomains refined: " + std::to_string(all.numberoftetrahedra) +
+            " tets, " + std::to_string(all.numberofpoints - set.points.size()) + " Steiner points (" +
+            std::to_string(watch.seconds()) + " s)");
+
+    // Once more around the bad tets at the interfaces.
+    Stopwatch again;
+    set = toTetSet(all, {});
+    std::vector<std::int32_t> again2(set.tets.size(), 1);
+    std::vector<std::int32_t> frontier;
+    for (std::size_t t = 0; t < set.tets.size(); ++t) {
+        const auto& v = set.tets[t];
+        bool touches = false;
+        for (int i = 0; i < 4; ++i)
+            touches |= static_cast<std::size_t>(v[i]) < onInterface.size() && onInterface[v[i]];
+        if (!touches) continue;
+        if (foamCellAspectRatio(CellType::Tet, [&](int i) { return set.points[v[i]]; }) > 100)
+            again2[t] = 0, frontier.push_back(static_cast<std::int32_t>(t));
+    }
+    const std::size_t bad = frontier.size();
+    if (!bad) return all;
+    for (int ring = 0; ring < 3; ++ring) {
+        std::vector<std::int32_t> next;
+        for (const std::int32_t t : frontier)
+            for (int j = 0; j < 4; ++j) {
+                const std::int32_t u = set.nbs[t][j];
+                if (u >= 0 && again2[u]) again2[u] = 0, next.push_back(u);
+            }
+        frontier.swap(next);
+    }
+    std::size_t region = 0;
+    for (auto p : again2) region += p == 0;
+    TetOutput fixed;
+    if (const int status = refinePieces(set, again2, 2, {1, 0}, switches, jobs, where, verbose, fixed)) {
+        logInfo("core fill: refining around the bad tets at the interfaces failed (" + tetgenReason(status) +
+                "); kept as they were");
+        return all;
+    }
+    logInfo("core fill: " + std::to_string(bad) + " tets past aspect ratio 100 at the interfaces: their neighbourhoods (" +
+            std::to_string(region) + " tets) refined again as one piece → " +
+            std::to_string(fixed.numberoftetrahedra - (set.tets.size() - region)) + " tets (" +
+            std::to_string(again.seconds()) + " s)");
+    return fixed;
+}
+
+
+} // namespace eiko

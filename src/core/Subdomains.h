@@ -1,0 +1,56 @@
+// eikomesh — the core refined by subdomains (issue #7).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// TetGen's quality refinement costs more per point where kept walls face each other across a gap,
+// and more as the mesh grows (benchmarks/scale_NOTES.md): a large core is refined in pieces of one
+// unrefined tetrahedralization, each by its own TetGen run with its interfaces kept (-Y), two at a
+// time, so that the pieces conform; core/Partition.h chooses them.
+#pragma once
+
+#include "core/TetgenRun.h"
+#include "surface/Surface.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace eiko {
+
+/// Interface faces worse than this (circumradius / shortest edge; the seed lattice's faces: 0.61; 1.0 left
+/// more bad tets on homer L3, 160 against 106 after sliver removal) are
+/// moved off the interface: TetGen cannot refine next to them.
+constexpr double kInterfaceRadiusEdge = 2.0;
+
+/// Tets (corner ids into points) and their face neighbours (across the face opposite each corner, −1:
+/// none), as the subdomain refinement passes them on.
+struct TetSet {
+    std::vector<Vec3> points;
+    std::vector<std::array<std::int32_t, 4>> tets, nbs;
+};
+
+/// The tets of `out` with side[t] == 1 (all when side is empty) as a TetSet.
+TetSet toTetSet(const TetOutput& out, const std::vector<std::int8_t>& side);
+
+/// Refines the pieces p of `set` with refine[p] (part[t] = piece of tet t, 0..parts-1) by TetGen with
+/// `switches`, each piece's boundary triangles (PLC faces and interfaces with the other pieces) kept
+/// (-Y), `jobs` at a time; the other pieces are copied as they are. `all` receives the union (points
+/// 0.. = set's, then each piece's Steiner points; neighbours across the pieces joined). Returns 0, or
+/// TetGen's status for the first piece that failed.
+int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int parts, const std::vector<char>& refine,
+                 const std::string& switches, int jobs, const std::string& where, bool verbose, TetOutput& all);
+
+/// Issue #7, the core by subdomains: TetGen's refinement costs more per point as the mesh grows and
+/// most where kept walls face each other across a gap (benchmarks/scale_NOTES.md), so a large core
+/// is refined in `parts` pieces. `whole` is the unrefined tetrahedralization of the whole PLC `tris`
+/// (-pY, the seeds inserted); its fluid tets are split by partitionTets (core/Partition.h) and each
+/// piece refined by refinePieces, the pieces' interfaces kept, so they conform. Those interfaces are
+/// the unrefined run's faces, which TetGen may not split: the tets left bad next to them (checkMesh
+/// aspect ratio over 100, a corner on an interface) are refined once more, three rings of neighbours
+/// around each as one piece that no interface crosses. Returns the union as one TetOutput, or a
+/// non-zero status when a piece failed.
+TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
+                             const std::string& switches, int parts, int jobs, const std::string& where,
+                             bool verbose);
+
+} // namespace eiko

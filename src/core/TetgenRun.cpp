@@ -1,0 +1,261 @@
+// eikomesh — running TetGen (see TetgenRun.h).
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/TetgenRun.h"
+
+#include "common/Error.h"
+#include "common/Keys.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <iostream>
+#include <unordered_map>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace eiko {
+
+std::string tetgenReason(int code)
+{
+    switch (code) {
+    case 1: return "out of memory";
+    case 2: return "internal error";
+    case 3: return "the core surface (layer top + un-layered patches) intersects itself";
+    case 4: return "a very small input feature size was detected (faces closer than TetGen's tolerance)";
+    case 5: return "two nearly coincident input facets";
+    case 10: return "an input error (degenerate or duplicated facets)";
+    default: return "TetGen error code " + std::to_string(code);
+    }
+}
+
+
+namespace {
+
+void copyOut(const tetgenio& o, TetOutput& r)
+{
+    r.points.assign(o.pointlist, o.pointlist + 3 * static_cast<std::size_t>(o.numberofpoints));
+    if (o.tetrahedronlist)
+        r.tets.assign(o.tetrahedronlist, o.tetrahedronlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
+    if (o.neighborlist)
+        r.neighbors.assign(o.neighborlist, o.neighborlist + 4 * static_cast<std::size_t>(o.numberoftetrahedra));
+    if (o.trifacelist) r.trifaces.assign(o.trifacelist, o.trifacelist + 3 * static_cast<std::size_t>(o.numberoftrifaces));
+    r.numAttributes = o.numberoftetrahedronattributes;
+    if (o.tetrahedronattributelist && r.numAttributes > 0)
+        r.attributes.assign(o.tetrahedronattributelist,
+                            o.tetrahedronattributelist + static_cast<std::size_t>(o.numberoftetrahedra) * r.numAttributes);
+}
+
+template <class T> bool writeAll(int fd, const T* data, std::size_t n)
+{
+    const char* p = reinterpret_cast<const char*>(data);
+    std::size_t left = n * sizeof(T);
+    while (left) {
+        const ssize_t w = ::write(fd, p, left);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return false;
+        p += w, left -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+template <class T> bool readAll(int fd, T* data, std::size_t n)
+{
+    char* p = reinterpret_cast<char*>(data);
+    std::size_t left = n * sizeof(T);
+    while (left) {
+        const ssize_t r = ::read(fd, p, left);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r, left -= static_cast<std::size_t>(r);
+    }
+    return true;
+}
+
+/// tetrahedralize(switches, in, out), with a background mesh for -m when `bg` is given: the
+/// Delaunay tetrahedralization of bg's points (TetGen without -p), carrying bg's sizes as its
+/// pointmtrlist. TetGen then locates every point of the mesh in it (the PLC points are vertices of
+/// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
+/// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
+/// insertpoint() with assignmeshsize). Throws int like TetGen.
+void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
+{
+    if (!bg) {
+        tetrahedralize(&switches[0], &in, &out);
+        return;
+    }
+    const std::size_t n = bg->points.size();
+    tetgenio bgMesh;
+    {
+        tetgenio bgIn; // freed before the main run
+        bgIn.firstnumber = 0;
+        bgIn.numberofpoints = static_cast<int>(n);
+        bgIn.pointlist = new REAL[3 * n];
+        for (std::size_t i = 0; i < n; ++i)
+            for (int k = 0; k < 3; ++k) bgIn.pointlist[3 * i + k] = bg->points[i][k];
+        char delaunay[] = "Q";
+        tetrahedralize(delaunay, &bgIn, &bgMesh);
+    }
+    if (bgMesh.numberofpoints != static_cast<int>(n) || bgMesh.numberoftetrahedra <= 0) throw 2;
+    // Only the tets are needed; hull faces would become subfaces of the background mesh.
+    delete[] bgMesh.trifacelist;
+    bgMesh.trifacelist = nullptr;
+    delete[] bgMesh.trifacemarkerlist;
+    bgMesh.trifacemarkerlist = nullptr;
+    bgMesh.numberoftrifaces = 0;
+    bgMesh.numberofpointmtrs = 1;
+    bgMesh.pointmtrlist = new REAL[n];
+    for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
+    tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
+}
+
+} // namespace
+
+TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
+{
+    TetgenJob job;
+    std::string sw = switches;
+    int fds[2];
+    std::cout.flush();
+    std::fflush(nullptr);
+    const pid_t pid = ::pipe(fds) == 0 ? ::fork() : -1;
+    if (pid < 0) {
+        tetgenio out;
+        try {
+            tetrahedralizeWith(sw, in, out, bg);
+            copyOut(out, job.done);
+        } catch (int code) {
+            job.done.status = code > 0 ? code : 2;
+        }
+        return job;
+    }
+    if (pid == 0) { // child: never returns
+        ::close(fds[0]);
+        std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
+        TetOutput r;
+        std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
+        tetgenio out;
+        try {
+            tetrahedralizeWith(sw, in, out, bg);
+            copyOut(out, r);
+        } catch (int code) {
+            head[0] = code > 0 ? code : 2;
+        } catch (...) {
+            head[0] = 1;
+        }
+        head[1] = static_cast<std::int64_t>(r.points.size());
+        head[2] = static_cast<std::int64_t>(r.tets.size());
+        head[3] = static_cast<std::int64_t>(r.trifaces.size());
+        head[4] = r.numAttributes;
+        head[5] = static_cast<std::int64_t>(r.neighbors.size());
+        bool ok = writeAll(fds[1], head, 6) && writeAll(fds[1], r.neighbors.data(), r.neighbors.size()) && writeAll(fds[1], r.points.data(), r.points.size()) &&
+                  writeAll(fds[1], r.tets.data(), r.tets.size()) && writeAll(fds[1], r.trifaces.data(), r.trifaces.size()) &&
+                  writeAll(fds[1], r.attributes.data(), r.attributes.size());
+        std::fflush(nullptr);
+        ::_exit(ok ? 0 : 1);
+    }
+    ::close(fds[1]);
+    job.pid = pid;
+    job.fd = fds[0];
+    return job;
+}
+
+TetOutput finishTetgen(TetgenJob& job)
+{
+    TetOutput r;
+    if (job.pid < 0) {
+        r = std::move(job.done);
+        r.bind();
+        return r;
+    }
+    std::int64_t head[6];
+    bool ok = readAll(job.fd, head, 6);
+    if (ok) {
+        r.status = static_cast<int>(head[0]);
+        r.points.resize(static_cast<std::size_t>(head[1]));
+        r.tets.resize(static_cast<std::size_t>(head[2]));
+        r.trifaces.resize(static_cast<std::size_t>(head[3]));
+        r.numAttributes = static_cast<int>(head[4]);
+        r.attributes.resize(r.tets.size() / 4 * static_cast<std::size_t>(std::max(0, r.numAttributes)));
+        r.neighbors.resize(static_cast<std::size_t>(head[5]));
+        ok = readAll(job.fd, r.neighbors.data(), r.neighbors.size()) && readAll(job.fd, r.points.data(), r.points.size()) && readAll(job.fd, r.tets.data(), r.tets.size()) &&
+             readAll(job.fd, r.trifaces.data(), r.trifaces.size()) &&
+             readAll(job.fd, r.attributes.data(), r.attributes.size());
+    }
+    ::close(job.fd);
+    int wstatus = 0;
+    while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
+    job.pid = -1;
+    if (WIFSIGNALED(wstatus)) {
+        r = TetOutput{};
+        r.status = -WTERMSIG(wstatus);
+    } else if (!ok) {
+        r = TetOutput{};
+        r.status = 2;
+    }
+    r.bind();
+    return r;
+}
+
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
+{
+    TetgenJob job = startTetgen(switches, in, bg);
+    return finishTetgen(job);
+}
+
+std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>& tris, int numPlcPoints,
+                                   const std::string& where)
+{
+    std::unordered_map<TriKey, int, TriKeyHash> plcFace; // -> index into tris
+    plcFace.reserve(tris.size());
+    for (std::size_t f = 0; f < tris.size(); ++f) plcFace.emplace(triKey(tris[f][0], tris[f][1], tris[f][2]), static_cast<int>(f));
+    auto tetPoint = [&](int v) { return Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]); };
+    auto plcFaceOf = [&](const int* v, int opposite) -> int {
+        int a[3], k = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != opposite) a[k++] = v[i];
+        if (a[0] >= numPlcPoints || a[1] >= numPlcPoints || a[2] >= numPlcPoints) return -1;
+        auto it = plcFace.find(triKey(a[0], a[1], a[2]));
+        return it == plcFace.end() ? -1 : it->second;
+    };
+    if (!out.neighborlist) throw MeshingError("core fill: TetGen returned no tet neighbours");
+    std::vector<std::int8_t> side(out.numberoftetrahedra, 0);
+    std::vector<int> stack;
+    for (int t = 0; t < out.numberoftetrahedra; ++t) {
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int f = plcFaceOf(v, i);
+            if (f < 0) continue;
+            const Vec3 a = tetPoint(tris[f][0]);
+            const Vec3 nrm = (tetPoint(tris[f][1]) - a).cross(tetPoint(tris[f][2]) - a);
+            const bool fluid = (tetPoint(v[i]) - a).dot(nrm) < 0;
+            if (fluid && side[t] == 0) stack.push_back(t);
+            if (fluid) side[t] = 1;
+            else if (side[t] == 0) side[t] = -1;
+        }
+    }
+    while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        const int* v = out.tetrahedronlist + 4 * t;
+        for (int i = 0; i < 4; ++i) {
+            const int u = out.neighborlist[4 * t + i];
+            if (u < 0 || u >= out.numberoftetrahedra || plcFaceOf(v, i) >= 0) continue;
+            if (side[u] == -1) {
+                const int* w = out.tetrahedronlist + 4 * u;
+                throw MeshingError("core fill: the fluid region leaks through the core surface (not closed, or "
+                                   "inconsistently oriented) near " +
+                                   formatPoint(0.25 * (tetPoint(w[0]) + tetPoint(w[1]) + tetPoint(w[2]) + tetPoint(w[3]))) +
+                                   (where.empty() ? "" : " [" + where + "]"));
+            }
+            if (side[u] == 0) {
+                side[u] = 1;
+                stack.push_back(u);
+            }
+        }
+    }
+    return side;
+}
+
+
+} // namespace eiko

@@ -1,0 +1,77 @@
+// eikomesh — running TetGen 1.5 (H. Si, ACM TOMS 41(2), 2015) through tetgenio in memory, in child
+// processes, and telling the fluid tets of its output.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#pragma once
+
+#include "core/SizeField.h"
+
+#include <tetgen.h>
+
+#include <sys/types.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace eiko {
+
+/// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
+std::string tetgenReason(int code);
+
+/// What the core needs from TetGen's output, owned (so that it can come back from a child process).
+struct TetOutput {
+    int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
+    std::vector<REAL> points;
+    std::vector<int> tets, trifaces, neighbors;
+    std::vector<REAL> attributes;
+    int numAttributes = 0;
+    int numberofpoints = 0, numberoftetrahedra = 0, numberoftrifaces = 0, numberoftetrahedronattributes = 0;
+    const REAL* pointlist = nullptr;
+    const int* tetrahedronlist = nullptr;
+    const int* trifacelist = nullptr;
+    const int* neighborlist = nullptr;
+    const REAL* tetrahedronattributelist = nullptr;
+    void bind()
+    {
+        numberofpoints = static_cast<int>(points.size() / 3);
+        numberoftetrahedra = static_cast<int>(tets.size() / 4);
+        numberoftrifaces = static_cast<int>(trifaces.size() / 3);
+        numberoftetrahedronattributes = numAttributes;
+        pointlist = points.data();
+        tetrahedronlist = tets.data();
+        trifacelist = trifaces.data();
+        neighborlist = neighbors.size() == tets.size() ? neighbors.data() : nullptr;
+        tetrahedronattributelist = attributes.empty() ? nullptr : attributes.data();
+    }
+};
+
+/// A TetGen run in a forked child process (startTetgen), collected by finishTetgen: TetGen 1.5
+/// reports errors by `throw int` after freeing its pools, and some error paths then crash in its
+/// destructor (a double free), which must not take eikomesh down. Two jobs can run at once (the core
+/// by subdomains). Without fork() the run happens in startTetgen, in process.
+struct TetgenJob {
+    pid_t pid = -1;
+    int fd = -1;
+    TetOutput done; ///< the in-process result when fork() was unavailable
+};
+
+/// Starts tetrahedralize(switches, in) (with the background mesh `bg` for -m, see tetrahedralizeWith in
+/// TetgenRun.cpp) in a child process; `in` may be freed once this returns.
+TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
+/// Waits for the job and reads its output back (status < 0: the child died of signal −status).
+TetOutput finishTetgen(TetgenJob& job);
+/// startTetgen + finishTetgen.
+TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
+
+using Tri = std::array<std::int32_t, 3>;
+
+/// The fluid side of a TetGen output: 1 for the tets in the fluid, −1 behind a PLC face. Every PLC
+/// triangle (points < numPlcPoints) is oriented out of the fluid (core faces, pyramid sides, far
+/// field, subdomain interfaces), so the tet behind it is fluid and the one in front is not; fluid
+/// spreads across every non-PLC face. This needs no hole or region point, so it holds for thin and
+/// nested bodies alike. Throws MeshingError where the fluid leaks through the PLC.
+std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>& tris, int numPlcPoints,
+                                   const std::string& where);
+
+} // namespace eiko

@@ -1,0 +1,118 @@
+// core/Subdomains.h: pieces of one unrefined tetrahedralization refined on their own conform to the
+// pieces copied as they are, and the boundary stays face for face.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "core/Subdomains.h"
+#include "mesh/MeshFixtures.h"
+
+#include "SortedFaces.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+using namespace eiko;
+
+namespace {
+
+/// The unrefined -pY tetrahedralization of the unit sphere's surface `s` with a cubic lattice of
+/// spacing 0.25 inside r < 0.75 (as the core's seeds: interface faces then have the lattice's size;
+/// across an empty sphere they would be too big for TetGen to refine next to them under -Y).
+TetOutput unrefined(const Surface& s)
+{
+    std::vector<Vec3> pts = s.points;
+    for (int i = -3; i <= 3; ++i)
+        for (int j = -3; j <= 3; ++j)
+            for (int k = -3; k <= 3; ++k) {
+                const Vec3 x(0.25 * i + 0.01 * j, 0.25 * j + 0.01 * k, 0.25 * k + 0.01 * i); // no 5 co-spherical
+                if (x.norm() < 0.75) pts.push_back(x);
+            }
+    tetgenio in;
+    in.firstnumber = 0;
+    in.numberofpoints = static_cast<int>(pts.size());
+    in.pointlist = new REAL[3 * pts.size()];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
+    in.numberoffacets = static_cast<int>(s.faces.size());
+    in.facetlist = new tetgenio::facet[s.faces.size()];
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        tetgenio::init(&in.facetlist[f]);
+        in.facetlist[f].numberofpolygons = 1;
+        in.facetlist[f].polygonlist = new tetgenio::polygon[1];
+        tetgenio::init(&in.facetlist[f].polygonlist[0]);
+        in.facetlist[f].polygonlist[0].numberofvertices = 3;
+        in.facetlist[f].polygonlist[0].vertexlist = new int[3]{s.faces[f][0], s.faces[f][1], s.faces[f][2]};
+    }
+    return runTetgen("pYnQ", in);
+}
+
+} // namespace
+
+TEST(Subdomains, RefinedPieceConformsToTheCopiedOne)
+{
+    const Surface s = test::icosphere(3); // 1280 triangles
+    std::vector<Tri> tris;
+    for (const auto& f : s.faces) tris.push_back({f[0], f[1], f[2]});
+    const TetOutput whole = unrefined(s);
+    ASSERT_EQ(whole.status, 0);
+    const TetSet set = toTetSet(whole, fluidSide(whole, tris, static_cast<int>(s.points.size()), "sphere"));
+    ASSERT_GT(set.tets.size(), 0u);
+    // Piece 0: the tets with centroid x < 0 (refined), piece 1 the others (copied).
+    std::vector<std::int32_t> part(set.tets.size());
+    std::size_t copied = 0;
+    for (std::size_t t = 0; t < set.tets.size(); ++t) {
+        Vec3 c = Vec3::Zero();
+        for (int i = 0; i < 4; ++i) c += 0.25 * set.points[set.tets[t][i]];
+        part[t] = c.x() < 0 ? 0 : 1;
+        copied += part[t] == 1;
+    }
+    TetOutput all;
+    ASSERT_EQ(refinePieces(set, part, 2, {1, 0}, "pYq1.5/10a0.0005nQ", 2, "sphere", false, all), 0);
+    EXPECT_GT(all.numberofpoints, static_cast<int>(set.points.size())); // piece 0 got Steiner points
+    EXPECT_GT(all.numberoftetrahedra, static_cast<int>(set.tets.size()));
+    // Every face is shared by exactly two tets, seen by each across the other's neighbour slot, or lies
+    // on the sphere (then exactly once): the refined piece conforms to the copied one.
+    std::map<std::array<std::int32_t, 3>, int> uses;
+    double volume = 0;
+    std::size_t copiedFound = 0;
+    std::set<std::array<std::int32_t, 4>> copiedTets;
+    for (std::size_t t = 0; t < set.tets.size(); ++t)
+        if (part[t] == 1) copiedTets.insert(set.tets[t]);
+    for (int t = 0; t < all.numberoftetrahedra; ++t) {
+        const int* v = all.tetrahedronlist + 4 * t;
+        copiedFound += copiedTets.count({v[0], v[1], v[2], v[3]});
+        auto P = [&](int i) { return Vec3(all.pointlist[3 * v[i]], all.pointlist[3 * v[i] + 1], all.pointlist[3 * v[i] + 2]); };
+        volume += std::abs((P(1) - P(0)).dot((P(2) - P(0)).cross(P(3) - P(0)))) / 6;
+        for (int j = 0; j < 4; ++j) {
+            std::array<std::int32_t, 3> f;
+            int k = 0;
+            for (int i = 0; i < 4; ++i)
+                if (i != j) f[k++] = v[i];
+            std::sort(f.begin(), f.end());
+            ++uses[f];
+            const int u = all.neighborlist[4 * t + j];
+            if (u < 0) continue;
+            const int* w = all.tetrahedronlist + 4 * u;
+            int shared = 0;
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) shared += w[a] == v[b];
+            EXPECT_EQ(shared, 3) << "tet " << t << " slot " << j;
+        }
+    }
+    EXPECT_EQ(copiedFound, copied); // the copied piece is unchanged
+    std::set<std::array<std::int32_t, 3>> boundary;
+    for (const auto& [f, n] : uses) {
+        ASSERT_LE(n, 2);
+        if (n == 1) boundary.insert(f);
+    }
+    std::set<std::array<std::int32_t, 3>> sphere;
+    for (const auto& t : tris) {
+        std::array<std::int32_t, 3> f = t;
+        std::sort(f.begin(), f.end());
+        sphere.insert(f);
+    }
+    EXPECT_EQ(boundary, sphere); // no face left open at the interface
+    EXPECT_NEAR(volume, s.signedVolume(), 1e-9 * s.signedVolume());
+}
