@@ -220,10 +220,24 @@ int runMesh(const MeshArgs& a)
     const QualityReport qr = summarizeQuality(mesh, q);
     timings.emplace_back("quality", sw.seconds());
 
-    std::size_t invalid = 0;
-    for (const CellQuality& c : q) invalid += c.minJacobian <= 0;
+    std::size_t invalid = 0, needles = 0, worstNeedle = 0;
+    for (std::size_t c = 0; c < q.size(); ++c) {
+        invalid += q[c].minJacobian <= 0;
+        if (q[c].foamAspect > 1000) ++needles;
+        if (q[c].foamAspect > q[worstNeedle].foamAspect) worstNeedle = c;
+    }
     if (invalid > 0)
         throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
+    if (needles) {
+        // Valid, but OpenFOAM's checkMesh fails the mesh on them: say where, and what changes the surface.
+        Vec3 c = Vec3::Zero();
+        const int n = cellNodeCount(mesh.cellType[worstNeedle]);
+        for (int i = 0; i < n; ++i) c += mesh.points[mesh.cell(worstNeedle)[i]] / n;
+        logWarning(std::to_string(needles) + " cells past checkMesh's aspect ratio 1000 (worst " +
+                   fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c) +
+                   "), next to surface features far thinner than their neighbours (bevels, steps): "
+                   "--remesh auto and --defeature LENGTH change the surface there");
+    }
 
     // 7. Write.
     sw.reset();
@@ -254,6 +268,7 @@ int runMesh(const MeshArgs& a)
         {"side", sideName(side)},
         {"voxel", fmt(voxel)},
         {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},
+        {"cells past checkMesh's aspect ratio 1000", std::to_string(needles)},
     };
 
     if (!a.report.empty()) {

@@ -90,6 +90,7 @@ std::vector<CellQuality> cellQuality(const HybridMesh& mesh)
         const int nc = cornerJacobians(t, pt, det, sc);
         r.minJacobian = *std::min_element(sc, sc + nc);
         r.volume = cellVolume(t, pt);
+        r.foamAspect = foamCellAspectRatio(t, pt);
         r.aspectRatio = 0;
         if (t == CellType::Wedge) {
             const double lat = ((pt(3) - pt(0)).norm() + (pt(4) - pt(1)).norm() + (pt(5) - pt(2)).norm()) / 3;

@@ -27,6 +27,7 @@ struct CellQuality {
     double aspectRatio;
     double volume;
     double minJacobian;
+    double foamAspect; ///< OpenFOAM checkMesh's cell aspect ratio (it fails a mesh with one past 1000)
 };
 
 /// Normalised equiangular skewness of one planar polygon given by its corner angles in degrees.

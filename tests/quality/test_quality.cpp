@@ -61,6 +61,23 @@ TEST(Quality, PrismAspectRatioIsLateralOverCircumradius)
     }
 }
 
+TEST(Quality, CheckMeshAspectRatio)
+{
+    // OpenFOAM's cell aspect ratio: the larger of (1/6) Σ|S| / V^(2/3) and the largest over the smallest
+    // component of Σ_f |S_f| (the cell's extents). Regular tet of edge 2√2: every component 8, Σ|S| = 24,
+    // V = 8/3, so 4 / (8/3)^(2/3).
+    const std::vector<Vec3> tet = {{1, 1, 1}, {-1, 1, -1}, {1, -1, -1}, {-1, -1, 1}};
+    auto q = cellQuality(single(CellType::Tet, tet));
+    if (q[0].volume < 0) q = cellQuality(single(CellType::Tet, {tet[0], tet[2], tet[1], tet[3]}));
+    EXPECT_NEAR(q[0].foamAspect, 4 / std::pow(8.0 / 3.0, 2.0 / 3.0), 1e-9);
+    // Prism of height h on the unit equilateral triangle: components x = √3 h, y = 2h, z = √3/2, so
+    // 1 / (2h) — checkMesh fails it past h = 5e-4.
+    for (double h : {1e-2, 1e-4}) {
+        const auto qp = cellQuality(single(CellType::Wedge, prism(h)));
+        EXPECT_NEAR(qp[0].foamAspect, 1 / (2 * h), 1e-6 / h);
+    }
+}
+
 TEST(Quality, KnownSkewedElements)
 {
     // corner tet: three right isosceles faces (90-45-45: skew max(30/120, 15/60) = 0.25), one equilateral
