@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -28,7 +29,7 @@ struct MeshArgs {
     int layers = 5, threads = 0;
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
     double defeature = 0;
-    std::string remesh = "slivers";
+    std::string remesh = "needed";
     std::size_t subdomainFaces = 0;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
@@ -84,7 +85,19 @@ void applyConfig(CLI::App* cmd, const std::string& path)
     }
 }
 
-int runMesh(const MeshArgs& a)
+/// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
+constexpr int kRepairAndRetry = -1;
+
+/// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
+struct RepairHint {
+    bool remeshed = false;      ///< the surface was remeshed already
+    double defeatureLength = 0; ///< > 0: collapse surface edges below this (the needles are core cells)
+    std::string where;
+};
+
+/// The pipeline once. With `repair`, a mesh with cells past checkMesh's aspect ratio 1000 is not
+/// written: the function returns kRepairAndRetry and fills `repair`.
+int runMeshOnce(const MeshArgs& a, RepairHint* repair)
 {
     Stopwatch total;
     std::vector<std::pair<std::string, double>> timings;
@@ -96,8 +109,8 @@ int runMesh(const MeshArgs& a)
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
     prep.defeature = a.defeature;
-    prep.remeshSlivers = a.remesh == "slivers";
-    prep.remesh = a.remesh == "slivers" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
+    prep.remeshSlivers = a.remesh == "needed";
+    prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
@@ -228,6 +241,25 @@ int runMesh(const MeshArgs& a)
     }
     if (invalid > 0)
         throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
+    if (needles && repair) {
+        // The surface's own features make them (a cell on a 100 : 1 bevel strip is a needle whatever
+        // the core does): the caller remeshes, then collapses the edges about as short as the needle's
+        // shortest one. Not for layer cells, whose thinness is the first height's.
+        const std::int32_t* v = mesh.cell(worstNeedle);
+        const int n = cellNodeCount(mesh.cellType[worstNeedle]);
+        double shortest = std::numeric_limits<double>::infinity();
+        Vec3 c = Vec3::Zero();
+        for (int i = 0; i < n; ++i) {
+            c += mesh.points[v[i]] / n;
+            for (int j = i + 1; j < n; ++j) shortest = std::min(shortest, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
+        }
+        repair->remeshed = srep.remeshed;
+        const bool layerCell = mesh.cellType[worstNeedle] == CellType::Wedge || mesh.cellType[worstNeedle] == CellType::Hex;
+        repair->defeatureLength = layerCell ? 0.0 : std::min(2 * shortest, 0.005 * diag);
+        repair->where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
+                        fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
+        return kRepairAndRetry;
+    }
     if (needles) {
         // Valid, but OpenFOAM's checkMesh fails the mesh on them: say where, and what changes the surface.
         Vec3 c = Vec3::Zero();
@@ -339,6 +371,35 @@ int runMesh(const MeshArgs& a)
     return kExitOk;
 }
 
+/// The pipeline, repairing the surface where checkMesh would fail (the default, --remesh needed,
+/// without --defeature): a mesh with cells past its aspect ratio 1000 is made again from the surface
+/// remeshed (unless it was already), then with the edges shorter than about the needles' width
+/// collapsed too. The last attempt is written whatever it holds; each step says what it changed.
+int runMesh(const MeshArgs& a)
+{
+    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr);
+    RepairHint hint;
+    int rc = runMeshOnce(a, &hint);
+    if (rc != kRepairAndRetry) return rc;
+    MeshArgs b = a;
+    if (!hint.remeshed) {
+        logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
+                   "the surface as it is)");
+        b.remesh = "auto";
+        RepairHint second;
+        rc = runMeshOnce(b, hint.defeatureLength > 0 ? &second : nullptr);
+        if (rc != kRepairAndRetry) return rc;
+        hint = second;
+    }
+    if (hint.defeatureLength <= 0) return runMeshOnce(b, nullptr);
+    logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
+               " collapsed (--remesh auto --defeature " + fmt(hint.defeatureLength, 3) +
+               "; --remesh off keeps the surface as it is)");
+    b.remesh = "auto";
+    b.defeature = hint.defeatureLength;
+    return runMeshOnce(b, nullptr);
+}
+
 } // namespace
 
 void registerMesh(CLI::App& app)
@@ -399,18 +460,19 @@ void registerMesh(CLI::App& app)
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--remesh", a->remesh,
                     "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces) "
-                    "keeping creases, corners and patches: for sliver triangles no cell can fix. 'slivers' "
-                    "(the default) does 'auto' only when the surface has sliver triangles, 'off' never")
+                    "keeping creases, corners and patches: for sliver triangles no cell can fix. 'needed' "
+                    "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
+                    "checkMesh would fail (then with --defeature at their width too); 'off' never")
         ->capture_default_str()
         ->check([](const std::string& v) -> std::string {
-            if (v == "auto" || v == "slivers" || v == "off") return {};
+            if (v == "auto" || v == "needed" || v == "off") return {};
             try {
                 std::size_t used = 0;
                 const double x = std::stod(v, &used);
                 if (used == v.size() && x > 0 && std::isfinite(x)) return {};
             } catch (...) {
             }
-            return "--remesh takes a positive length, 'auto', 'slivers' or 'off', not '" + v + "'";
+            return "--remesh takes a positive length, 'auto', 'needed' or 'off', not '" + v + "'";
         });
     cmd->add_option("--write-surface", a->writeSurfaceTo,
                     "also write the surface as meshed (after cap flips, --defeature and --remesh): .stl .obj .off .ply, for "

@@ -53,6 +53,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         }
     }
     // Remeshing first: it cuts long slivers into pieces whose short edges the collapses can then take.
+    bool remeshed = false;
     if (remesh >= 0) {
         RemeshOptions ro;
         ro.targetLength = remesh;
@@ -64,6 +65,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
               << ") made the surface cut through itself; meshing the surface as it was";
             logWarning(m.str());
         } else {
+            remeshed = true;
             m << path << ": --remesh " << r.targetLength << ": " << r.facesBefore << " -> " << r.facesAfter
               << " faces (" << r.featureEdges << " feature edges and " << r.corners
               << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
@@ -89,6 +91,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         logInfo(path + ": split into " + std::to_string(n) + " patches at feature angle " + std::to_string(options.featureAngle));
     }
     SurfaceReport r = checkSurface(s, check);
+    r.remeshed = remeshed;
     for (const SurfaceProblem& p : r.problems)
         if (!p.fatal)
             logWarning(path + ": " + p.message() + (p.where.empty() ? "" : " (first: " + p.where[0] + ")") +

@@ -363,7 +363,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         // Meshable, but every cell on such a triangle is at least as thin (checkMesh fails aspect ratios
         // past 1000) whatever the layers and the core do.
         SurfaceProblem p = problem("sliver-triangles", 0, false,
-                                   "eikomesh mesh remeshes such a surface first by default (--remesh slivers; --defeature LENGTH for tiny "
+                                   "eikomesh mesh remeshes such a surface first by default (--remesh needed; --defeature LENGTH for tiny "
                                    "steps and chamfers)");
         std::vector<std::pair<double, std::size_t>> worst;
         for (std::size_t f = 0; f < s.faces.size(); ++f) {

@@ -37,6 +37,7 @@ struct SurfaceReport {
     struct Patch { std::string name; std::size_t faces; double area; };
     std::vector<Patch> patches;
     std::vector<SurfaceProblem> problems;
+    bool remeshed = false; ///< prepareSurface remeshed the surface (PrepareOptions::remesh / remeshSlivers)
     bool meshable() const; ///< no fatal problem
     nlohmann::json toJson() const; ///< keys include triangles, vertices, patches, closed, manifold, oriented, outward, self_intersections, volume, problems
     std::string text() const; ///< human-readable multi-line report

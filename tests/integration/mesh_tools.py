@@ -156,12 +156,12 @@ def foam_layers(args):
     case = os.path.join(args.work, "layers_lever_defeatured")
     j = mesh_json(args, model(args, "lever.stl"), case, "--remesh", "off", "--defeature", "0.05")
     ok &= j["cells"]["prism"] > 0 and check_mesh(case, "lever.stl, --remesh off --defeature 0.05")
-    # Surfaces of slivers no cell can fix, remeshed first (surface/Remesh.h): NACA0012.obj (triangles 1
-    # long and 3e-6 wide) and lever.stl by default (--remesh slivers), cheese.off (1.3e-4 bevels,
-    # whose strips the defeaturing then collapses) when asked; the mesh's boundary is the surface
+    # Surfaces no cell can fix, repaired by default (--remesh needed): NACA0012.obj and lever.stl have
+    # sliver triangles (1 long and 3e-6 wide; a 0.0025 step on a 217-long part) and are remeshed first
+    # (surface/Remesh.h); cheese.off's 1.3e-4 bevels leave needle cells, so it is meshed again remeshed,
+    # then with the bevels' strips collapsed (surface/Defeature.h). The mesh's boundary is the surface
     # written by --write-surface, which `eikomesh check` compares.
-    for name, extra in (("NACA0012.obj", []), ("lever.stl", []),
-                        ("cheese.off", ["--remesh", "auto", "--defeature", "3e-4"])):
+    for name, extra in (("NACA0012.obj", []), ("lever.stl", []), ("cheese.off", [])):
         case = os.path.join(args.work, "layers_remeshed_" + name.split(".")[0])
         meshed = case + "_surface.stl"
         j = mesh_json(args, model(args, name), case, *extra, "--write-surface", meshed)
