@@ -91,7 +91,7 @@ constexpr int kRepairAndRetry = -1;
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
-    double defeatureLength = 0; ///< > 0: collapse surface edges below this (the needles are core cells)
+    double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
     std::string where;
 };
 
@@ -241,10 +241,10 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair)
     }
     if (invalid > 0)
         throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
-    if (needles && repair) {
-        // The surface's own features make them (a cell on a 100 : 1 bevel strip is a needle whatever
-        // the core does): the caller remeshes, then collapses the edges about as short as the needle's
-        // shortest one. Not for layer cells, whose thinness is the first height's.
+    // The surface's own features make core needles (a cell on a 100 : 1 bevel strip is one whatever the
+    // core does): the caller remeshes, then collapses the edges about as short as the needle's shortest
+    // one. Not layer cells, whose thinness is the first height's.
+    if (needles && repair && mesh.cellRegion[worstNeedle] == kCoreRegion) {
         const std::int32_t* v = mesh.cell(worstNeedle);
         const int n = cellNodeCount(mesh.cellType[worstNeedle]);
         double shortest = std::numeric_limits<double>::infinity();
@@ -254,8 +254,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair)
             for (int j = i + 1; j < n; ++j) shortest = std::min(shortest, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
         }
         repair->remeshed = srep.remeshed;
-        const bool layerCell = mesh.cellType[worstNeedle] == CellType::Wedge || mesh.cellType[worstNeedle] == CellType::Hex;
-        repair->defeatureLength = layerCell ? 0.0 : std::min(2 * shortest, 0.005 * diag);
+        repair->defeatureLength = std::min(2 * shortest, 0.005 * diag);
         repair->where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
                         fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
         return kRepairAndRetry;
@@ -387,11 +386,10 @@ int runMesh(const MeshArgs& a)
                    "the surface as it is)");
         b.remesh = "auto";
         RepairHint second;
-        rc = runMeshOnce(b, hint.defeatureLength > 0 ? &second : nullptr);
+        rc = runMeshOnce(b, &second);
         if (rc != kRepairAndRetry) return rc;
         hint = second;
     }
-    if (hint.defeatureLength <= 0) return runMeshOnce(b, nullptr);
     logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
                " collapsed (--remesh auto --defeature " + fmt(hint.defeatureLength, 3) +
                "; --remesh off keeps the surface as it is)");
