@@ -97,10 +97,10 @@ struct RepairHint {
 
 /// The pipeline once. With `repair`, a mesh with cells past checkMesh's aspect ratio 1000 is not
 /// written: the function returns kRepairAndRetry and fills `repair`.
-int runMeshOnce(const MeshArgs& a, RepairHint* repair)
+int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
 {
-    Stopwatch total;
     std::vector<std::pair<std::string, double>> timings;
+    if (total.seconds() > 1e-3) timings.emplace_back("earlier attempts (surface repair)", total.seconds());
     Stopwatch sw;
 
     // 1. Surface: read, weld, check, optional fixes and feature-angle patches.
@@ -376,9 +376,10 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair)
 /// collapsed too. The last attempt is written whatever it holds; each step says what it changed.
 int runMesh(const MeshArgs& a)
 {
-    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr);
+    const Stopwatch total;
+    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total);
     RepairHint hint;
-    int rc = runMeshOnce(a, &hint);
+    int rc = runMeshOnce(a, &hint, total);
     if (rc != kRepairAndRetry) return rc;
     MeshArgs b = a;
     if (!hint.remeshed) {
@@ -386,7 +387,7 @@ int runMesh(const MeshArgs& a)
                    "the surface as it is)");
         b.remesh = "auto";
         RepairHint second;
-        rc = runMeshOnce(b, &second);
+        rc = runMeshOnce(b, &second, total);
         if (rc != kRepairAndRetry) return rc;
         hint = second;
     }
@@ -395,7 +396,7 @@ int runMesh(const MeshArgs& a)
                "; --remesh off keeps the surface as it is)");
     b.remesh = "auto";
     b.defeature = hint.defeatureLength;
-    return runMeshOnce(b, nullptr);
+    return runMeshOnce(b, nullptr, total);
 }
 
 } // namespace
