@@ -4,7 +4,7 @@
 //   core_fill SURFACE OUT [--farfield box|sphere] [--padding P] [--max-size H] [--format F] [--json]
 //             [--no-metric] [--growth G] [--verbose] [--extrude d1,d2,...]
 //             [--radius-edge R] [--min-dihedral D] [--no-seeds] [--no-tetgen-metric] [--no-tetgen-refine]
-//             [--subdomain-faces N]
+//             [--subdomain-faces N]   (CoreOptions::subdomainFaces; 0: one TetGen run)
 // --growth: the core size field's growth rate (CoreOptions::growthRate); --verbose: TetGen's own output.
 // --extrude: hand-made prism layers at the given distances along the area-weighted vertex normals
 // (valid for smooth convex bodies only, e.g. a sphere): prisms + tets without the layers stage, for

@@ -30,7 +30,7 @@ struct MeshArgs {
     double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
     double defeature = 0;
     std::string remesh = "needed";
-    std::size_t subdomainFaces = 0;
+    std::size_t subdomainFaces = CoreOptions{}.subdomainFaces;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
@@ -480,8 +480,8 @@ void registerMesh(CLI::App& app)
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
                   "a lattice at the graded size first");
     cmd->add_option("--core-subdomain-faces", a->subdomainFaces,
-                    "refine a core of more surface triangles than N in subdomains of about N, two TetGen runs at a "
-                    "time (large surfaces: TetGen's refinement slows down as the mesh grows); 0: one run")
+                    "refine a core of more than 4 N surface triangles in subdomains of about N, two TetGen runs at "
+                    "a time (large surfaces: TetGen's refinement slows down as the mesh grows); 0: one run")
         ->capture_default_str();
     cmd->add_flag("--verbose-core", a->verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);

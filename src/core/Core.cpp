@@ -367,7 +367,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // Issue #7: a large core is refined by subdomains of one unrefined tetrahedralization
     // (refineBySubdomains), the seeds carrying the sizes (no -m), two TetGen runs at a time.
     const std::size_t perPart = options.subdomainFaces;
-    const int parts = perPart > 0 && tris.size() > perPart && options.tetgenRefine
+    const int parts = perPart > 0 && tris.size() > 4 * perPart && options.tetgenRefine
                           ? static_cast<int>((tris.size() + perPart - 1) / perPart)
                           : 1;
     bool split = false;

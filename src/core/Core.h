@@ -52,10 +52,12 @@ struct CoreOptions {
     /// carry the sizes and sliver removal the quality. Its refinement phase grows about quadratically with
     /// the core at a fixed number of added points (issue #7).
     bool tetgenRefine = true;
-    /// Issue #7: a core surface of more triangles than this is refined by subdomains of about this
-    /// many (core/Partition.h): one unrefined TetGen run over the whole, then each piece refined on its
-    /// own with its interfaces kept, two at a time. 0: always in one run.
-    std::size_t subdomainFaces = 0;
+    /// Issue #7: a core surface of more than 4 × subdomainFaces triangles is refined by subdomains of
+    /// about subdomainFaces (core/Subdomains.h): one unrefined TetGen run over the whole, then each piece
+    /// refined on its own with its interfaces kept, two at a time. Measured (benchmarks/scale_NOTES.md):
+    /// 1.5× slower than one run at 157 k triangles, 1.35× faster at 631 k, and 2.5 M completes where one
+    /// run did not. 0: always in one run.
+    std::size_t subdomainFaces = 100000;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

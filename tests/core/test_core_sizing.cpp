@@ -293,7 +293,7 @@ TEST(CoreSubdomains, PiecesConformAndKeepTheSurface)
     const double h = meanEdge(s);
     CoreOptions o;
     o.maxSize = 6 * h;
-    o.subdomainFaces = 1500; // 4 pieces
+    o.subdomainFaces = 1000; // over 4 x 1000 triangles: 6 pieces
     const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
     EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
     MeshCheckOptions co;
@@ -315,7 +315,7 @@ TEST(CoreSubdomains, ExternalFlowByPieces)
     o.maxSize = 1.0;
     o.farfield.kind = FarfieldOptions::Kind::Box;
     o.farfield.padding = 2.0;
-    o.subdomainFaces = 600; // the body and the far field: 3 pieces
+    o.subdomainFaces = 300; // the body and the far field, over 4 x 300 triangles: pieces
     const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
     MeshCheckOptions co;
     co.surface = &s;
