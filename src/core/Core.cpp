@@ -387,8 +387,14 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                 1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
             TetOutput whole = std::move(out);
             whole.bind();
-            out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where,
-                                     options.verbose);
+            try {
+                out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where,
+                                         options.verbose);
+            } catch (const MeshingError& e) { // a piece's output that leaks or lacks neighbours
+                logInfo(std::string("core fill: ") + e.what());
+                out = TetOutput{};
+                out.status = 2;
+            }
         }
         split = out.status == 0;
         seededOut = split && !seeds.empty();

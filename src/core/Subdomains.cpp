@@ -252,6 +252,16 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
         }
         pieces[p] = Piece{};
     }
+    // Every interface face found its other side and every outer face is there once: else a piece's
+    // output does not fill its boundary (the caller falls back to one run).
+    std::size_t outer = 0;
+    for (const auto& n : nbs)
+        for (int j = 0; j < 4; ++j) outer += n[j] < 0;
+    if (open.size() != outer) {
+        logInfo("core fill: the refined subdomains leave " + std::to_string(open.size()) + " open faces for " +
+                std::to_string(outer) + " on the boundary");
+        return 2;
+    }
     all.status = 0;
     all.bind();
     return 0;
