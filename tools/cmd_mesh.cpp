@@ -381,13 +381,24 @@ int runMesh(const MeshArgs& a)
     RepairHint hint;
     int rc = runMeshOnce(a, &hint, total);
     if (rc != kRepairAndRetry) return rc;
+    // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
+    // then the surface as it was is meshed again and written, needles and all.
+    auto attempt = [&](const MeshArgs& b, RepairHint* next) {
+        try {
+            return runMeshOnce(b, next, total);
+        } catch (const std::runtime_error& e) { // InputError, MeshingError
+            logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
+                       "); writing the mesh of the surface as it was");
+            return runMeshOnce(a, nullptr, total);
+        }
+    };
     MeshArgs b = a;
     if (!hint.remeshed) {
         logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
                    "the surface as it is)");
         b.remesh = "auto";
         RepairHint second;
-        rc = runMeshOnce(b, &second, total);
+        rc = attempt(b, &second);
         if (rc != kRepairAndRetry) return rc;
         hint = second;
     }
@@ -396,7 +407,7 @@ int runMesh(const MeshArgs& a)
                "; --remesh off keeps the surface as it is)");
     b.remesh = "auto";
     b.defeature = hint.defeatureLength;
-    return runMeshOnce(b, nullptr, total);
+    return attempt(b, nullptr);
 }
 
 } // namespace
