@@ -241,10 +241,8 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     }
     if (invalid > 0)
         throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
-    // The surface's own features make core needles (a cell on a 100 : 1 bevel strip is one whatever the
-    // core does): the caller remeshes, then collapses the edges about as short as the needle's shortest
-    // one. Not layer cells, whose thinness is the first height's.
-    if (needles && repair && mesh.cellRegion[worstNeedle] == kCoreRegion) {
+    if (needles) {
+        // Valid, but OpenFOAM's checkMesh fails the mesh on them.
         const std::int32_t* v = mesh.cell(worstNeedle);
         const int n = cellNodeCount(mesh.cellType[worstNeedle]);
         double shortest = std::numeric_limits<double>::infinity();
@@ -253,20 +251,18 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             c += mesh.points[v[i]] / n;
             for (int j = i + 1; j < n; ++j) shortest = std::min(shortest, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
         }
-        repair->remeshed = srep.remeshed;
-        repair->defeatureLength = std::min(2 * shortest, 0.005 * diag);
-        repair->where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
-                        fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
-        return kRepairAndRetry;
-    }
-    if (needles) {
-        // Valid, but OpenFOAM's checkMesh fails the mesh on them: say where, and what changes the surface.
-        Vec3 c = Vec3::Zero();
-        const int n = cellNodeCount(mesh.cellType[worstNeedle]);
-        for (int i = 0; i < n; ++i) c += mesh.points[mesh.cell(worstNeedle)[i]] / n;
-        logWarning(std::to_string(needles) + " cells past checkMesh's aspect ratio 1000 (worst " +
-                   fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c) +
-                   "), next to surface features far thinner than their neighbours (bevels, steps): "
+        const std::string where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
+                                  fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
+        // The surface's own features make core needles (a cell on a 100 : 1 bevel strip is one whatever
+        // the core does): the caller remeshes, then collapses the edges about as short as the needle's
+        // shortest one. Not layer cells, whose thinness is the first height's.
+        if (repair && mesh.cellRegion[worstNeedle] == kCoreRegion) {
+            repair->remeshed = srep.remeshed;
+            repair->defeatureLength = std::min(2 * shortest, 0.005 * diag);
+            repair->where = where;
+            return kRepairAndRetry;
+        }
+        logWarning(where + ", next to surface features far thinner than their neighbours (bevels, steps): "
                    "--remesh auto and --defeature LENGTH change the surface there");
     }
 

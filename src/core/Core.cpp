@@ -324,19 +324,9 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             in.pointmtrlist = new REAL[numIn];
             for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
         }
-        in.numberoffacets = static_cast<int>(tris.size());
-        in.facetlist = new tetgenio::facet[tris.size()];
+        setTriangleFacets(in, tris);
         in.facetmarkerlist = new int[tris.size()];
-        for (std::size_t f = 0; f < tris.size(); ++f) {
-            tetgenio::facet& F = in.facetlist[f];
-            tetgenio::init(&F);
-            F.numberofpolygons = 1;
-            F.polygonlist = new tetgenio::polygon[1];
-            tetgenio::init(&F.polygonlist[0]);
-            F.polygonlist[0].numberofvertices = 3;
-            F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
-            in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
-        }
+        for (std::size_t f = 0; f < tris.size(); ++f) in.facetmarkerlist[f] = f < numBodyTris ? 1 : 2;
     };
     // The plain PLC (no seeds) only when a fallback needs it: at 10 M triangles it is a GB more.
     tetgenio in;

@@ -82,24 +82,13 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
         in.pointlist = new REAL[pc.global.size() * 3];
         for (std::size_t i = 0; i < pc.global.size(); ++i)
             for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[pc.global[i]][k];
-        in.numberoffacets = static_cast<int>(pc.tris.size());
-        in.facetlist = new tetgenio::facet[pc.tris.size()];
-        for (std::size_t f = 0; f < pc.tris.size(); ++f) {
-            tetgenio::facet& F = in.facetlist[f];
-            tetgenio::init(&F);
-            F.numberofpolygons = 1;
-            F.polygonlist = new tetgenio::polygon[1];
-            tetgenio::init(&F.polygonlist[0]);
-            F.polygonlist[0].numberofvertices = 3;
-            F.polygonlist[0].vertexlist = new int[3]{pc.tris[f][0], pc.tris[f][1], pc.tris[f][2]};
-        }
+        setTriangleFacets(in, pc.tris);
     };
 
     all = TetOutput{};
     all.points.reserve(3 * points.size());
     for (const Vec3& x : points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
     std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
-    std::size_t steiner = 0;
     // A pool of `jobs` TetGen children: the next piece starts as soon as one finishes (the pieces'
     // times differ 20-fold: the refinement is slow where kept walls face each other across a narrow
     // gap); outputs are merged in piece order, so the mesh does not depend on which finished first.
@@ -219,7 +208,6 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
                 }
                 toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
                 all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
-                ++steiner;
             }
             std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
             const std::int64_t base = static_cast<std::int64_t>(all.tets.size() / 4);
@@ -301,7 +289,7 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
     // Once more around the bad tets at the interfaces.
     Stopwatch again;
     set = toTetSet(all, {});
-    std::vector<std::int32_t> again2(set.tets.size(), 1);
+    std::vector<std::int32_t> secondPart(set.tets.size(), 1);
     std::vector<std::int32_t> frontier;
     for (std::size_t t = 0; t < set.tets.size(); ++t) {
         const auto& v = set.tets[t];
@@ -310,7 +298,7 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
             touches |= static_cast<std::size_t>(v[i]) < onInterface.size() && onInterface[v[i]];
         if (!touches) continue;
         if (foamCellAspectRatio(CellType::Tet, [&](int i) { return set.points[v[i]]; }) > 100)
-            again2[t] = 0, frontier.push_back(static_cast<std::int32_t>(t));
+            secondPart[t] = 0, frontier.push_back(static_cast<std::int32_t>(t));
     }
     const std::size_t bad = frontier.size();
     if (!bad) return all;
@@ -319,14 +307,14 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
         for (const std::int32_t t : frontier)
             for (int j = 0; j < 4; ++j) {
                 const std::int32_t u = set.nbs[t][j];
-                if (u >= 0 && again2[u]) again2[u] = 0, next.push_back(u);
+                if (u >= 0 && secondPart[u]) secondPart[u] = 0, next.push_back(u);
             }
         frontier.swap(next);
     }
     std::size_t region = 0;
-    for (auto p : again2) region += p == 0;
+    for (auto p : secondPart) region += p == 0;
     TetOutput fixed;
-    if (const int status = refinePieces(set, again2, 2, {1, 0}, switches, jobs, where, verbose, fixed)) {
+    if (const int status = refinePieces(set, secondPart, 2, {1, 0}, switches, jobs, where, verbose, fixed)) {
         logInfo("core fill: refining around the bad tets at the interfaces failed (" + tetgenReason(status) +
                 "); kept as they were");
         return all;

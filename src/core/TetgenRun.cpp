@@ -258,4 +258,19 @@ std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>&
 }
 
 
+void setTriangleFacets(tetgenio& in, const std::vector<Tri>& tris)
+{
+    in.numberoffacets = static_cast<int>(tris.size());
+    in.facetlist = new tetgenio::facet[tris.size()];
+    for (std::size_t f = 0; f < tris.size(); ++f) {
+        tetgenio::facet& F = in.facetlist[f];
+        tetgenio::init(&F);
+        F.numberofpolygons = 1;
+        F.polygonlist = new tetgenio::polygon[1];
+        tetgenio::init(&F.polygonlist[0]);
+        F.polygonlist[0].numberofvertices = 3;
+        F.polygonlist[0].vertexlist = new int[3]{tris[f][0], tris[f][1], tris[f][2]};
+    }
+}
+
 } // namespace eiko

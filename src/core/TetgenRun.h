@@ -66,6 +66,9 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
 
 using Tri = std::array<std::int32_t, 3>;
 
+/// Sets the facets of `in` to the triangles `tris` (one polygon each, ids into in's points).
+void setTriangleFacets(tetgenio& in, const std::vector<Tri>& tris);
+
 /// The fluid side of a TetGen output: 1 for the tets in the fluid, −1 behind a PLC face. Every PLC
 /// triangle (points < numPlcPoints) is oriented out of the fluid (core faces, pyramid sides, far
 /// field, subdomain interfaces), so the tet behind it is fluid and the one in front is not; fluid

@@ -35,16 +35,9 @@ TetOutput unrefined(const Surface& s)
     in.pointlist = new REAL[3 * pts.size()];
     for (std::size_t i = 0; i < pts.size(); ++i)
         for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
-    in.numberoffacets = static_cast<int>(s.faces.size());
-    in.facetlist = new tetgenio::facet[s.faces.size()];
-    for (std::size_t f = 0; f < s.faces.size(); ++f) {
-        tetgenio::init(&in.facetlist[f]);
-        in.facetlist[f].numberofpolygons = 1;
-        in.facetlist[f].polygonlist = new tetgenio::polygon[1];
-        tetgenio::init(&in.facetlist[f].polygonlist[0]);
-        in.facetlist[f].polygonlist[0].numberofvertices = 3;
-        in.facetlist[f].polygonlist[0].vertexlist = new int[3]{s.faces[f][0], s.faces[f][1], s.faces[f][2]};
-    }
+    std::vector<Tri> tris;
+    for (const auto& f : s.faces) tris.push_back({f[0], f[1], f[2]});
+    setTriangleFacets(in, tris);
     return runTetgen("pYnQ", in);
 }
 
