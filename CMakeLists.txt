@@ -76,6 +76,7 @@ eiko_stage(field    DEPS eiko_surface OpenVDB::openvdb TBB::tbb)
 eiko_stage(quality  DEPS eiko_mesh)
 eiko_stage(layers   DEPS eiko_field eiko_mesh TBB::tbb)
 eiko_stage(core     DEPS eiko_layers eiko_mesh eiko_quality eiko_tetgen TBB::tbb)
+target_link_libraries(eiko_core PRIVATE CGAL::CGAL) # core/PlaneCuts.cpp only
 target_compile_definitions(eiko_common PUBLIC EIKO_VERSION="${PROJECT_VERSION}")
 # CGNS (.cgns output and reading) is optional (libcgns-dev): without it, .cgns is refused with a message.
 find_path(CGNS_INCLUDE_DIR cgnslib.h)

@@ -5,6 +5,7 @@
 //             [--no-metric] [--growth G] [--verbose] [--extrude d1,d2,...]
 //             [--radius-edge R] [--min-dihedral D] [--no-seeds] [--no-tetgen-metric] [--no-tetgen-refine]
 //             [--subdomain-faces N]   (CoreOptions::subdomainFaces; 0: one TetGen run)
+//             [--no-plane-cuts]       (CoreOptions::planeCuts = false: subdomains of one unrefined run)
 // --growth: the core size field's growth rate (CoreOptions::growthRate); --verbose: TetGen's own output.
 // --extrude: hand-made prism layers at the given distances along the area-weighted vertex normals
 // (valid for smooth convex bodies only, e.g. a sphere): prisms + tets without the layers stage, for
@@ -102,6 +103,7 @@ int main(int argc, char** argv)
             else if (a == "--no-tetgen-metric") co.tetgenMetric = false;
             else if (a == "--subdomain-faces") co.subdomainFaces = std::stoul(next());
             else if (a == "--no-tetgen-refine") co.tetgenRefine = false;
+            else if (a == "--no-plane-cuts") co.planeCuts = false;
             else if (a == "--verbose") co.verbose = true;
             else if (a == "--extrude") {
                 std::string list = next();

@@ -11,6 +11,7 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "core/PlaneCuts.h"
 #include "core/Seeds.h"
 #include "core/SizeField.h"
 #include "core/Slivers.h"
@@ -25,6 +26,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -265,6 +267,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // 0.75 maxSize keeps every refined tet's edges within 1.5 maxSize; the volume bound (-a, a
     // regular tet of edge maxSize) keeps the typical edge there near maxSize.
     BackgroundPoints background;
+    std::unique_ptr<GradedSizeField> fieldPtr;
     std::vector<Vec3> seeds;
     std::vector<double> seedSize;
     if (options.sizeMetric && !pts.empty()) {
@@ -280,7 +283,8 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             for (std::size_t i = numBodyPoints; i < pts.size(); ++i)
                 size.push_back(std::max(std::min(ffSize, bodyField(pts[i])), 1e-300));
         }
-        const GradedSizeField field(pts, size, options.growthRate, cap);
+        fieldPtr = std::make_unique<GradedSizeField>(pts, size, options.growthRate, cap);
+        const GradedSizeField& field = *fieldPtr;
         background = backgroundPoints(field, plo, phi);
         if (options.seedInterior) {
             Stopwatch seeding;
@@ -361,20 +365,43 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
                           ? static_cast<int>((tris.size() + perPart - 1) / perPart)
                           : 1;
     bool split = false;
-    if (parts > 1) {
+    std::ostringstream ps; // the pieces': quality and volume bounds, the seeds carry the sizes
+    ps << "pY";
+    if (options.radiusEdge > 0) ps << "q" << options.radiusEdge << "/" << options.minDihedral;
+    ps << "a" << maxVolume << "n" << (options.verbose ? "V" : "Q");
+    // Verbose: one at a time, so that TetGen's phase reports do not interleave.
+    const int jobs = options.verbose ? 1 : static_cast<int>(std::max<std::size_t>(
+        1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
+    if (parts > 1 && options.planeCuts && fieldPtr) {
+        // No tetrahedralization of the whole: the PLC cut into closed pieces first (core/PlaneCuts.h).
+        Stopwatch cutting;
+        const PlcPieces pieces = cutPlc(pts, tris, parts, *fieldPtr);
+        std::ostringstream m;
+        m << "core fill: the core cut by planes into " << pieces.tris.size() << " pieces (" << pieces.caps.size()
+          << " cap triangles, " << pieces.points.size() - pts.size() << " cap points; " << pieces.refusedCuts
+          << " cut positions refused, " << pieces.uncut << " pieces left uncut; " << cutting.seconds() << " s)";
+        if (pieces.refusedCuts) m << "; last refusal: " << pieces.lastRefusal;
+        logInfo(m.str());
+        if (pieces.tris.size() > 1) {
+            try {
+                out = refineByPlaneCuts(pieces, tris.size(), seeds, seedSize, ps.str(), jobs, where, options.verbose);
+            } catch (const MeshingError& e) { // a piece's output that leaks
+                logInfo(std::string("core fill: ") + e.what());
+                out = TetOutput{};
+                out.status = 2;
+            }
+            split = out.status == 0;
+            seededOut = split && !seeds.empty();
+            if (!split) logInfo("core fill: by plane cuts failed (" + reason(out.status) + "); by subdomains of one unrefined run instead:");
+        }
+    }
+    if (parts > 1 && !split) {
         {
             tetgenio whole;
             fillPlc(whole, !seeds.empty());
             out = runTetgen(std::string("pYn") + (options.verbose ? "V" : "Q"), whole);
         }
         if (out.status == 0) {
-            std::ostringstream ps;
-            ps << "pY";
-            if (options.radiusEdge > 0) ps << "q" << options.radiusEdge << "/" << options.minDihedral;
-            ps << "a" << maxVolume << "n" << (options.verbose ? "V" : "Q");
-            // Verbose: one at a time, so that TetGen's phase reports do not interleave.
-            const int jobs = options.verbose ? 1 : static_cast<int>(std::max<std::size_t>(
-                1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
             TetOutput whole = std::move(out);
             whole.bind();
             try {

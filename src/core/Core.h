@@ -58,6 +58,10 @@ struct CoreOptions {
     /// 1.5× slower than one run at 157 k triangles, 1.35× faster at 631 k, and 2.5 M completes where one
     /// run did not. 0: always in one run.
     std::size_t subdomainFaces = 100000;
+    /// With sizeMetric: the subdomains are cut from the PLC by planes (core/PlaneCuts.h), so that no
+    /// tetrahedralization of the whole is ever held (at 10 M triangles it would not fit in 24 GiB); if
+    /// that fails, from one unrefined run over the whole as above. false: always the latter.
+    bool planeCuts = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 

@@ -12,9 +12,59 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <poll.h>
 
 namespace eiko {
+
+namespace {
+
+using OpenFaces = std::unordered_map<TriKey, std::int64_t, TriKeyHash>; // face -> 4 * tet + corner
+
+/// Appends the tets of the piece output `r` with keep[t] == 1 to `all`: r's points v < global.size()
+/// are global[v], the others (Steiner points, seeds) are appended when a kept tet first uses them.
+/// A face without a neighbour in r waits in `open` for the piece on its other side (PLC faces stay).
+void appendPiece(TetOutput& all, OpenFaces& open, const TetOutput& r, const std::vector<std::int8_t>& keep,
+                 const std::vector<std::int32_t>& global)
+{
+    const int nLocal = static_cast<int>(global.size());
+    std::vector<std::int32_t> toGlobal(r.numberofpoints, -1);
+    for (int v = 0; v < nLocal; ++v) toGlobal[v] = global[v];
+    auto id = [&](int v) {
+        if (toGlobal[v] < 0) {
+            toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
+            all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
+        }
+        return toGlobal[v];
+    };
+    std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
+    std::int64_t next = static_cast<std::int64_t>(all.tets.size() / 4);
+    for (int t = 0; t < r.numberoftetrahedra; ++t)
+        if (keep[t] == 1) tetId[t] = static_cast<std::int32_t>(next++);
+    for (int t = 0; t < r.numberoftetrahedra; ++t) {
+        if (tetId[t] < 0) continue;
+        const int* v = r.tetrahedronlist + 4 * t;
+        for (int j = 0; j < 4; ++j) all.tets.push_back(id(v[j]));
+        for (int j = 0; j < 4; ++j) {
+            const int u = r.neighborlist[4 * t + j];
+            const std::int32_t nb = u >= 0 && u < r.numberoftetrahedra ? tetId[u] : -1;
+            all.neighbors.push_back(nb);
+            if (nb >= 0) continue;
+            std::int32_t f[3], k = 0;
+            for (int i = 0; i < 4; ++i)
+                if (i != j) f[k++] = toGlobal[v[i]];
+            const TriKey key = triKey(f[0], f[1], f[2]);
+            auto it = open.find(key);
+            if (it == open.end()) { // a PLC face, or the first side of an interface
+                open.emplace(key, 4 * static_cast<std::int64_t>(tetId[t]) + j);
+            } else {
+                all.neighbors.back() = static_cast<int>(it->second / 4);
+                all.neighbors[it->second] = tetId[t];
+                open.erase(it);
+            }
+        }
+    }
+}
+
+} // namespace
 
 TetSet toTetSet(const TetOutput& out, const std::vector<std::int8_t>& side)
 {
@@ -88,50 +138,16 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
     all = TetOutput{};
     all.points.reserve(3 * points.size());
     for (const Vec3& x : points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
-    std::unordered_map<TriKey, std::int64_t, TriKeyHash> open; // interface face -> 4 * tet + corner
-    // A pool of `jobs` TetGen children: the next piece starts as soon as one finishes (the pieces'
-    // times differ 20-fold: the refinement is slow where kept walls face each other across a narrow
-    // gap); outputs are merged in piece order, so the mesh does not depend on which finished first.
-    struct Slot {
-        int p;
-        TetgenJob job;
-    };
-    std::vector<Slot> slots;
+    OpenFaces open;
+    // A pool of `jobs` TetGen children; outputs are merged in piece order, so the mesh does not depend
+    // on which finished first.
     std::vector<Piece> pieces(parts);
-    std::vector<TetOutput> finished(parts);
-    std::vector<char> isFinished(parts, 0);
-    int nextStart = 0;
-    auto launch = [&]() {
-        while (static_cast<int>(slots.size()) < jobs && nextStart < parts) {
-            const int p = nextStart++;
-            if (!refine[p]) continue; // copied as it is, below
-            pieces[p] = makePiece(p);
-            if (members[p].empty()) {
-                isFinished[p] = 1; // nothing to mesh: an empty output
-                continue;
-            }
-            tetgenio in;
-            fill(pieces[p], points, in);
-            slots.push_back({p, startTetgen(switches, in)}); // the child has its copy: `in` can go
-        }
-    };
-    auto waitAny = [&]() -> std::size_t { // the slot whose child is done (it writes only at the end)
-        std::vector<pollfd> fds(slots.size());
-        for (std::size_t i = 0; i < slots.size(); ++i) {
-            if (slots[i].job.pid < 0) return i; // ran in process
-            fds[i] = {slots[i].job.fd, POLLIN, 0};
-        }
-        while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
-        }
-        for (std::size_t i = 0; i < fds.size(); ++i)
-            if (fds[i].revents) return i;
-        return 0;
-    };
-    auto abandon = [&]() {
-        for (Slot& sl : slots) finishTetgen(sl.job);
-        slots.clear();
-    };
-    launch();
+    TetgenPool pool(parts, jobs, switches, [&](int p, tetgenio& in) {
+        if (!refine[p] || members[p].empty()) return false; // copied as it is, below / nothing to mesh
+        pieces[p] = makePiece(p);
+        fill(pieces[p], points, in);
+        return true;
+    });
     std::vector<std::int32_t> copiedId(refine.size() == static_cast<std::size_t>(parts) &&
                                                std::find(refine.begin(), refine.end(), 0) != refine.end()
                                            ? tets.size()
@@ -164,18 +180,10 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
             }
             continue;
         }
-        while (!isFinished[p]) {
-            const std::size_t k = waitAny();
-            Slot sl = std::move(slots[k]);
-            slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
-            finished[sl.p] = finishTetgen(sl.job);
-            isFinished[sl.p] = 1;
-            launch();
-        }
+        TetOutput r = pool.take(p);
         if (members[p].empty()) continue;
         {
             const Piece& pc = pieces[p];
-            TetOutput r = std::move(finished[p]);
             if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
                 // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
                 tetgenio in;
@@ -187,7 +195,6 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
                 for (int k = 0; k < 3; ++k)
                     if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
             if (r.status != 0) {
-                abandon();
                 logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
                 return r.status;
             }
@@ -200,43 +207,7 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
                         std::to_string(r.numberofpoints - nLocal) + " Steiner points, box " + formatPoint(lo) + " – " + formatPoint(hi));
             }
             const std::vector<std::int8_t> keep = fluidSide(r, pc.tris, nLocal, where);
-            std::vector<std::int32_t> toGlobal(r.numberofpoints);
-            for (int v = 0; v < r.numberofpoints; ++v) {
-                if (v < nLocal) {
-                    toGlobal[v] = pc.global[v];
-                    continue;
-                }
-                toGlobal[v] = static_cast<std::int32_t>(all.points.size() / 3);
-                all.points.insert(all.points.end(), r.pointlist + 3 * v, r.pointlist + 3 * v + 3);
-            }
-            std::vector<std::int32_t> tetId(r.numberoftetrahedra, -1);
-            const std::int64_t base = static_cast<std::int64_t>(all.tets.size() / 4);
-            std::int64_t next = base;
-            for (int t = 0; t < r.numberoftetrahedra; ++t)
-                if (keep[t] == 1) tetId[t] = static_cast<std::int32_t>(next++);
-            for (int t = 0; t < r.numberoftetrahedra; ++t) {
-                if (tetId[t] < 0) continue;
-                const int* v = r.tetrahedronlist + 4 * t;
-                for (int j = 0; j < 4; ++j) all.tets.push_back(toGlobal[v[j]]);
-                for (int j = 0; j < 4; ++j) {
-                    const int u = r.neighborlist[4 * t + j];
-                    const std::int32_t nb = u >= 0 && u < r.numberoftetrahedra ? tetId[u] : -1;
-                    all.neighbors.push_back(nb);
-                    if (nb >= 0) continue;
-                    std::int32_t f[3], k = 0;
-                    for (int i = 0; i < 4; ++i)
-                        if (i != j) f[k++] = toGlobal[v[i]];
-                    const TriKey key = triKey(f[0], f[1], f[2]);
-                    auto it = open.find(key);
-                    if (it == open.end()) { // a PLC face, or the first side of an interface
-                        open.emplace(key, 4 * static_cast<std::int64_t>(tetId[t]) + j);
-                    } else {
-                        all.neighbors.back() = static_cast<int>(it->second / 4);
-                        all.neighbors[it->second] = tetId[t];
-                        open.erase(it);
-                    }
-                }
-            }
+            appendPiece(all, open, r, keep, pc.global);
         }
         pieces[p] = Piece{};
     }
@@ -255,40 +226,11 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
     return 0;
 }
 
-TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
-                             const std::string& switches, int parts, int jobs, const std::string& where,
-                             bool verbose)
+TetOutput refineAroundInterfaces(TetOutput all, const std::vector<char>& onInterface, const std::string& switches,
+                                 int jobs, const std::string& where, bool verbose)
 {
-    Stopwatch watch;
-    TetSet set = toTetSet(whole, fluidSide(whole, tris, numPlcPoints, where));
-    PartitionReport pr;
-    const std::vector<std::int32_t> part = partitionTets(set.points, set.tets, set.nbs, parts, kInterfaceRadiusEdge, 6, &pr);
-    std::ostringstream msg;
-    msg << "core fill: " << parts << " subdomains of " << set.tets.size() << " unrefined tets, " << pr.interfaceFaces
-        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge " << kInterfaceRadiusEdge
-        << ", " << pr.moved << " tets moved)";
-    logInfo(msg.str());
-    std::vector<char> onInterface(set.points.size(), 0);
-    for (std::size_t t = 0; t < set.tets.size(); ++t)
-        for (int j = 0; j < 4; ++j) {
-            const std::int32_t u = set.nbs[t][j];
-            if (u < 0 || part[u] == part[t]) continue;
-            for (int i = 0; i < 4; ++i)
-                if (i != j) onInterface[set.tets[t][i]] = 1;
-        }
-    TetOutput all;
-    if (const int status = refinePieces(set, part, parts, std::vector<char>(parts, 1), switches, jobs, where, verbose, all)) {
-        TetOutput failed;
-        failed.status = status;
-        return failed;
-    }
-    logInfo("core fill: " + std::to_string(parts) + " subdomains refined: " + std::to_string(all.numberoftetrahedra) +
-            " tets, " + std::to_string(all.numberofpoints - set.points.size()) + " Steiner points (" +
-            std::to_string(watch.seconds()) + " s)");
-
-    // Once more around the bad tets at the interfaces.
     Stopwatch again;
-    set = toTetSet(all, {});
+    TetSet set = toTetSet(all, {});
     std::vector<std::int32_t> secondPart(set.tets.size(), 1);
     std::vector<std::int32_t> frontier;
     for (std::size_t t = 0; t < set.tets.size(); ++t) {
@@ -326,5 +268,138 @@ TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tri
     return fixed;
 }
 
+TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
+                             const std::string& switches, int parts, int jobs, const std::string& where,
+                             bool verbose)
+{
+    Stopwatch watch;
+    TetSet set = toTetSet(whole, fluidSide(whole, tris, numPlcPoints, where));
+    PartitionReport pr;
+    const std::vector<std::int32_t> part = partitionTets(set.points, set.tets, set.nbs, parts, kInterfaceRadiusEdge, 6, &pr);
+    std::ostringstream msg;
+    msg << "core fill: " << parts << " subdomains of " << set.tets.size() << " unrefined tets, " << pr.interfaceFaces
+        << " interface faces (" << pr.badBefore << " → " << pr.badAfter << " past radius-edge " << kInterfaceRadiusEdge
+        << ", " << pr.moved << " tets moved)";
+    logInfo(msg.str());
+    std::vector<char> onInterface(set.points.size(), 0);
+    for (std::size_t t = 0; t < set.tets.size(); ++t)
+        for (int j = 0; j < 4; ++j) {
+            const std::int32_t u = set.nbs[t][j];
+            if (u < 0 || part[u] == part[t]) continue;
+            for (int i = 0; i < 4; ++i)
+                if (i != j) onInterface[set.tets[t][i]] = 1;
+        }
+    TetOutput all;
+    if (const int status = refinePieces(set, part, parts, std::vector<char>(parts, 1), switches, jobs, where, verbose, all)) {
+        TetOutput failed;
+        failed.status = status;
+        return failed;
+    }
+    logInfo("core fill: " + std::to_string(parts) + " subdomains refined: " + std::to_string(all.numberoftetrahedra) +
+            " tets, " + std::to_string(all.numberofpoints - set.points.size()) + " Steiner points (" +
+            std::to_string(watch.seconds()) + " s)");
+
+    return refineAroundInterfaces(std::move(all), onInterface, switches, jobs, where, verbose);
+}
+
+
+} // namespace eiko
+
+namespace eiko {
+
+TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, const std::vector<Vec3>& seeds,
+                            const std::vector<double>& seedSize, const std::string& switches, int jobs,
+                            const std::string& where, bool verbose)
+{
+    Stopwatch watch;
+    const int parts = static_cast<int>(pieces.tris.size());
+    std::vector<std::vector<std::int32_t>> pieceSeeds(parts);
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+        const std::int32_t p = pieces.pieceOf(seeds[i], 0.7 * seedSize[i]);
+        if (p >= 0) pieceSeeds[p].push_back(static_cast<std::int32_t>(i));
+    }
+    struct Piece {
+        std::vector<std::int32_t> global; // local -> pieces.points id
+        std::vector<Tri> tris;            // local ids
+    };
+    std::vector<Piece> local(parts);
+    auto makePiece = [&](int p) {
+        Piece pc;
+        std::unordered_map<std::int32_t, std::int32_t> id;
+        for (const Tri& t : pieces.tris[p]) {
+            Tri l;
+            for (int k = 0; k < 3; ++k) {
+                auto it = id.emplace(t[k], static_cast<std::int32_t>(pc.global.size()));
+                if (it.second) pc.global.push_back(t[k]);
+                l[k] = it.first->second;
+            }
+            pc.tris.push_back(l);
+        }
+        return pc;
+    };
+    auto fill = [&](int p, tetgenio& in) {
+        const Piece& pc = local[p];
+        const std::size_t n = pc.global.size() + pieceSeeds[p].size();
+        in.firstnumber = 0;
+        in.numberofpoints = static_cast<int>(n);
+        in.pointlist = new REAL[3 * n];
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3& x = i < pc.global.size() ? pieces.points[pc.global[i]] : seeds[pieceSeeds[p][i - pc.global.size()]];
+            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = x[k];
+        }
+        setTriangleFacets(in, pc.tris);
+    };
+    TetgenPool pool(parts, jobs, switches, [&](int p, tetgenio& in) {
+        local[p] = makePiece(p);
+        fill(p, in);
+        return true;
+    });
+    TetOutput all;
+    all.points.reserve(3 * pieces.points.size());
+    for (const Vec3& x : pieces.points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
+    OpenFaces open;
+    for (int p = 0; p < parts; ++p) {
+        TetOutput r = pool.take(p);
+        const Piece& pc = local[p];
+        if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) { // as for the whole PLC
+            tetgenio in;
+            fill(p, in);
+            r = runTetgen(switches + "T1e-15", in);
+        }
+        const int nLocal = static_cast<int>(pc.global.size());
+        if (r.status == 0 && r.numberofpoints < nLocal) r.status = 2;
+        for (int v = 0; r.status == 0 && v < nLocal; ++v)
+            for (int k = 0; k < 3; ++k)
+                if (r.pointlist[3 * v + k] != pieces.points[pc.global[v]][k]) r.status = 2; // moved an input point
+        if (r.status != 0) {
+            logInfo("core fill: plane-cut piece " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
+            TetOutput failed;
+            failed.status = r.status;
+            return failed;
+        }
+        if (verbose)
+            logInfo("core fill: plane-cut piece " + std::to_string(p) + ": " + std::to_string(pc.tris.size()) +
+                    " boundary triangles, " + std::to_string(pieceSeeds[p].size()) + " seeds, " +
+                    std::to_string(r.numberoftetrahedra) + " tets");
+        appendPiece(all, open, r, fluidSide(r, pc.tris, nLocal, where), pc.global);
+        local[p] = Piece{};
+    }
+    // Every cap face found its other side and every PLC face is there once.
+    if (open.size() != numPlcTris) {
+        logInfo("core fill: the plane-cut pieces leave " + std::to_string(open.size()) + " open faces for " +
+                std::to_string(numPlcTris) + " on the boundary");
+        TetOutput failed;
+        failed.status = 2;
+        return failed;
+    }
+    all.status = 0;
+    all.bind();
+    logInfo("core fill: " + std::to_string(parts) + " plane-cut pieces meshed: " + std::to_string(all.numberoftetrahedra) +
+            " tets (" + std::to_string(watch.seconds()) + " s)");
+    std::vector<char> onInterface(pieces.points.size(), 0);
+    for (const Tri& t : pieces.caps)
+        for (const std::int32_t g : t) onInterface[g] = 1;
+    return refineAroundInterfaces(std::move(all), onInterface, switches, jobs, where, verbose);
+}
 
 } // namespace eiko

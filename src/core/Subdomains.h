@@ -7,6 +7,7 @@
 // time, so that the pieces conform; core/Partition.h chooses them.
 #pragma once
 
+#include "core/PlaneCuts.h"
 #include "core/TetgenRun.h"
 #include "surface/Surface.h"
 
@@ -52,5 +53,22 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
 TetOutput refineBySubdomains(const TetOutput& whole, const std::vector<Tri>& tris, int numPlcPoints,
                              const std::string& switches, int parts, int jobs, const std::string& where,
                              bool verbose);
+
+/// The tets of `all` past checkMesh's aspect ratio 100 with a corner where onInterface[] is set, three
+/// rings of neighbours around each, refined once more as one piece (no interface crosses it): the
+/// interfaces' faces were kept by both sides' runs, which leaves bad tets next to some of them. Returns
+/// the result, or `all` when there is nothing to do or that run fails.
+TetOutput refineAroundInterfaces(TetOutput all, const std::vector<char>& onInterface, const std::string& switches,
+                                 int jobs, const std::string& where, bool verbose);
+
+/// Issue #7, the core by plane cuts (core/PlaneCuts.h): each piece of `pieces` (closed, facing out of
+/// itself) meshed by its own TetGen run with `switches` (-Y keeps the caps both sides share), `jobs` at a
+/// time, with the seeds that lie in it (clear of the cut planes by 0.7 of their size); the union, then
+/// refineAroundInterfaces around the caps. No tetrahedralization of the whole is ever held. Points of
+/// the result: pieces.points, then the seeds and Steiner points the pieces use. `numPlcTris`: the
+/// triangles of the uncut PLC (the faces the union must leave open). status ≠ 0 when a piece failed.
+TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, const std::vector<Vec3>& seeds,
+                            const std::vector<double>& seedSize, const std::string& switches, int jobs,
+                            const std::string& where, bool verbose);
 
 } // namespace eiko

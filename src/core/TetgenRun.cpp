@@ -11,6 +11,7 @@
 #include <iostream>
 #include <unordered_map>
 
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -193,6 +194,61 @@ TetOutput finishTetgen(TetgenJob& job)
         r = TetOutput{};
         r.status = 2;
     }
+    r.bind();
+    return r;
+}
+
+TetgenPool::TetgenPool(int tasks, int jobs, std::string switches, std::function<bool(int, tetgenio&)> prepare)
+    : done_(tasks), isDone_(tasks, 0), jobs_(std::max(1, jobs)), switches_(std::move(switches)), prepare_(std::move(prepare))
+{
+    launch();
+}
+
+TetgenPool::~TetgenPool()
+{
+    for (Slot& sl : slots_) finishTetgen(sl.job);
+}
+
+void TetgenPool::launch()
+{
+    while (static_cast<int>(slots_.size()) < jobs_ && next_ < static_cast<int>(done_.size())) {
+        const int p = next_++;
+        tetgenio in;
+        if (!prepare_(p, in)) {
+            isDone_[p] = 1; // nothing to mesh: an empty output
+            continue;
+        }
+        slots_.push_back({p, startTetgen(switches_, in)}); // the child has its copy: `in` can go
+    }
+}
+
+TetOutput TetgenPool::take(int task)
+{
+    while (!isDone_[task]) {
+        // The slot whose child is done (it writes only at the end).
+        std::size_t k = 0;
+        std::vector<pollfd> fds(slots_.size());
+        bool inProcess = false;
+        for (std::size_t i = 0; i < slots_.size() && !inProcess; ++i) {
+            if (slots_[i].job.pid < 0) k = i, inProcess = true; // ran in process
+            fds[i] = {slots_[i].job.fd, POLLIN, 0};
+        }
+        if (!inProcess) {
+            while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
+            }
+            for (std::size_t i = 0; i < fds.size(); ++i)
+                if (fds[i].revents) {
+                    k = i;
+                    break;
+                }
+        }
+        Slot sl = std::move(slots_[k]);
+        slots_.erase(slots_.begin() + static_cast<std::ptrdiff_t>(k));
+        done_[sl.task] = finishTetgen(sl.job);
+        isDone_[sl.task] = 1;
+        launch();
+    }
+    TetOutput r = std::move(done_[task]);
     r.bind();
     return r;
 }

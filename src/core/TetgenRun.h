@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,33 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
 TetOutput finishTetgen(TetgenJob& job);
 /// startTetgen + finishTetgen.
 TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
+
+/// Up to `jobs` TetGen children at once over tasks 0..tasks-1 (the core by subdomains): take(p) waits,
+/// starting the next tasks as children finish (the pieces' times differ 20-fold), so the caller can
+/// consume the outputs in task order while the pool stays full. `prepare(p, in)` fills TetGen's input
+/// for task p, or returns false for a task with nothing to run (take() then gives an empty status-0
+/// output). The destructor waits for children still running.
+class TetgenPool {
+public:
+    TetgenPool(int tasks, int jobs, std::string switches, std::function<bool(int, tetgenio&)> prepare);
+    ~TetgenPool();
+    TetgenPool(const TetgenPool&) = delete;
+    TetgenPool& operator=(const TetgenPool&) = delete;
+    TetOutput take(int task);
+
+private:
+    void launch();
+    struct Slot {
+        int task;
+        TetgenJob job;
+    };
+    std::vector<Slot> slots_;
+    std::vector<TetOutput> done_;
+    std::vector<char> isDone_;
+    int next_ = 0, jobs_;
+    std::string switches_;
+    std::function<bool(int, tetgenio&)> prepare_;
+};
 
 using Tri = std::array<std::int32_t, 3>;
 

@@ -30,7 +30,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         if (wanted || has("inward-shells")) {
             const std::size_t flipped = fixOrientation(s);
             if (wanted) logInfo(path + ": --fix-orientation flipped " + std::to_string(flipped) + " faces");
-            else logWarning(path + ": flipped " + std::to_string(flipped) + " faces of inward-oriented shells");
+            else logWarning(path + ": flipped " + std::to_string(flipped) + " faces of shells oriented against their nesting (a body's normals point out of it, a cavity's into it)");
         }
     }
     if (options.flipCaps) {

@@ -71,6 +71,29 @@ public:
         return false;
     }
 
+    /// Calls fn(primitive) for every primitive whose box overlaps `q`; stops early when fn returns true
+    /// (and then returns true).
+    template <class Fn>
+    bool anyOverlapping(const AabbBox& q, const Fn& fn) const
+    {
+        if (nodes.empty()) return false;
+        std::int32_t stack[128];
+        int top = 0;
+        stack[top++] = 0;
+        while (top) {
+            const Node& n = nodes[stack[--top]];
+            if (!n.box.overlaps(q)) continue;
+            if (n.left < 0) {
+                for (std::int32_t i = n.begin; i < n.end; ++i)
+                    if (boxes_[order[i]].overlaps(q) && fn(order[i])) return true;
+                continue;
+            }
+            if (top + 2 > 128) return false; // cannot happen for a median split
+            stack[top++] = n.left, stack[top++] = n.right;
+        }
+        return false;
+    }
+
     std::vector<Node> nodes; ///< nodes[0] is the root (when not empty)
     std::vector<std::int32_t> order;
 

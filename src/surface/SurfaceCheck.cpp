@@ -223,12 +223,12 @@ std::string SurfaceProblem::message() const
     if (p.kind == "non-manifold-vertices") return n + " non-manifold vertices (surface pinched at a point)";
     if (p.kind == "inconsistent-orientation") return n + " edges where neighbouring faces disagree in orientation";
     if (p.kind == "inside-out") return "the surface is inside out: its normals point into the solid (negative enclosed volume)";
-    if (p.kind == "inward-shells") return n + " shell(s) oriented inward while the others point outward";
+    if (p.kind == "inward-shells") return n + " shell(s) oriented against their nesting (a body's normals must point out of it, a cavity's into it)";
     if (p.kind == "self-intersections") return n + " pairs of faces intersect each other";
     if (p.kind == "sliver-triangles")
         return n + " sliver triangles (longest edge over " + std::to_string(static_cast<int>(kSliverAspect)) +
                " x their altitude): the cells on them will fail solvers' aspect-ratio checks";
-    if (p.kind == "several-shells") return "the surface has " + n + " separate shells (each is meshed as its own body)";
+    if (p.kind == "several-shells") return "the surface has " + n + " separate shells (a shell inside another bounds a cavity, the others are separate bodies)";
     return n + " " + p.kind;
 }
 
@@ -508,7 +508,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         if (inward.count) r.problems.push_back(inward);
     }
     if (t.shells > 1) {
-        SurfaceProblem p = problem("several-shells", t.shells, false, "fine if intended (several bodies); otherwise remove the stray pieces");
+        SurfaceProblem p = problem("several-shells", t.shells, false, "fine if intended (several bodies, cavities); otherwise remove the stray pieces");
         std::vector<std::size_t> faces(t.shells, 0);
         for (std::int32_t sh : t.shellOf) ++faces[sh];
         for (std::size_t i = 0; i < t.shells && p.where.size() < kMaxWhere; ++i)

@@ -291,9 +291,12 @@ TEST(CoreSubdomains, PiecesConformAndKeepTheSurface)
 {
     const Surface s = test::icosphere(4); // 5120 triangles
     const double h = meanEdge(s);
+    for (const bool cuts : {true, false}) { // pieces cut by planes, or from one unrefined run
+    SCOPED_TRACE(cuts ? "plane cuts" : "one unrefined run");
     CoreOptions o;
     o.maxSize = 6 * h;
     o.subdomainFaces = 1000; // over 4 x 1000 triangles: 6 pieces
+    o.planeCuts = cuts;
     const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
     EXPECT_EQ(sortedFaces(m.boundaryFaces), sortedFaces(s.faces));
     MeshCheckOptions co;
@@ -306,6 +309,7 @@ TEST(CoreSubdomains, PiecesConformAndKeepTheSurface)
     double vol = 0;
     for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
     EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * s.signedVolume());
+    }
 }
 
 TEST(CoreSubdomains, ExternalFlowByPieces)
