@@ -487,8 +487,9 @@ void registerMesh(CLI::App& app)
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
                   "a lattice at the graded size first");
     cmd->add_option("--core-subdomain-faces", a->subdomainFaces,
-                    "refine a core of more than 4 N surface triangles in subdomains of about N, two TetGen runs at "
-                    "a time (large surfaces: TetGen's refinement slows down as the mesh grows); 0: one run")
+                    "mesh a core of more than 4 N surface triangles in subdomains of about N cut by planes, two TetGen "
+                    "runs at a time (large surfaces: TetGen's refinement slows down and its memory grows with the "
+                    "mesh); 0: one run")
         ->capture_default_str();
     cmd->add_flag("--verbose-core", a->verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);

@@ -2,9 +2,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 //
 // TetGen's quality refinement costs more per point where kept walls face each other across a gap,
-// and more as the mesh grows (benchmarks/scale_NOTES.md): a large core is refined in pieces of one
-// unrefined tetrahedralization, each by its own TetGen run with its interfaces kept (-Y), two at a
-// time, so that the pieces conform; core/Partition.h chooses them.
+// and more as the mesh grows (benchmarks/scale_NOTES.md), and one run over a 10 M-triangle core does not
+// fit in memory: a large core is meshed in pieces, each by its own TetGen run with its interfaces kept
+// (-Y), two at a time, so that the pieces conform. The pieces are cut from the PLC by planes
+// (core/PlaneCuts.h, refineByPlaneCuts) or, as the fallback, taken from one unrefined tetrahedralization
+// of the whole (core/Partition.h, refineBySubdomains).
 #pragma once
 
 #include "core/PlaneCuts.h"
