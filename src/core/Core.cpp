@@ -380,7 +380,7 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         m << "core fill: the core cut by planes into " << pieces.tris.size() << " pieces (" << pieces.caps.size()
           << " cap triangles, " << pieces.points.size() - pts.size() << " cap points; " << pieces.refusedCuts
           << " cut positions refused, " << pieces.uncut << " pieces left uncut; " << cutting.seconds() << " s)";
-        if (pieces.refusedCuts) m << "; last refusal: " << pieces.lastRefusal;
+        for (const auto& [why, n] : pieces.refusals) m << "; " << n << " x " << why;
         logInfo(m.str());
         if (pieces.tris.size() > 1) {
             try {

@@ -447,7 +447,7 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
             std::vector<Tri> L, R, cap;
             if (const char* why = cutOnce(out.points, out.capSize, job.S, a, c, field, L, R, cap)) {
                 ++out.refusedCuts;
-                out.lastRefusal = why;
+                ++out.refusals[why];
                 continue;
             }
             out.caps.insert(out.caps.end(), cap.begin(), cap.end());

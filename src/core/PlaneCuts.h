@@ -19,6 +19,7 @@
 #include "core/TetgenRun.h"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,7 @@ struct PlcPieces {
     std::vector<Node> tree;
     int refusedCuts = 0; ///< cut positions tried and refused
     int uncut = 0;       ///< pieces left bigger because no position cut them
-    std::string lastRefusal; ///< why the last refused cut was
+    std::map<std::string, int> refusals; ///< why cuts were refused: count per reason
     /// The piece of x by the cut planes, −1 if x lies within `clearance` of a plane on its way there.
     std::int32_t pieceOf(const Vec3& x, double clearance) const;
 };

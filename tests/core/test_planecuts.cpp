@@ -93,7 +93,7 @@ TEST(PlaneCuts, SphereIntoFourClosedPieces)
 {
     const Plc plc = plcOf(icosphere(4)); // 5120 triangles
     const PlcPieces pieces = cutPlc(plc.pts, plc.tris, 4, fieldOf(plc, 0.3));
-    EXPECT_EQ(pieces.tris.size(), 4u) << pieces.lastRefusal;
+    EXPECT_EQ(pieces.tris.size(), 4u) << pieces.refusedCuts << " refused";
     EXPECT_GT(pieces.caps.size(), 0u);
     EXPECT_GT(pieces.points.size(), plc.pts.size()); // the caps have interior points
     EXPECT_EQ(pieces.capSize.size(), pieces.points.size() - plc.pts.size());
@@ -117,7 +117,7 @@ TEST(PlaneCuts, SectionsWithHolesAndSeveralLoops)
     plc = plcOf(icosphere(3, 0.6, Vec3(-0.8, 0.1, 0.05)), true, plc);
     plc = plcOf(icosphere(3, 0.6, Vec3(0.9, -0.05, 0.1)), true, plc);
     const PlcPieces pieces = cutPlc(plc.pts, plc.tris, 4, fieldOf(plc, 0.8));
-    EXPECT_GE(pieces.tris.size(), 3u) << pieces.lastRefusal;
+    EXPECT_GE(pieces.tris.size(), 3u) << pieces.refusedCuts << " refused";
     expectValidPieces(plc, pieces);
 }
 
@@ -126,7 +126,7 @@ TEST(PlaneCuts, PiecesMeshedOnTheirOwnConform)
     const Plc plc = plcOf(icosphere(3)); // 1280 triangles
     const GradedSizeField field = fieldOf(plc, 0.3);
     const PlcPieces pieces = cutPlc(plc.pts, plc.tris, 3, field);
-    ASSERT_EQ(pieces.tris.size(), 3u) << pieces.lastRefusal;
+    ASSERT_EQ(pieces.tris.size(), 3u) << pieces.refusedCuts << " refused";
     const TetOutput all = refineByPlaneCuts(pieces, plc.tris.size(), {}, {}, "pYq1.5/10a0.002nQ", 2, "sphere", false);
     ASSERT_EQ(all.status, 0);
     // Every face is shared by exactly two tets seen across each other's neighbour slots, or lies on the
