@@ -226,10 +226,20 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     timings.emplace_back("core", sw.seconds());
     timings.emplace_back("core (TetGen alone)", tetgenSeconds);
     logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
+    // The mesh has its own copies; only the stack's statistics are used below (issue #7: at 10 M
+    // triangles its geometry is GBs).
+    stack.points = {};
+    stack.cells = HybridMesh{};
+    stack.core = Surface{};
+    stack.corePointId = {};
+    stack.coreFaceIsBoundary = {};
+    stack.boundaryFaces = {};
+    stack.boundaryPatch = {};
+    stack.nodeThicknessRatio = {};
 
     // 6. Quality.
     sw.reset();
-    const std::vector<CellQuality> q = cellQuality(mesh);
+    std::vector<CellQuality> q = cellQuality(mesh);
     const QualityReport qr = summarizeQuality(mesh, q);
     timings.emplace_back("quality", sw.seconds());
 
@@ -275,6 +285,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         ar[c] = q[c].aspectRatio;
         vol[c] = q[c].volume;
     }
+    q = {}; // 40 B per cell, no longer needed once copied (issue #7)
     writeMesh(mesh, a.output, a.format, {{"layer", layer}, {"NES", nes}, {"aspect_ratio", ar}, {"volume", vol}});
     timings.emplace_back("write", sw.seconds());
     logInfo("wrote " + a.output);
