@@ -5,7 +5,7 @@
 # (and reading the .cgns that `eikomesh mesh` wrote).
 #
 #   mesh_tools.py MODE --eikomesh BIN --core-fill BIN --data DIR --work DIR
-#   MODE: foam-core | foam-layers | foam-external | foam-gmsh | meshio | gmsh | check-cli
+#   MODE: foam-core | foam-layers | foam-external | foam-gmsh | foam-cad | meshio | gmsh | check-cli
 #
 # Exit 0 pass, 1 fail, 77 skip (a tool or the sample data is missing; a failure when CI=true).
 # SPDX-License-Identifier: AGPL-3.0-or-later
@@ -342,6 +342,39 @@ def check_cli(args):
     return ok
 
 
+CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file has
+    "tpipe": ("Cylinder(1) = {-2,0,0, 4,0,0, 0.5};\nCylinder(2) = {0,0,0, 0,2,0, 0.3};\n"
+              "BooleanUnion{ Volume{1}; Delete; }{ Volume{2}; Delete; }\n", 0.15, []),  # concave junction
+    "annulus": ("Sphere(1) = {0,0,0, 1};\nSphere(2) = {0,0,0, 0.5};\n"
+                "BooleanDifference{ Volume{1}; Delete; }{ Volume{2}; Delete; }\n", 0.12, []),  # a cavity
+    "spheres": ("Sphere(1) = {0,0,0, 0.5};\nSphere(2) = {1.02,0,0, 0.5};\n", 0.08,
+                ["--farfield", "box"]),  # two bodies across a gap of 2 % of their radius
+}
+
+
+def foam_cad(args):
+    """Shapes built by gmsh (OpenCASCADE) here, meshed with the defaults: checkMesh and eikomesh check.
+    gmsh's STL orients each CAD face on its own, so --fix-orientation; a shell inside another is a cavity."""
+    gmsh = shutil.which("gmsh")
+    if gmsh is None:
+        skip("gmsh not installed")
+    ok = True
+    for name, (geo, size, extra) in CAD.items():
+        g = os.path.join(args.work, name + ".geo")
+        stl = os.path.join(args.work, name + ".stl")
+        with open(g, "w") as o:
+            o.write('SetFactory("OpenCASCADE");\n' + geo + "Mesh.CharacteristicLengthMax = %g;\n" % size)
+        run([gmsh, "-2", g, "-format", "stl", "-o", stl])
+        case = os.path.join(args.work, "cad_" + name)
+        meshed = case + "_surface.stl"
+        j = mesh_json(args, stl, case, "--fix-orientation", "--write-surface", meshed, *extra)
+        ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + " (gmsh CAD) " + " ".join(extra))
+        p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
+        print("eikomesh check %s: exit %d" % (name, p.returncode))
+        ok &= p.returncode == 0
+    return ok
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("mode")
@@ -353,7 +386,7 @@ def main():
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
     modes = {"foam-core": foam_core, "foam-layers": foam_layers, "foam-external": foam_external,
-             "foam-gmsh": foam_gmsh, "meshio": meshio_check, "gmsh": gmsh_check, "check-cli": check_cli}
+             "foam-gmsh": foam_gmsh, "foam-cad": foam_cad, "meshio": meshio_check, "gmsh": gmsh_check, "check-cli": check_cli}
     ok = modes[args.mode](args)
     print("PASS" if ok else "FAIL")
     if ok:
