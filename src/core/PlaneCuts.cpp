@@ -248,7 +248,7 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
         if (!flip.empty()) return refuse("the cap crosses the surface");
         for (std::size_t t = 0; t < capTris.size(); ++t) crossings(capTris[t], static_cast<std::int64_t>(t));
         if (!bad) break;
-        if (!fixable) return refuse("the cap crosses itself");
+        if (!fixable) return refuse("the cap crosses the surface or itself next to the loop");
     }
     // Keep the interior points the cap uses, in order.
     {
