@@ -372,6 +372,18 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     // Verbose: one at a time, so that TetGen's phase reports do not interleave.
     const int jobs = options.verbose ? 1 : static_cast<int>(std::max<std::size_t>(
         1, std::min<std::size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
+    // A subdomain path whose pieces' output leaks or lacks neighbours (MeshingError) fails like a TetGen
+    // run, so that the next path is tried.
+    auto guarded = [](const auto& run) {
+        try {
+            return run();
+        } catch (const MeshingError& e) {
+            logInfo(std::string("core fill: ") + e.what());
+            TetOutput failed;
+            failed.status = 2;
+            return failed;
+        }
+    };
     if (parts > 1 && options.planeCuts && fieldPtr) {
         // No tetrahedralization of the whole: the PLC cut into closed pieces first (core/PlaneCuts.h).
         Stopwatch cutting;
@@ -383,13 +395,9 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         for (const auto& [why, n] : pieces.refusals) m << "; " << n << " x " << why;
         logInfo(m.str());
         if (pieces.tris.size() > 1) {
-            try {
-                out = refineByPlaneCuts(pieces, tris.size(), seeds, seedSize, ps.str(), jobs, where, options.verbose);
-            } catch (const MeshingError& e) { // a piece's output that leaks
-                logInfo(std::string("core fill: ") + e.what());
-                out = TetOutput{};
-                out.status = 2;
-            }
+            out = guarded([&] {
+                return refineByPlaneCuts(pieces, tris.size(), seeds, seedSize, ps.str(), jobs, where, options.verbose);
+            });
             split = out.status == 0;
             seededOut = split && !seeds.empty();
             if (!split) logInfo("core fill: by plane cuts failed (" + reason(out.status) + "); by subdomains of one unrefined run instead:");
@@ -404,14 +412,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         if (out.status == 0) {
             TetOutput whole = std::move(out);
             whole.bind();
-            try {
-                out = refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where,
-                                         options.verbose);
-            } catch (const MeshingError& e) { // a piece's output that leaks or lacks neighbours
-                logInfo(std::string("core fill: ") + e.what());
-                out = TetOutput{};
-                out.status = 2;
-            }
+            out = guarded([&] {
+                return refineBySubdomains(whole, tris, static_cast<int>(pts.size()), ps.str(), parts, jobs, where,
+                                          options.verbose);
+            });
         }
         split = out.status == 0;
         seededOut = split && !seeds.empty();

@@ -8,6 +8,7 @@
 #include "quality/CellGeometry.h"
 
 #include <algorithm>
+#include <functional>
 #include <cerrno>
 #include <sstream>
 #include <unordered_map>
@@ -62,6 +63,24 @@ void appendPiece(TetOutput& all, OpenFaces& open, const TetOutput& r, const std:
             }
         }
     }
+}
+
+/// A piece's TetGen output made usable: a run that failed on TetGen's coplanarity tolerance is repeated
+/// with one near round-off (as for the whole PLC, core/Core.cpp), and status 2 when the run dropped or
+/// moved one of the piece's input points (points[global[v]] for its first global.size() points).
+void retryAndVerify(TetOutput& r, const std::string& switches, const std::function<void(tetgenio&)>& fill,
+                    const std::vector<Vec3>& points, const std::vector<std::int32_t>& global)
+{
+    if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
+        tetgenio in;
+        fill(in);
+        r = runTetgen(switches + "T1e-15", in);
+    }
+    const int nLocal = static_cast<int>(global.size());
+    if (r.status == 0 && r.numberofpoints < nLocal) r.status = 2;
+    for (int v = 0; r.status == 0 && v < nLocal; ++v)
+        for (int k = 0; k < 3; ++k)
+            if (r.pointlist[3 * v + k] != points[global[v]][k]) r.status = 2; // moved an input point
 }
 
 } // namespace
@@ -184,16 +203,7 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
         if (members[p].empty()) continue;
         {
             const Piece& pc = pieces[p];
-            if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
-                // TetGen's coplanarity tolerance on the unrefined tets' faces: as for the whole PLC
-                tetgenio in;
-                fill(pc, points, in);
-                r = runTetgen(switches + "T1e-15", in);
-            }
-            if (r.status == 0 && r.numberofpoints < static_cast<int>(pc.global.size())) r.status = 2;
-            for (std::size_t v = 0; r.status == 0 && v < pc.global.size(); ++v)
-                for (int k = 0; k < 3; ++k)
-                    if (r.pointlist[3 * v + k] != points[pc.global[v]][k]) r.status = 2; // moved an input point
+            retryAndVerify(r, switches, [&](tetgenio& in) { fill(pc, points, in); }, points, pc.global);
             if (r.status != 0) {
                 logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
                 return r.status;
@@ -361,16 +371,8 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
     for (int p = 0; p < parts; ++p) {
         TetOutput r = pool.take(p);
         const Piece& pc = local[p];
-        if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) { // as for the whole PLC
-            tetgenio in;
-            fill(p, in);
-            r = runTetgen(switches + "T1e-15", in);
-        }
+        retryAndVerify(r, switches, [&](tetgenio& in) { fill(p, in); }, pieces.points, pc.global);
         const int nLocal = static_cast<int>(pc.global.size());
-        if (r.status == 0 && r.numberofpoints < nLocal) r.status = 2;
-        for (int v = 0; r.status == 0 && v < nLocal; ++v)
-            for (int k = 0; k < 3; ++k)
-                if (r.pointlist[3 * v + k] != pieces.points[pc.global[v]][k]) r.status = 2; // moved an input point
         if (r.status != 0) {
             logInfo("core fill: plane-cut piece " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
             TetOutput failed;

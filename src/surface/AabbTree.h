@@ -51,24 +51,8 @@ public:
     template <class Fn>
     bool anyContaining(const Vec3& x, const Fn& fn) const
     {
-        if (nodes.empty()) return false;
-        std::int32_t stack[128];
-        int top = 0;
-        stack[top++] = 0;
-        while (top) {
-            const Node& n = nodes[stack[--top]];
-            if ((x.array() < n.box.lo.array()).any() || (x.array() > n.box.hi.array()).any()) continue;
-            if (n.left < 0) {
-                for (std::int32_t i = n.begin; i < n.end; ++i) {
-                    const AabbBox& b = boxes_[order[i]];
-                    if ((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all() && fn(order[i])) return true;
-                }
-                continue;
-            }
-            if (top + 2 > 128) return false; // cannot happen for a median split
-            stack[top++] = n.left, stack[top++] = n.right;
-        }
-        return false;
+        return visit([&](const AabbBox& b) { return (x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all(); },
+                     fn);
     }
 
     /// Calls fn(primitive) for every primitive whose box overlaps `q`; stops early when fn returns true
@@ -76,16 +60,28 @@ public:
     template <class Fn>
     bool anyOverlapping(const AabbBox& q, const Fn& fn) const
     {
+        return visit([&](const AabbBox& b) { return b.overlaps(q); }, fn);
+    }
+
+    std::vector<Node> nodes; ///< nodes[0] is the root (when not empty)
+    std::vector<std::int32_t> order;
+
+private:
+    /// fn(primitive) for every primitive whose box passes `hit`, descending only into nodes whose box
+    /// passes it; stops early when fn returns true.
+    template <class Hit, class Fn>
+    bool visit(const Hit& hit, const Fn& fn) const
+    {
         if (nodes.empty()) return false;
         std::int32_t stack[128];
         int top = 0;
         stack[top++] = 0;
         while (top) {
             const Node& n = nodes[stack[--top]];
-            if (!n.box.overlaps(q)) continue;
+            if (!hit(n.box)) continue;
             if (n.left < 0) {
                 for (std::int32_t i = n.begin; i < n.end; ++i)
-                    if (boxes_[order[i]].overlaps(q) && fn(order[i])) return true;
+                    if (hit(boxes_[order[i]]) && fn(order[i])) return true;
                 continue;
             }
             if (top + 2 > 128) return false; // cannot happen for a median split
@@ -94,10 +90,6 @@ public:
         return false;
     }
 
-    std::vector<Node> nodes; ///< nodes[0] is the root (when not empty)
-    std::vector<std::int32_t> order;
-
-private:
     std::int32_t build(std::int32_t b, std::int32_t e, const std::vector<Vec3>& centres)
     {
         Node n;

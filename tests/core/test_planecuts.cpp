@@ -5,6 +5,8 @@
 #include "core/Subdomains.h"
 #include "surface/Primitives.h"
 
+#include "TetChecks.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -131,40 +133,10 @@ TEST(PlaneCuts, PiecesMeshedOnTheirOwnConform)
     ASSERT_EQ(all.status, 0);
     // Every face is shared by exactly two tets seen across each other's neighbour slots, or lies on the
     // sphere, once: the pieces conform on the caps and keep the surface.
-    std::map<std::array<std::int32_t, 3>, int> uses;
-    double volume = 0;
-    for (int t = 0; t < all.numberoftetrahedra; ++t) {
-        const int* v = all.tetrahedronlist + 4 * t;
-        auto P = [&](int i) { return Vec3(all.pointlist[3 * v[i]], all.pointlist[3 * v[i] + 1], all.pointlist[3 * v[i] + 2]); };
-        const double vt = (P(1) - P(0)).dot((P(2) - P(0)).cross(P(3) - P(0))) / 6;
-        EXPECT_NE(vt, 0);
-        volume += std::abs(vt);
-        for (int j = 0; j < 4; ++j) {
-            std::array<std::int32_t, 3> f;
-            int k = 0;
-            for (int i = 0; i < 4; ++i)
-                if (i != j) f[k++] = v[i];
-            std::sort(f.begin(), f.end());
-            ++uses[f];
-            const int u = all.neighborlist[4 * t + j];
-            if (u < 0) continue;
-            const int* w = all.tetrahedronlist + 4 * u;
-            int shared = 0;
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) shared += w[a] == v[b];
-            EXPECT_EQ(shared, 3);
-        }
-    }
-    std::set<std::array<std::int32_t, 3>> boundary, sphere;
-    for (const auto& [f, n] : uses) {
-        ASSERT_LE(n, 2);
-        if (n == 1) boundary.insert(f);
-    }
-    for (const Tri& t : plc.tris) {
-        std::array<std::int32_t, 3> f = t;
-        std::sort(f.begin(), f.end());
-        sphere.insert(f);
-    }
-    EXPECT_EQ(boundary, sphere);
+    const TetWalk walk = walkTets(all);
+    std::set<std::array<std::int32_t, 3>> boundary;
+    onceUsedFaces(walk, boundary);
+    EXPECT_EQ(boundary, sortedTriangles(plc.tris));
+    const double volume = walk.volume;
     EXPECT_NEAR(volume, signedVolume(plc.pts, plc.tris), 1e-9 * signedVolume(plc.pts, plc.tris));
 }

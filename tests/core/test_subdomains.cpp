@@ -5,6 +5,7 @@
 #include "mesh/MeshFixtures.h"
 
 #include "SortedFaces.h"
+#include "TetChecks.h"
 
 #include <gtest/gtest.h>
 
@@ -67,8 +68,7 @@ TEST(Subdomains, RefinedPieceConformsToTheCopiedOne)
     EXPECT_GT(all.numberoftetrahedra, static_cast<int>(set.tets.size()));
     // Every face is shared by exactly two tets, seen by each across the other's neighbour slot, or lies
     // on the sphere (then exactly once): the refined piece conforms to the copied one.
-    std::map<std::array<std::int32_t, 3>, int> uses;
-    double volume = 0;
+    const TetWalk walk = walkTets(all);
     std::size_t copiedFound = 0;
     std::set<std::array<std::int32_t, 4>> copiedTets;
     for (std::size_t t = 0; t < set.tets.size(); ++t)
@@ -76,36 +76,11 @@ TEST(Subdomains, RefinedPieceConformsToTheCopiedOne)
     for (int t = 0; t < all.numberoftetrahedra; ++t) {
         const int* v = all.tetrahedronlist + 4 * t;
         copiedFound += copiedTets.count({v[0], v[1], v[2], v[3]});
-        auto P = [&](int i) { return Vec3(all.pointlist[3 * v[i]], all.pointlist[3 * v[i] + 1], all.pointlist[3 * v[i] + 2]); };
-        volume += std::abs((P(1) - P(0)).dot((P(2) - P(0)).cross(P(3) - P(0)))) / 6;
-        for (int j = 0; j < 4; ++j) {
-            std::array<std::int32_t, 3> f;
-            int k = 0;
-            for (int i = 0; i < 4; ++i)
-                if (i != j) f[k++] = v[i];
-            std::sort(f.begin(), f.end());
-            ++uses[f];
-            const int u = all.neighborlist[4 * t + j];
-            if (u < 0) continue;
-            const int* w = all.tetrahedronlist + 4 * u;
-            int shared = 0;
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) shared += w[a] == v[b];
-            EXPECT_EQ(shared, 3) << "tet " << t << " slot " << j;
-        }
     }
     EXPECT_EQ(copiedFound, copied); // the copied piece is unchanged
     std::set<std::array<std::int32_t, 3>> boundary;
-    for (const auto& [f, n] : uses) {
-        ASSERT_LE(n, 2);
-        if (n == 1) boundary.insert(f);
-    }
-    std::set<std::array<std::int32_t, 3>> sphere;
-    for (const auto& t : tris) {
-        std::array<std::int32_t, 3> f = t;
-        std::sort(f.begin(), f.end());
-        sphere.insert(f);
-    }
-    EXPECT_EQ(boundary, sphere); // no face left open at the interface
+    onceUsedFaces(walk, boundary);
+    EXPECT_EQ(boundary, sortedTriangles(tris)); // no face left open at the interface
+    const double volume = walk.volume;
     EXPECT_NEAR(volume, s.signedVolume(), 1e-9 * s.signedVolume());
 }
