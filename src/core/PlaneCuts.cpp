@@ -417,6 +417,13 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
         // first: a cap fails where the surface runs nearly parallel to it (its loop folds over).
         std::vector<std::pair<std::size_t, double>> candidates; // (near-tangent straddling triangles, c)
         std::vector<double> tried;
+        std::vector<std::pair<double, double>> tangentSpan; // x[a] range of each triangle facing along the axis
+        for (const Tri& t : job.S) {
+            const Vec3 &x = out.points[t[0]], &y = out.points[t[1]], &z = out.points[t[2]];
+            const Vec3 n = (y - x).cross(z - x);
+            if (std::abs(n[a]) > 0.9 * n.norm())
+                tangentSpan.emplace_back(std::min({x[a], y[a], z[a]}), std::max({x[a], y[a], z[a]}));
+        }
         for (int i = 0; i <= 12; ++i) {
             const double dq = (i % 2 ? 1 : -1) * 0.03 * ((i + 1) / 2);
             const double q = std::clamp(q0 + dq, 0.05, 0.95);
@@ -431,12 +438,7 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
             if (std::find(tried.begin(), tried.end(), c) != tried.end()) continue;
             tried.push_back(c);
             std::size_t tangent = 0;
-            for (const Tri& t : job.S) {
-                const Vec3 &x = out.points[t[0]], &y = out.points[t[1]], &z = out.points[t[2]];
-                if (std::min({x[a], y[a], z[a]}) > c || std::max({x[a], y[a], z[a]}) < c) continue;
-                const Vec3 n = (y - x).cross(z - x);
-                tangent += std::abs(n[a]) > 0.9 * n.norm();
-            }
+            for (const auto& span : tangentSpan) tangent += span.first <= c && span.second >= c;
             candidates.emplace_back(tangent, c);
         }
         std::stable_sort(candidates.begin(), candidates.end(),
