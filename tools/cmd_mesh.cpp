@@ -2,6 +2,7 @@
 // hybrid mesh -> quality -> writers (+ report). Every stage lives in src/; this file only wires them.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
+#include "common/Release.h"
 
 #include "core/Core.h"
 #include "field/DistanceField.h"
@@ -222,26 +223,22 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     co.verbose = a.verboseCore;
     logInfo("core: TetGen");
     double tetgenSeconds = 0;
-    HybridMesh mesh = buildHybridMesh(surface, stack, co, &tetgenSeconds);
+    HybridMesh mesh = buildHybridMesh(surface, std::move(stack), co, &tetgenSeconds);
     timings.emplace_back("core", sw.seconds());
     timings.emplace_back("core (TetGen alone)", tetgenSeconds);
     logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
-    // The mesh has its own copies; only the stack's statistics are used below (issue #7: at 10 M
+    // The mesh took the cells and points; only the stack's statistics are used below (issue #7: at 10 M
     // triangles its geometry is GBs).
-    stack.points = {};
-    stack.cells = HybridMesh{};
     stack.core = Surface{};
-    stack.corePointId = {};
-    stack.coreFaceIsBoundary = {};
-    stack.boundaryFaces = {};
-    stack.boundaryPatch = {};
-    stack.nodeThicknessRatio = {};
+    release(stack.points, stack.corePointId, stack.coreFaceIsBoundary, stack.boundaryFaces, stack.boundaryPatch,
+            stack.nodeThicknessRatio);
 
     // 6. Quality.
     sw.reset();
     std::vector<CellQuality> q = cellQuality(mesh);
     const QualityReport qr = summarizeQuality(mesh, q);
     timings.emplace_back("quality", sw.seconds());
+    logInfo("quality: " + std::to_string(q.size()) + " cells (" + fmt(sw.seconds(), 3) + " s)");
 
     std::size_t invalid = 0, needles = 0, worstNeedle = 0;
     for (std::size_t c = 0; c < q.size(); ++c) {
@@ -278,15 +275,19 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
 
     // 7. Write.
     sw.reset();
-    std::vector<double> layer(mesh.numCells()), nes(q.size()), ar(q.size()), vol(q.size());
+    // Built in place: a braced list of the four arrays would copy them (32 B per cell more at the write).
+    std::vector<std::pair<std::string, std::vector<double>>> cellData;
+    for (const char* name : {"layer", "NES", "aspect_ratio", "volume"}) cellData.emplace_back(name, std::vector<double>(q.size()));
+    std::vector<double>&layer = cellData[0].second, &nes = cellData[1].second, &ar = cellData[2].second,
+                        &vol = cellData[3].second;
     for (std::size_t c = 0; c < mesh.numCells(); ++c) {
         layer[c] = mesh.cellRegion[c];
         nes[c] = q[c].nes;
         ar[c] = q[c].aspectRatio;
         vol[c] = q[c].volume;
     }
-    q = {}; // 40 B per cell, no longer needed once copied (issue #7)
-    writeMesh(mesh, a.output, a.format, {{"layer", layer}, {"NES", nes}, {"aspect_ratio", ar}, {"volume", vol}});
+    release(q); // 40 B per cell, no longer needed once copied (issue #7)
+    writeMesh(mesh, a.output, a.format, cellData);
     timings.emplace_back("write", sw.seconds());
     logInfo("wrote " + a.output);
 

@@ -11,6 +11,7 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "common/Release.h"
 #include "core/PlaneCuts.h"
 #include "core/Seeds.h"
 #include "core/SizeField.h"
@@ -134,6 +135,13 @@ LayerStack noLayers(const Surface& surface, bool external)
 HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
                            double* tetgenSeconds)
 {
+    LayerStack copy = layers;
+    return buildHybridMesh(surface, std::move(copy), options, tetgenSeconds);
+}
+
+HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const CoreOptions& options,
+                           double* tetgenSeconds)
+{
     const Surface& core = layers.core;
     const bool external = options.farfield.kind != FarfieldOptions::Kind::None;
     const std::string where = core.source.empty() ? surface.source : core.source;
@@ -146,12 +154,13 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
             throw MeshingError("core fill: corePointId " + std::to_string(id) + " out of range");
 
     HybridMesh mesh;
-    mesh.points = layers.points;
-    mesh.cellType = layers.cells.cellType;
-    mesh.cellOffset = layers.cells.cellOffset;
-    mesh.cellNodes = layers.cells.cellNodes;
-    mesh.cellRegion = layers.cells.cellRegion;
-    mesh.cellPatch = layers.cells.cellPatch;
+    mesh.points = std::move(layers.points);
+    mesh.cellType = std::move(layers.cells.cellType);
+    mesh.cellOffset = std::move(layers.cells.cellOffset);
+    mesh.cellNodes = std::move(layers.cells.cellNodes);
+    mesh.cellRegion = std::move(layers.cells.cellRegion);
+    mesh.cellPatch = std::move(layers.cells.cellPatch);
+    layers.cells = HybridMesh{};
     if (mesh.cellOffset.empty()) mesh.cellOffset.push_back(0);
     mesh.patchNames = surface.patchNames;
 
@@ -479,9 +488,10 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
     const int numPlcPoints = static_cast<int>(pts.size());
     // The fluid tets of a TetGen output, slivers removed: tetPts (TetGen's points, plus those sliver
     // removal adds) and kept (positively oriented). Throws MeshingError when -Y was not honoured.
-    auto fluidTets = [&](const TetOutput& out, std::vector<Vec3>& tetPts,
+    // `out` is released once read (issue #7: at 10 M surface triangles TetGen's lists are GBs).
+    auto fluidTets = [&](TetOutput& out, std::vector<Vec3>& tetPts,
                          std::vector<std::array<std::int32_t, 4>>& kept) -> SliverReport {
-        const std::vector<std::int8_t> side = fluidSide(out, tris, numPlcPoints, where);
+        std::vector<std::int8_t> side = fluidSide(out, tris, numPlcPoints, where);
 
         // --- tets: keep the fluid, orient positively, and check -Y held -------------------------------
         // -Y check: count how often each PLC triangle is a face of a kept tet (it must be exactly once).
@@ -534,19 +544,21 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         tetPts.resize(out.numberofpoints);
         for (int v = 0; v < out.numberofpoints; ++v)
             tetPts[v] = Vec3(out.pointlist[3 * v], out.pointlist[3 * v + 1], out.pointlist[3 * v + 2]);
+        // TetGen's neighbours (across the face opposite each corner), renumbered to the kept tets.
+        std::vector<std::array<std::int32_t, 4>> nbs(options.removeSlivers ? kept.size() : 0);
+        for (std::size_t k = 0; k < nbs.size(); ++k) {
+            const int t = keptFrom[k][0];
+            const int order[4] = {0, 1, keptFrom[k][1], keptFrom[k][2]};
+            for (int j = 0; j < 4; ++j) {
+                const int u = out.neighborlist[4 * t + order[j]];
+                nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
+            }
+        }
+        out = TetOutput{};
+        release(side, keptFrom, keptIndex);
         SliverReport sr;
         if (options.removeSlivers) {
             Stopwatch sliverWatch;
-            // TetGen's neighbours (across the face opposite each corner), renumbered to the kept tets.
-            std::vector<std::array<std::int32_t, 4>> nbs(kept.size());
-            for (std::size_t k = 0; k < kept.size(); ++k) {
-                const int t = keptFrom[k][0];
-                const int order[4] = {0, 1, keptFrom[k][1], keptFrom[k][2]};
-                for (int j = 0; j < 4; ++j) {
-                    const int u = out.neighborlist[4 * t + order[j]];
-                    nbs[k][j] = u >= 0 && u < out.numberoftetrahedra ? keptIndex[u] : -1;
-                }
-            }
             // The greedy removal ends differently with and without edge-ball cavities (each is better
             // on some meshes): run both, keep the mesh whose worst tet is better.
             std::vector<Vec3> ballPts = tetPts;
@@ -609,6 +621,13 @@ HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, con
         }
         return steinerId[v];
     };
+    // Reserved: growing by doubling could leave the mesh's arrays at twice their size (issue #7).
+    mesh.points.reserve(mesh.points.size() + tetPts.size() - numPlcPoints);
+    mesh.cellType.reserve(mesh.cellType.size() + kept.size());
+    mesh.cellOffset.reserve(mesh.cellOffset.size() + kept.size());
+    mesh.cellNodes.reserve(mesh.cellNodes.size() + 4 * kept.size());
+    mesh.cellRegion.reserve(mesh.cellRegion.size() + kept.size());
+    mesh.cellPatch.reserve(mesh.cellPatch.size() + kept.size());
     for (const auto& t : kept) {
         const std::int32_t m[4] = {meshId(t[0]), meshId(t[1]), meshId(t[2]), meshId(t[3])};
         mesh.addCell(CellType::Tet, m, kCoreRegion, -1);

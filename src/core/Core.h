@@ -84,5 +84,9 @@ LayerStack noLayers(const Surface& surface, bool external);
 /// `tetgenSeconds` (optional) receives the wall time spent inside tetrahedralize().
 HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
                            double* tetgenSeconds = nullptr);
+/// The same, taking the layer stack's cells and points instead of copying them (at 10 M surface
+/// triangles they are GBs): `layers` is left without them.
+HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const CoreOptions& options,
+                           double* tetgenSeconds = nullptr);
 
 } // namespace eiko

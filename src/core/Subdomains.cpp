@@ -108,6 +108,22 @@ TetSet toTetSet(const TetOutput& out, const std::vector<std::int8_t>& side)
     return m;
 }
 
+TetOutput fromTetSet(const TetSet& set)
+{
+    TetOutput out;
+    out.points.reserve(3 * set.points.size());
+    for (const Vec3& x : set.points) out.points.insert(out.points.end(), {x[0], x[1], x[2]});
+    out.tets.reserve(4 * set.tets.size());
+    out.neighbors.reserve(4 * set.tets.size());
+    for (std::size_t t = 0; t < set.tets.size(); ++t) {
+        out.tets.insert(out.tets.end(), set.tets[t].begin(), set.tets[t].end());
+        out.neighbors.insert(out.neighbors.end(), set.nbs[t].begin(), set.nbs[t].end());
+    }
+    out.status = 0;
+    out.bind();
+    return out;
+}
+
 int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int parts, const std::vector<char>& refine,
                  const std::string& switches, int jobs, const std::string& where, bool verbose, TetOutput& all)
 {
@@ -155,7 +171,15 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
     };
 
     all = TetOutput{};
-    all.points.reserve(3 * points.size());
+    // Reserved for the copied pieces and ~1.25x the refined ones: growing by doubling could hold
+    // twice the mesh (refineAroundInterfaces copies nearly all of it).
+    std::size_t copied = 0;
+    for (int p = 0; p < parts; ++p)
+        if (!refine[p]) copied += members[p].size();
+    const std::size_t expect = copied + (tets.size() - copied) * 5 / 4 + 1024;
+    all.tets.reserve(4 * expect);
+    all.neighbors.reserve(4 * expect);
+    all.points.reserve(3 * (points.size() + (tets.size() - copied) / 2 + 1024));
     for (const Vec3& x : points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
     OpenFaces open;
     // A pool of `jobs` TetGen children; outputs are merged in piece order, so the mesh does not depend
@@ -254,6 +278,7 @@ TetOutput refineAroundInterfaces(TetOutput all, const std::vector<char>& onInter
     }
     const std::size_t bad = frontier.size();
     if (!bad) return all;
+    all = TetOutput{}; // the set holds the same mesh (issue #7: GBs at 10 M surface triangles)
     for (int ring = 0; ring < 3; ++ring) {
         std::vector<std::int32_t> next;
         for (const std::int32_t t : frontier)
@@ -269,7 +294,7 @@ TetOutput refineAroundInterfaces(TetOutput all, const std::vector<char>& onInter
     if (const int status = refinePieces(set, secondPart, 2, {1, 0}, switches, jobs, where, verbose, fixed)) {
         logInfo("core fill: refining around the bad tets at the interfaces failed (" + tetgenReason(status) +
                 "); kept as they were");
-        return all;
+        return fromTetSet(set);
     }
     logInfo("core fill: " + std::to_string(bad) + " tets past aspect ratio 100 at the interfaces: their neighbourhoods (" +
             std::to_string(region) + " tets) refined again as one piece → " +

@@ -35,6 +35,9 @@ struct TetSet {
 /// The tets of `out` with side[t] == 1 (all when side is empty) as a TetSet.
 TetSet toTetSet(const TetOutput& out, const std::vector<std::int8_t>& side);
 
+/// The inverse: a TetOutput (status 0) with the set's points, tets and neighbours.
+TetOutput fromTetSet(const TetSet& set);
+
 /// Refines the pieces p of `set` with refine[p] (part[t] = piece of tet t, 0..parts-1) by TetGen with
 /// `switches`, each piece's boundary triangles (PLC faces and interfaces with the other pieces) kept
 /// (-Y), `jobs` at a time; the other pieces are copied as they are. `all` receives the union (points

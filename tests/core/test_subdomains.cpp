@@ -84,3 +84,25 @@ TEST(Subdomains, RefinedPieceConformsToTheCopiedOne)
     const double volume = walk.volume;
     EXPECT_NEAR(volume, s.signedVolume(), 1e-9 * s.signedVolume());
 }
+
+TEST(Subdomains, TetSetRoundTripsThroughTetOutput)
+{
+    // refineAroundInterfaces frees its input once copied into a TetSet and, when the second pass
+    // fails, returns the mesh rebuilt from the set: it must be the same mesh, neighbours included.
+    const Surface s = test::icosphere(2);
+    const TetOutput whole = unrefined(s);
+    ASSERT_EQ(whole.status, 0);
+    ASSERT_NE(whole.neighborlist, nullptr);
+    const TetSet set = toTetSet(whole, {});
+    const TetOutput back = fromTetSet(set);
+    EXPECT_EQ(back.status, 0);
+    ASSERT_EQ(back.numberoftetrahedra, whole.numberoftetrahedra);
+    ASSERT_EQ(back.numberofpoints, whole.numberofpoints);
+    EXPECT_TRUE(std::equal(whole.tets.begin(), whole.tets.end(), back.tets.begin()));
+    EXPECT_TRUE(std::equal(whole.points.begin(), whole.points.end(), back.points.begin()));
+    ASSERT_NE(back.neighborlist, nullptr);
+    for (int i = 0; i < 4 * whole.numberoftetrahedra; ++i) {
+        const int u = whole.neighborlist[i];
+        EXPECT_EQ(back.neighborlist[i], u >= 0 && u < whole.numberoftetrahedra ? u : -1) << i;
+    }
+}
