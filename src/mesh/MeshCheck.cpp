@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 #include <sstream>
 #include <unordered_map>
 
@@ -242,13 +244,19 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
     // --- cells: validity, corner Jacobians, volumes, face incidences ------------------------------
     // Cell faces as (sorted nodes, cell, local face), sorted: equal faces become neighbours
     // (a sort is several times faster than a hash map at millions of faces).
+    // 24 B per face (issue #7: a 100 M-cell mesh has ~440 M of them): the sorted entries are the
+    // face table too, no second copy.
     struct Entry {
         FaceKey key;
-        std::int64_t cell;
+        std::int32_t cell;
         std::uint8_t face;
     };
+    if (mesh.numCells() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        throw std::length_error("checkMesh: more than 2^31 cells");
+    std::size_t numCellFaces = 0;
+    for (const CellType t : mesh.cellType) numCellFaces += t == CellType::Tet ? 4 : t == CellType::Hex ? 6 : 5;
     std::vector<Entry> entries;
-    entries.reserve(mesh.numCells() * 4);
+    entries.reserve(numCellFaces);
     std::vector<std::uint8_t> valid(mesh.numCells(), 1);
     double volume = 0;
     r.minCellVolume = mesh.numCells() ? INFINITY : 0;
@@ -292,34 +300,29 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
         for (int f = 0; f < T.numFaces; ++f) {
             std::int32_t fv[4];
             for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = v[T.node[f][k]];
-            entries.push_back({sortedKey(fv, T.faceSize[f]), static_cast<std::int64_t>(c), static_cast<std::uint8_t>(f)});
+            entries.push_back({sortedKey(fv, T.faceSize[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
         }
     }
     r.cellVolume = volume;
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
         return a.key != b.key ? a.key < b.key : a.cell < b.cell;
     });
-    std::vector<std::pair<FaceKey, Use>> faces;
-    faces.reserve(entries.size() / 2 + 16);
-    for (std::size_t i = 0; i < entries.size();) {
-        std::size_t j = i;
+    // A face is a run of equal keys in the sorted entries, starting at i.
+    auto useAt = [&](std::size_t i) {
         Use u;
-        while (j < entries.size() && entries[j].key == entries[i].key) {
+        for (std::size_t j = i; j < entries.size() && entries[j].key == entries[i].key; ++j) {
             if (u.count < 2) {
                 u.cell[u.count] = entries[j].cell;
                 u.face[u.count] = entries[j].face;
             }
             ++u.count;
-            ++j;
         }
-        faces.emplace_back(entries[i].key, u);
-        i = j;
-    }
-    std::vector<Entry>().swap(entries);
+        return u;
+    };
+    const std::size_t noFace = entries.size();
     auto findFace = [&](const FaceKey& k) {
-        auto it = std::lower_bound(faces.begin(), faces.end(), k,
-                                   [](const std::pair<FaceKey, Use>& a, const FaceKey& b) { return a.first < b; });
-        return (it != faces.end() && it->first == k) ? it : faces.end();
+        auto it = std::lower_bound(entries.begin(), entries.end(), k, [](const Entry& a, const FaceKey& b) { return a.key < b; });
+        return (it != entries.end() && it->key == k) ? static_cast<std::size_t>(it - entries.begin()) : noFace;
     };
 
     auto faceNodes = [&](std::int64_t c, int f, std::int32_t* fv) {
@@ -345,23 +348,27 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " duplicated at " + faceWhere(mesh, F.data(), n));
             continue;
         }
-        auto it = findFace(key);
-        if (it == faces.end()) {
+        const std::size_t at = findFace(key);
+        if (at == noFace) {
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " is no cell's face, at " + faceWhere(mesh, F.data(), n));
             continue;
         }
-        if (it->second.count != 1) {
+        const Use use = useAt(at);
+        if (use.count != 1) {
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " lies between cells, at " + faceWhere(mesh, F.data(), n));
             continue;
         }
         std::int32_t fv[4];
-        faceNodes(it->second.cell[0], it->second.face[0], fv);
+        faceNodes(use.cell[0], use.face[0], fv);
         if (canonical(fv, n) != canonical(F.data(), n))
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " points into the domain, at " + faceWhere(mesh, F.data(), n));
     }
 
     // --- interior faces: two cells, opposite orientation; none shared by 3+ ------------------------
-    for (const auto& [key, u] : faces) {
+    for (std::size_t i = 0; i < entries.size();) {
+        const FaceKey& key = entries[i].key;
+        const Use u = useAt(i);
+        i += static_cast<std::size_t>(u.count);
         std::int32_t a[4], b[4];
         const int n = faceNodes(u.cell[0], u.face[0], a);
         if (u.count >= 3) {
@@ -377,6 +384,8 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
                                              ", face centre " + faceWhere(mesh, a, n));
         }
     }
+    std::vector<Entry>().swap(entries);
+    std::unordered_map<FaceKey, std::size_t, FaceKeyHash>().swap(bfaces);
 
     // --- the boundary is closed: each edge used twice, in opposite directions --------------------
     {
