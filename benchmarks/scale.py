@@ -94,21 +94,45 @@ def mesh_row(a, surf, threads, tag):
         r.update({'status': f'exit {rc}', 'error': lines[-1] if lines else ''})
         print(f'{surf}: eikomesh exit {rc}: {se.strip()[-800:]}', file=sys.stderr)
         return r
-    j = json.loads(so)
-    r.update({'status': 'ok', 'peak_rss_mib': j['peak_rss_bytes'] / 2**20, 'triangles': j['surface']['triangles'],
-              'cells': j['cells']['total'], 'prisms': j['cells']['prism'], 'tets': j['cells']['tet'],
-              'points': j['points'], 'active_voxels': j['field']['active_voxels'],
-              'field_mib': j['field']['memory_bytes'] / 2**20, 'voxel': j['field']['voxel'],
-              'out_mib': os.path.getsize(out) / 2**20 if os.path.exists(out) else 0})
-    r['field_B_per_voxel'] = j['field']['memory_bytes'] / max(1, j['field']['active_voxels'])
-    r['field_B_per_tri'] = j['field']['memory_bytes'] / max(1, r['triangles'])
-    r.update({f't_{k}': v for k, v in j['timings'].items()})
+    mesh_json_row(json.loads(so), r)
+    r['out_mib'] = os.path.getsize(out) / 2**20 if os.path.exists(out) else 0
     if not a.keep:
         try:
             os.remove(out)
         except OSError:
             pass
     return r
+
+
+def mesh_json_row(j, r):
+    """Fills the row r from the `eikomesh mesh --json` output j."""
+    r.update({'status': 'ok', 'peak_rss_mib': j['peak_rss_bytes'] / 2**20, 'triangles': j['surface']['triangles'],
+              'cells': j['cells']['total'], 'prisms': j['cells']['prism'], 'tets': j['cells']['tet'],
+              'points': j['points'], 'active_voxels': j['field']['active_voxels'],
+              'field_mib': j['field']['memory_bytes'] / 2**20, 'voxel': j['field']['voxel']})
+    r['field_B_per_voxel'] = j['field']['memory_bytes'] / max(1, j['field']['active_voxels'])
+    r['field_B_per_tri'] = j['field']['memory_bytes'] / max(1, r['triangles'])
+    r.update({f't_{k}': v for k, v in j['timings'].items()})
+    return r
+
+
+def merged_rows(paths):
+    """Whole-pipeline rows of earlier runs: a scale.json (its 'scale' rows), or one `eikomesh mesh --json`
+    output (a run made outside this driver, e.g. under a memory tracer), to which the run's process-tree
+    figures measured outside may be added as keys 'cpu', 'wall' and 'tree_peak_rss_mib'."""
+    rows = []
+    for p in paths:
+        with open(p) as f:
+            j = json.load(f)
+        if 'scale' in j:
+            rows += [r for r in j['scale'] if r.get('status') == 'ok']
+            continue
+        r = {'input': os.path.basename(j['surface']['file']), 'tag': 'merged', 'threads': 0,
+             'wall': j.get('wall', j['timings']['total']), 'cpu': j.get('cpu')}
+        mesh_json_row(j, r)
+        r['tree_peak_rss_mib'] = j.get('tree_peak_rss_mib', r['peak_rss_mib'])
+        rows.append(r)
+    return rows
 
 
 def read_row(a, surf):
@@ -256,6 +280,8 @@ def main():
     ap.add_argument('--self-intersections', action='store_true', help='keep the self-intersection check')
     ap.add_argument('--keep', action='store_true', help='keep the output meshes')
     ap.add_argument('--extra', default='', help='extra options for eikomesh mesh')
+    ap.add_argument('--merge', action='append', default=[],
+                    help='earlier results in the tables, slopes and figure: a scale.json or an eikomesh --json output')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     if not os.path.exists(os.path.join(a.shared, a.model)):
@@ -283,6 +309,11 @@ def main():
         for s in surfs + a.input:
             reads.append(read_row(a, s))
 
+    if a.merge:
+        # Earlier rows for inputs not run now, in triangle order (the slopes and the figure need them sorted).
+        ran = {r['input'] for r in rows}
+        rows = sorted([r for r in merged_rows(a.merge) if r['input'] not in ran] + rows,
+                      key=lambda r: r.get('triangles') or 0)
     allrows = rows + extra_rows + sweep + stage_rows + stage_sweep
     keys = sorted({k for r in allrows for k in r})
     with open(os.path.join(a.out, 'scale.csv'), 'w', newline='') as f:
@@ -294,18 +325,20 @@ def main():
                    'stages_threads': stage_sweep}, f, indent=1)
 
     def table(rs):
-        print('| input | triangles | cells | peak RSS MiB (CLI / +TetGen child) | field MiB | B/voxel | B/tri | ' +
-              ' | '.join(f'{s} s' for s in STAGES) + ' | cpu s |')
-        print('|---|' + '---:|' * (7 + len(STAGES)))
+        print('| input | triangles | cells | peak RSS MiB (CLI / +TetGen child) | peak B/cell | field MiB | B/voxel | '
+              'B/tri | ' + ' | '.join(f'{s} s' for s in STAGES) + ' | cpu s |')
+        print('|---|' + '---:|' * (8 + len(STAGES)))
         for r in rs:
             if r.get('status') != 'ok':
                 print(f"| {r['input']} | {r['status']}: {r.get('error', '')} (after {r['wall']:.0f} s, "
                       f"peak {r['tree_peak_rss_mib']:.0f} MiB) |")
                 continue
+            cpu = f"{r['cpu']:.1f}" if r.get('cpu') else '-'
             print(f"| {r['input']} | {r['triangles']:,} | {r['cells']:,} | {r['peak_rss_mib']:.0f} / "
-                  f"{r['tree_peak_rss_mib']:.0f} | {r['field_mib']:.0f} | {r['field_B_per_voxel']:.1f} | "
+                  f"{r['tree_peak_rss_mib']:.0f} | {r['tree_peak_rss_mib'] * 2**20 / max(1, r['cells']):.0f} | "
+                  f"{r['field_mib']:.0f} | {r['field_B_per_voxel']:.1f} | "
                   f"{r['field_B_per_tri']:.0f} | " + ' | '.join(f"{r.get('t_' + s, 0):.2f}" for s in STAGES) +
-                  f" | {r['cpu']:.1f} |")
+                  f" | {cpu} |")
 
     if rows or extra_rows:
         table(rows + extra_rows)
@@ -365,7 +398,8 @@ def main():
         tri = [r['triangles'] for r in ok]
         for s in STAGES:
             ax[0].loglog(tri, [max(r.get('t_' + s, 0), 1e-3) for r in ok], 'o-', label=f"{s} ({sl.get('t_' + s, 0):.2f})")
-        ax[0].loglog(tri, [r['cpu'] for r in ok], 'k--', label=f"cpu total ({sl.get('cpu', 0):.2f})")
+        if all(r.get('cpu') for r in ok):
+            ax[0].loglog(tri, [r['cpu'] for r in ok], 'k--', label=f"cpu total ({sl.get('cpu', 0):.2f})")
         ax[0].loglog(tri, [ok[0]['t_total'] * t / tri[0] for t in tri], ':', color='gray', label='slope 1')
         ax[0].set_xlabel('surface triangles'); ax[0].set_ylabel('wall time (s)')
         ax[0].set_title('time per stage (log-log slope)'); ax[0].legend(fontsize=7)
