@@ -222,79 +222,212 @@ void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<
     o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
 
-/// Minimal reader for the ascii VTU files writeVtu produces (and ascii VTU in general).
+/// Forward reader over a file through a bounded buffer (4 MiB): a VTU of a 100 M-cell mesh is ~12 GB of
+/// text and is never held whole (issue #7).
+class ChunkReader {
+public:
+    explicit ChunkReader(const std::string& path) : path_(path), in_(path, std::ios::binary), buf_(std::size_t(1) << 22)
+    {
+        if (!in_) throw InputError(path, "cannot open");
+    }
+    /// At least n bytes from the current position in the buffer, fewer only at the end of the file.
+    std::size_t avail(std::size_t n)
+    {
+        if (len_ - pos_ >= n || eof_) return len_ - pos_;
+        std::memmove(buf_.data(), buf_.data() + pos_, len_ - pos_);
+        len_ -= pos_;
+        pos_ = 0;
+        if (buf_.size() < n) buf_.resize(n);
+        while (len_ < buf_.size() && !eof_) {
+            in_.read(buf_.data() + len_, static_cast<std::streamsize>(buf_.size() - len_));
+            const auto got = static_cast<std::size_t>(in_.gcount());
+            if (in_.bad()) throw InputError(path_, "read error");
+            len_ += got;
+            if (got == 0) eof_ = true;
+        }
+        return len_ - pos_;
+    }
+    /// Skips to just after the next '<'; false at the end of the file.
+    bool nextTag()
+    {
+        for (;;) {
+            if (!avail(1)) return false;
+            const void* hit = std::memchr(buf_.data() + pos_, '<', len_ - pos_);
+            if (hit) {
+                pos_ = static_cast<const char*>(hit) - buf_.data() + 1;
+                return true;
+            }
+            pos_ = len_;
+        }
+    }
+    /// The text up to the next '>' (consumed), at most `max` bytes.
+    std::string tagText(std::size_t max = 1 << 16)
+    {
+        std::string t;
+        for (;;) {
+            if (!avail(1)) throw InputError(path_, "truncated: a tag is not closed");
+            const char* b = buf_.data() + pos_;
+            const void* hit = std::memchr(b, '>', len_ - pos_);
+            const std::size_t n = hit ? static_cast<const char*>(hit) - b : len_ - pos_;
+            t.append(b, n);
+            pos_ += n + (hit ? 1 : 0);
+            if (t.size() > max) throw InputError(path_, "a tag longer than " + std::to_string(max) + " bytes");
+            if (hit) return t;
+        }
+    }
+    /// The next number of a DataArray's text; false when the text ends (at the '<' of its end tag).
+    bool number(double& x, const std::string& array)
+    {
+        for (;;) {
+            if (!avail(1)) throw InputError(path_, "truncated in DataArray '" + array + "'");
+            while (pos_ < len_ && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
+            if (pos_ < len_) break;
+        }
+        if (buf_[pos_] == '<') return false;
+        const std::size_t n = avail(64); // a number's text is shorter
+        const char* b = buf_.data() + pos_;
+        const auto r = std::from_chars(b, b + std::min<std::size_t>(n, 64), x);
+        if (r.ec != std::errc() || (r.ptr < b + n && !std::isspace(static_cast<unsigned char>(*r.ptr)) && *r.ptr != '<'))
+            throw InputError(path_, "bad number in DataArray '" + array + "'");
+        pos_ += static_cast<std::size_t>(r.ptr - b);
+        return true;
+    }
+    std::uintmax_t fileSize() const
+    {
+        std::error_code ec;
+        const auto n = fs::file_size(path_, ec);
+        return ec ? 0 : n;
+    }
+
+private:
+    std::string path_;
+    std::ifstream in_;
+    std::vector<char> buf_;
+    std::size_t pos_ = 0, len_ = 0;
+    bool eof_ = false;
+};
+
+/// The value of attribute `name` in a tag's text, empty when absent.
+std::string tagAttr(const std::string& tag, const std::string& name)
+{
+    const std::string key = " " + name + "=\"";
+    const std::size_t a = tag.find(key);
+    if (a == std::string::npos) return {};
+    const std::size_t b = tag.find('"', a + key.size());
+    return b == std::string::npos ? std::string() : tag.substr(a + key.size(), b - a - key.size());
+}
+
+/// Reader for the ascii VTU files writeVtu produces (and ascii VTU unstructured grids in general),
+/// streaming: the arrays go straight into the mesh, other arrays (cell data) are skipped.
 HybridMesh readVtu(const std::string& path)
 {
-    const std::string s = readWholeFile(path);
-    auto attr = [&](std::size_t tagStart, std::size_t tagEnd, const std::string& name) -> std::string {
-        const std::string key = " " + name + "=\"";
-        const std::size_t a = s.find(key, tagStart);
-        if (a == std::string::npos || a > tagEnd) return {};
-        const std::size_t b = s.find('"', a + key.size());
-        return s.substr(a + key.size(), b - a - key.size());
-    };
-    std::map<std::string, std::vector<double>> arrays;
-    for (std::size_t pos = s.find("<DataArray"); pos != std::string::npos; pos = s.find("<DataArray", pos + 1)) {
-        const std::size_t tagEnd = s.find('>', pos);
-        if (tagEnd == std::string::npos) throw InputError(path, "truncated DataArray tag");
-        const std::string name = attr(pos, tagEnd, "Name");
-        const std::string format = attr(pos, tagEnd, "format");
-        if (format != "ascii") throw InputError(path, "DataArray '" + name + "' is not ascii (only ascii VTU is read)");
-        const std::size_t end = s.find("</DataArray>", tagEnd);
-        if (end == std::string::npos) throw InputError(path, "truncated DataArray '" + name + "'");
-        std::vector<double> v;
-        const char* p = s.data() + tagEnd + 1;
-        const char* e = s.data() + end;
-        while (p < e) {
-            while (p < e && std::isspace(static_cast<unsigned char>(*p))) ++p;
-            if (p >= e) break;
-            double x;
-            auto r = std::from_chars(p, e, x);
-            if (r.ec != std::errc()) throw InputError(path, "bad number in DataArray '" + name + "'");
-            v.push_back(x);
-            p = r.ptr;
-        }
-        arrays[name] = std::move(v);
-    }
-    for (const char* need : {"Points", "connectivity", "offsets", "types"})
-        if (!arrays.count(need)) throw InputError(path, std::string("no '") + need + "' array (not a VTK unstructured grid?)");
+    ChunkReader r(path);
     HybridMesh m;
-    const auto& P = arrays["Points"];
-    if (P.size() % 3) throw InputError(path, "point array length is not a multiple of 3");
-    for (std::size_t i = 0; i + 2 < P.size(); i += 3) m.points.emplace_back(P[i], P[i + 1], P[i + 2]);
-    const auto &conn = arrays["connectivity"], &off = arrays["offsets"], &types = arrays["types"];
-    if (off.size() != types.size()) throw InputError(path, "offsets and types differ in length");
-    const std::vector<double>* region = arrays.count("region") ? &arrays["region"] : nullptr;
-    const std::vector<double>* patch = arrays.count("patch") ? &arrays["patch"] : nullptr;
-    std::size_t start = 0;
-    for (std::size_t c = 0; c < types.size(); ++c) {
-        CellType t;
-        if (!fromVtkType(static_cast<int>(types[c]), t))
-            throw InputError(path, "cell " + std::to_string(c) + ": VTK type " + std::to_string(int(types[c])) + " is not a tet/pyramid/wedge/hex");
-        const auto end = static_cast<std::size_t>(off[c]);
-        if (end != start + static_cast<std::size_t>(cellNodeCount(t)) || end > conn.size())
+    m.cellOffset.clear();
+    std::vector<std::int64_t> offsets; // the file's end offsets
+    std::string patchNames;
+    std::vector<std::int32_t> boundary;
+    bool sawPoints = false, sawConn = false, sawOffsets = false, sawTypes = false, done = false;
+    auto integer = [&](double x, double lo, double hi, const std::string& array) {
+        if (!(x >= lo && x <= hi) || x != std::floor(x))
+            throw InputError(path, "DataArray '" + array + "': value " + std::to_string(x) + " is not an integer in range");
+        return static_cast<std::int64_t>(x);
+    };
+    constexpr double kMaxI32 = 2147483647.0;
+    while (r.nextTag()) {
+        const std::string tag = r.tagText();
+        if (tag.rfind("/VTKFile", 0) == 0) {
+            done = true;
+            break;
+        }
+        if (tag.rfind("Piece", 0) == 0) {
+            // Reserved from the declared counts, bounded by what the file can hold (untouched capacity
+            // costs no memory).
+            const double cells = std::strtod(tagAttr(tag, "NumberOfCells").c_str(), nullptr);
+            const double points = std::strtod(tagAttr(tag, "NumberOfPoints").c_str(), nullptr);
+            const double bound = static_cast<double>(r.fileSize()) / 8;
+            if (cells > 0) {
+                const auto n = static_cast<std::size_t>(std::min(cells, bound));
+                m.cellType.reserve(n), offsets.reserve(n), m.cellRegion.reserve(n), m.cellPatch.reserve(n);
+                m.cellNodes.reserve(8 * n);
+            }
+            if (points > 0) m.points.reserve(static_cast<std::size_t>(std::min(points, bound)));
+            continue;
+        }
+        if (tag.rfind("DataArray", 0) != 0) continue;
+        const std::string name = tagAttr(tag, "Name");
+        if (!tag.empty() && tag.back() == '/') continue; // empty array
+        if (tagAttr(tag, "format") != "ascii")
+            throw InputError(path, "DataArray '" + name + "' is not ascii (only ascii VTU is read)");
+        double x;
+        if (name == "Points") {
+            sawPoints = true;
+            double c[3];
+            int k = 0;
+            while (r.number(x, name)) {
+                c[k++] = x;
+                if (k == 3) m.points.emplace_back(c[0], c[1], c[2]), k = 0;
+            }
+            if (k) throw InputError(path, "point array length is not a multiple of 3");
+        } else if (name == "connectivity") {
+            sawConn = true;
+            while (r.number(x, name)) m.cellNodes.push_back(static_cast<std::int32_t>(integer(x, 0, kMaxI32, name)));
+        } else if (name == "offsets") {
+            sawOffsets = true;
+            while (r.number(x, name)) offsets.push_back(integer(x, 0, 9.2e18, name));
+        } else if (name == "types") {
+            sawTypes = true;
+            while (r.number(x, name)) {
+                CellType t;
+                if (!fromVtkType(static_cast<int>(integer(x, 0, 255, name)), t))
+                    throw InputError(path, "cell " + std::to_string(m.cellType.size()) + ": VTK type " +
+                                               std::to_string(static_cast<int>(x)) + " is not a tet/pyramid/wedge/hex");
+                m.cellType.push_back(t);
+            }
+        } else if (name == "region") {
+            while (r.number(x, name)) m.cellRegion.push_back(static_cast<Region>(integer(x, -32768, 32767, name)));
+        } else if (name == "patch") {
+            while (r.number(x, name)) m.cellPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else if (name == "PatchNames") {
+            while (r.number(x, name)) patchNames += static_cast<char>(integer(x, 0, 255, name));
+        } else if (name == "BoundaryFaces") {
+            while (r.number(x, name)) boundary.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else if (name == "BoundaryPatch") {
+            while (r.number(x, name)) m.boundaryPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else {
+            while (r.number(x, name)) {
+            }
+        }
+    }
+    if (!done) throw InputError(path, "truncated: no </VTKFile>");
+    if (!sawPoints || !sawConn || !sawOffsets || !sawTypes)
+        throw InputError(path, std::string("no '") +
+                                   (!sawPoints ? "Points" : !sawConn ? "connectivity" : !sawOffsets ? "offsets" : "types") +
+                                   "' array (not a VTK unstructured grid?)");
+    if (offsets.size() != m.cellType.size()) throw InputError(path, "offsets and types differ in length");
+    // Offsets as HybridMesh's (a leading 0), nodes from VTK's order to ours in place (the wedge's
+    // permutation swaps 1-2 and 4-5: it is its own inverse).
+    m.cellOffset.reserve(offsets.size() + 1);
+    m.cellOffset.push_back(0);
+    for (std::size_t c = 0; c < offsets.size(); ++c) {
+        const std::int64_t start = m.cellOffset.back(), end = offsets[c];
+        const CellType t = m.cellType[c];
+        if (end != start + cellNodeCount(t) || end > static_cast<std::int64_t>(m.cellNodes.size()))
             throw InputError(path, "cell " + std::to_string(c) + ": offsets do not match its type");
-        std::int32_t n[8];
-        const int* ord = toVtkOrder(t);
-        for (int k = 0; k < cellNodeCount(t); ++k) n[ord[k]] = static_cast<std::int32_t>(conn[start + k]);
-        m.addCell(t, n, region && c < region->size() ? static_cast<Region>((*region)[c]) : kCoreRegion,
-                  patch && c < patch->size() ? static_cast<std::int32_t>((*patch)[c]) : -1);
-        start = end;
+        m.cellOffset.push_back(end);
+        if (t == CellType::Wedge) {
+            std::swap(m.cellNodes[start + 1], m.cellNodes[start + 2]);
+            std::swap(m.cellNodes[start + 4], m.cellNodes[start + 5]);
+        }
     }
-    if (arrays.count("PatchNames")) {
-        std::string names;
-        for (double c : arrays["PatchNames"]) names += static_cast<char>(static_cast<int>(c));
-        std::istringstream ns(names);
-        for (std::string line; std::getline(ns, line);) m.patchNames.push_back(line);
-    }
-    if (arrays.count("BoundaryFaces")) {
-        const auto& bf = arrays["BoundaryFaces"];
-        for (std::size_t i = 0; i + 3 < bf.size(); i += 4)
-            m.boundaryFaces.push_back({static_cast<std::int32_t>(bf[i]), static_cast<std::int32_t>(bf[i + 1]),
-                                       static_cast<std::int32_t>(bf[i + 2]), static_cast<std::int32_t>(bf[i + 3])});
-    }
-    if (arrays.count("BoundaryPatch"))
-        for (double p : arrays["BoundaryPatch"]) m.boundaryPatch.push_back(static_cast<std::int32_t>(p));
+    std::vector<std::int64_t>().swap(offsets);
+    m.cellNodes.resize(static_cast<std::size_t>(m.cellOffset.back()));
+    m.cellRegion.resize(m.cellType.size(), kCoreRegion);
+    m.cellPatch.resize(m.cellType.size(), -1);
+    std::istringstream ns(patchNames);
+    for (std::string line; std::getline(ns, line);) m.patchNames.push_back(line);
+    for (std::size_t i = 0; i + 3 < boundary.size(); i += 4)
+        m.boundaryFaces.push_back({boundary[i], boundary[i + 1], boundary[i + 2], boundary[i + 3]});
     m.boundaryPatch.resize(m.boundaryFaces.size(), 0);
     return m;
 }

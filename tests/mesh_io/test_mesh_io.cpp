@@ -219,6 +219,51 @@ TEST(MeshIO, ReadErrorsAreInputErrors)
     }
 }
 
+TEST(MeshIO, MalformedVtuIsAnInputError)
+{
+    // The streaming VTU reader: each corruption of a valid file is an InputError naming the file, never
+    // a crash or a silently different mesh.
+    const fs::path d = tmpDir();
+    const fs::path src = d / "good.vtu";
+    writeMesh(hybrid(), src.string());
+    std::ifstream a(src);
+    std::stringstream as;
+    as << a.rdbuf();
+    const std::string good = as.str();
+    auto replaced = [&](const std::string& what, const std::string& with) {
+        std::string t = good;
+        const std::size_t at = t.find(what);
+        EXPECT_NE(at, std::string::npos) << what;
+        return at == std::string::npos ? t : t.replace(at, what.size(), with);
+    };
+    const std::string conn = "Name=\"connectivity\" format=\"ascii\">\n";
+    const std::string types = "Name=\"types\" format=\"ascii\">\n";
+    const std::string offsets = "Name=\"offsets\" format=\"ascii\">\n";
+    const std::map<std::string, std::string> bad = {
+        {"letters in the connectivity", replaced(conn, conn + "x ")},
+        {"a negative node", replaced(conn, conn + "-1 ")},
+        {"a fractional node", replaced(conn, conn + "0.5 ")},
+        {"an unknown cell type", replaced(types, types + "3 ")},
+        {"offsets off by one", replaced(offsets, offsets + "1 ")},
+        {"a binary array", replaced("format=\"ascii\"", "format=\"binary\"")},
+        {"no points", replaced("Name=\"Points\"", "Name=\"Pts\"")},
+        {"no end", good.substr(0, good.rfind("</VTKFile>"))},
+        {"an unclosed tag", good.substr(0, good.find("<Piece") + 8)},
+    };
+    for (const auto& [why, text] : bad) {
+        const fs::path t = d / "bad.vtu";
+        std::ofstream(t) << text;
+        try {
+            readMesh(t.string());
+            ADD_FAILURE() << why << ": read without error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("bad.vtu"), std::string::npos) << why << ": " << e.what();
+        }
+    }
+    const HybridMesh back = readMesh(src.string());
+    expectSameMesh(hybrid(), back, true);
+}
+
 TEST(MeshIO, FailedWriteLeavesNoFile)
 {
     const fs::path d = tmpDir() / "atomic";
