@@ -11,6 +11,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <deque>
 #include <unordered_map>
@@ -30,6 +31,8 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+
+constexpr const char* kCoincident = "two loop points project to one";
 
 inline std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
 {
@@ -72,17 +75,26 @@ void markNesting(CDT& cdt)
 /// `flip` the straddling (straddles[f]) triangles of S it crossed, round which the loop may go instead.
 const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const std::vector<Tri>& S,
                      const std::vector<std::array<std::int32_t, 2>>& loop, const std::vector<char>& straddles, int a,
-                     double c, const GradedSizeField& field, std::vector<Tri>& capTris, std::vector<std::int32_t>& flip)
+                     double c, const GradedSizeField& field, std::vector<Tri>& capTris, std::vector<std::int32_t>& flip,
+                     bool sheared)
 {
     const int u = (a + 1) % 3, v = (a + 2) % 3; // (u, v, a) right-handed: counter-clockwise in (u, v) faces +a
+    // The projection: along the axis, or (sheared) along w = e_a - s e_u - t e_v, which separates loop
+    // points one above the other (a wall of axis-parallel edges, as CAD boxes and homer's feet have) and
+    // leaves the points on the plane where they are.
+    const double shearU = sheared ? 0.0123 : 0.0, shearV = sheared ? 0.0077 : 0.0;
+    auto pu = [&](std::int32_t g) { return P[g][u] + shearU * (P[g][a] - c); };
+    auto pv = [&](std::int32_t g) { return P[g][v] + shearV * (P[g][a] - c); };
+    Vec3 w = Vec3::Zero();
+    w[a] = 1, w[u] = -shearU, w[v] = -shearV;
     // --- the cap: CDT of the projected loops and quadtree points ------------------------------------
     double lu = 1e300, lv = 1e300, hu = -1e300, hv = -1e300, longest = 0;
     for (const auto& e : loop) {
         for (const std::int32_t g : e) {
-            lu = std::min(lu, P[g][u]), hu = std::max(hu, P[g][u]);
-            lv = std::min(lv, P[g][v]), hv = std::max(hv, P[g][v]);
+            lu = std::min(lu, pu(g)), hu = std::max(hu, pu(g));
+            lv = std::min(lv, pv(g)), hv = std::max(hv, pv(g));
         }
-        longest = std::max(longest, std::hypot(P[e[0]][u] - P[e[1]][u], P[e[0]][v] - P[e[1]][v]));
+        longest = std::max(longest, std::hypot(pu(e[0]) - pu(e[1]), pv(e[0]) - pv(e[1])));
     }
 
     // Interior points: quadtree leaf centres at h, clear of the PLC's points by 0.7 h (as the seeds)
@@ -91,9 +103,9 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
     std::unordered_map<std::uint64_t, std::vector<std::int32_t>> grid;
     auto cellOf = [&](double x, double lo) { return static_cast<std::int32_t>(std::floor((x - lo) / cell)); };
     for (std::size_t k = 0; k < loop.size(); ++k) {
-        const Vec3 &p = P[loop[k][0]], &q = P[loop[k][1]];
-        for (std::int32_t i = cellOf(std::min(p[u], q[u]), lu); i <= cellOf(std::max(p[u], q[u]), lu); ++i)
-            for (std::int32_t j = cellOf(std::min(p[v], q[v]), lv); j <= cellOf(std::max(p[v], q[v]), lv); ++j)
+        const double pu0 = pu(loop[k][0]), pu1 = pu(loop[k][1]), pv0 = pv(loop[k][0]), pv1 = pv(loop[k][1]);
+        for (std::int32_t i = cellOf(std::min(pu0, pu1), lu); i <= cellOf(std::max(pu0, pu1), lu); ++i)
+            for (std::int32_t j = cellOf(std::min(pv0, pv1), lv); j <= cellOf(std::max(pv0, pv1), lv); ++j)
                 grid[edgeKey(i, j)].push_back(static_cast<std::int32_t>(k));
     }
     auto clearOfLoop = [&](double x, double y, double d) {
@@ -104,10 +116,10 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
                 auto it = grid.find(edgeKey(i, j));
                 if (it == grid.end()) continue;
                 for (const std::int32_t k : it->second) {
-                    const Vec3 &p = P[loop[k][0]], &q = P[loop[k][1]];
-                    const double ex = q[u] - p[u], ey = q[v] - p[v], l2 = ex * ex + ey * ey;
-                    const double s = l2 > 0 ? std::clamp(((x - p[u]) * ex + (y - p[v]) * ey) / l2, 0.0, 1.0) : 0.0;
-                    if (std::hypot(x - p[u] - s * ex, y - p[v] - s * ey) < d) return false;
+                    const double p0 = pu(loop[k][0]), p1 = pv(loop[k][0]);
+                    const double ex = pu(loop[k][1]) - p0, ey = pv(loop[k][1]) - p1, l2 = ex * ex + ey * ey;
+                    const double f = l2 > 0 ? std::clamp(((x - p0) * ex + (y - p1) * ey) / l2, 0.0, 1.0) : 0.0;
+                    if (std::hypot(x - p0 - f * ex, y - p1 - f * ey) < d) return false;
                 }
             }
         return true;
@@ -155,8 +167,8 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
             for (const auto& e : loop)
                 for (const std::int32_t g : e) {
                     if (handle.count(g)) continue;
-                    CDT::Vertex_handle h = cdt.insert(K::Point_2(P[g][u], P[g][v]));
-                    if (h->info().id != -1 && h->info().id != g) return refuse("two loop points project to one");
+                    CDT::Vertex_handle h = cdt.insert(K::Point_2(pu(g), pv(g)));
+                    if (h->info().id != -1 && h->info().id != g) return refuse(kCoincident);
                     h->info().id = g;
                     handle.emplace(g, h);
                 }
@@ -199,7 +211,7 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
             const Vec3 n = (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]);
             // Folded (or on edge) once the loop points are lifted; steep is fine: the exact crossing
             // tests below decide, and refineAroundInterfaces re-refines bad tets next to the cap.
-            if (!(n[a] > 1e-3 * n.norm())) blame(t);
+            if (!(n.dot(w) > 1e-3 * n.norm() * w.norm())) blame(t);
             capTris.push_back(t);
         }
         if (bad) {
@@ -343,9 +355,10 @@ const char* cutOnce(std::vector<Vec3>& P, std::vector<double>& capSize, const st
             continue;
         }
         std::vector<std::int32_t> flip;
-        const char* why = buildCap(P, capSize, S, loop, straddles, a, c, field, capTris, flip);
+        const char* why = buildCap(P, capSize, S, loop, straddles, a, c, field, capTris, flip, false);
+        if (why && !std::strcmp(why, kCoincident)) why = buildCap(P, capSize, S, loop, straddles, a, c, field, capTris, flip, true);
         if (!why) break;
-        if (flip.empty() || redraw == 4) return why;
+        if (flip.empty() || redraw == 8) return why;
         for (const std::int32_t f : flip) isLeft[f] ^= 1;
     }
 
@@ -396,78 +409,83 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
             continue;
         }
         // Along the longest side of the piece's box, at the quantile of the centroids that splits the
-        // parts in two; other quantiles nearby if the cap there is refused.
+        // parts in two; other quantiles nearby if the cap there is refused, then the other two axes
+        // (a finer surface has more near-tangent stretches for a given plane: homer at 10 M triangles
+        // refused all 13 positions of its first cut across the longest side).
         Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
         for (const Tri& t : job.S)
             for (const std::int32_t g : t) lo = lo.cwiseMin(out.points[g]), hi = hi.cwiseMax(out.points[g]);
-        int a = 0;
-        (hi - lo).maxCoeff(&a);
-        std::vector<double> cen(job.S.size());
-        for (std::size_t f = 0; f < job.S.size(); ++f)
-            cen[f] = (out.points[job.S[f][0]][a] + out.points[job.S[f][1]][a] + out.points[job.S[f][2]][a]) / 3.0;
-        std::sort(cen.begin(), cen.end());
-        std::vector<double> coord;
-        coord.reserve(job.S.size());
-        for (const Tri& t : job.S) coord.push_back(out.points[t[0]][a]);
-        std::sort(coord.begin(), coord.end());
-        coord.erase(std::unique(coord.begin(), coord.end()), coord.end());
-        const int leftParts = job.parts / 2;
-        const double q0 = static_cast<double>(leftParts) / job.parts;
-        // Candidates near that quantile, those where the plane meets the surface most transversally
-        // first: a cap fails where the surface runs nearly parallel to it (its loop folds over).
-        std::vector<std::pair<std::size_t, double>> candidates; // (near-tangent straddling triangles, c)
-        std::vector<double> tried;
-        std::vector<std::pair<double, double>> tangentSpan; // x[a] range of each triangle facing along the axis
-        for (const Tri& t : job.S) {
-            const Vec3 &x = out.points[t[0]], &y = out.points[t[1]], &z = out.points[t[2]];
-            const Vec3 n = (y - x).cross(z - x);
-            if (std::abs(n[a]) > 0.9 * n.norm())
-                tangentSpan.emplace_back(std::min({x[a], y[a], z[a]}), std::max({x[a], y[a], z[a]}));
-        }
-        for (int i = 0; i <= 12; ++i) {
-            const double dq = (i % 2 ? 1 : -1) * 0.03 * ((i + 1) / 2);
-            const double q = std::clamp(q0 + dq, 0.05, 0.95);
-            const auto k = static_cast<std::size_t>(q * static_cast<double>(cen.size() - 1));
-            // Through the surface point nearest that centroid: where the surface is a structured grid
-            // of faces along the axis (a box), the loop then follows a grid line instead of zigzagging
-            // across it (whose edges along the axis would project to points).
-            const double t = cen[k];
-            auto it = std::lower_bound(coord.begin(), coord.end(), t);
-            double c = it == coord.end() ? coord.back() : *it;
-            if (it != coord.begin() && std::abs(*std::prev(it) - t) < std::abs(c - t)) c = *std::prev(it);
-            if (std::find(tried.begin(), tried.end(), c) != tried.end()) continue;
-            tried.push_back(c);
-            std::size_t tangent = 0;
-            for (const auto& span : tangentSpan) tangent += span.first <= c && span.second >= c;
-            candidates.emplace_back(tangent, c);
-        }
-        std::stable_sort(candidates.begin(), candidates.end(),
-                         [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::array<int, 3> axes{0, 1, 2};
+        std::sort(axes.begin(), axes.end(), [&](int x, int y) { return hi[x] - lo[x] > hi[y] - lo[y]; });
         bool done = false;
-        for (const auto& cand : candidates) {
-            const double c = cand.second;
-            std::vector<Tri> L, R, cap;
-            if (const char* why = cutOnce(out.points, out.capSize, job.S, a, c, field, L, R, cap)) {
-                ++out.refusedCuts;
-                ++out.refusals[why];
-                continue;
+        for (const int a : axes) {
+            std::vector<double> cen(job.S.size());
+            for (std::size_t f = 0; f < job.S.size(); ++f)
+                cen[f] = (out.points[job.S[f][0]][a] + out.points[job.S[f][1]][a] + out.points[job.S[f][2]][a]) / 3.0;
+            std::sort(cen.begin(), cen.end());
+            std::vector<double> coord;
+            coord.reserve(job.S.size());
+            for (const Tri& t : job.S) coord.push_back(out.points[t[0]][a]);
+            std::sort(coord.begin(), coord.end());
+            coord.erase(std::unique(coord.begin(), coord.end()), coord.end());
+            const int leftParts = job.parts / 2;
+            const double q0 = static_cast<double>(leftParts) / job.parts;
+            // Candidates near that quantile, those where the plane meets the surface most transversally
+            // first: a cap fails where the surface runs nearly parallel to it (its loop folds over).
+            std::vector<std::pair<std::size_t, double>> candidates; // (near-tangent straddling triangles, c)
+            std::vector<double> tried;
+            std::vector<std::pair<double, double>> tangentSpan; // x[a] range of each triangle facing along the axis
+            for (const Tri& t : job.S) {
+                const Vec3 &x = out.points[t[0]], &y = out.points[t[1]], &z = out.points[t[2]];
+                const Vec3 n = (y - x).cross(z - x);
+                if (std::abs(n[a]) > 0.9 * n.norm())
+                    tangentSpan.emplace_back(std::min({x[a], y[a], z[a]}), std::max({x[a], y[a], z[a]}));
             }
-            out.caps.insert(out.caps.end(), cap.begin(), cap.end());
-            const int lp = std::clamp(static_cast<int>(std::lround(job.parts * static_cast<double>(L.size()) /
-                                                                   static_cast<double>(L.size() + R.size()))),
-                                      1, job.parts - 1);
-            const auto l = static_cast<std::int32_t>(out.tree.size());
-            out.tree.emplace_back();
-            out.tree.emplace_back();
-            out.tree[job.node].axis = a;
-            out.tree[job.node].offset = c;
-            out.tree[job.node].left = l;
-            out.tree[job.node].right = l + 1;
-            job.S = std::vector<Tri>(); // free before the children's lists grow
-            jobs.push_back({std::move(R), job.parts - lp, l + 1});
-            jobs.push_back({std::move(L), lp, l});
-            done = true;
-            break;
+            for (int i = 0; i <= 12; ++i) {
+                const double dq = (i % 2 ? 1 : -1) * 0.03 * ((i + 1) / 2);
+                const double q = std::clamp(q0 + dq, 0.05, 0.95);
+                const auto k = static_cast<std::size_t>(q * static_cast<double>(cen.size() - 1));
+                // Through the surface point nearest that centroid: where the surface is a structured grid
+                // of faces along the axis (a box), the loop then follows a grid line instead of zigzagging
+                // across it (whose edges along the axis would project to points).
+                const double t = cen[k];
+                auto it = std::lower_bound(coord.begin(), coord.end(), t);
+                double c = it == coord.end() ? coord.back() : *it;
+                if (it != coord.begin() && std::abs(*std::prev(it) - t) < std::abs(c - t)) c = *std::prev(it);
+                if (std::find(tried.begin(), tried.end(), c) != tried.end()) continue;
+                tried.push_back(c);
+                std::size_t tangent = 0;
+                for (const auto& span : tangentSpan) tangent += span.first <= c && span.second >= c;
+                candidates.emplace_back(tangent, c);
+            }
+            std::stable_sort(candidates.begin(), candidates.end(),
+                             [](const auto& x, const auto& y) { return x.first < y.first; });
+            for (const auto& cand : candidates) {
+                const double c = cand.second;
+                std::vector<Tri> L, R, cap;
+                if (const char* why = cutOnce(out.points, out.capSize, job.S, a, c, field, L, R, cap)) {
+                    ++out.refusedCuts;
+                    ++out.refusals[why];
+                    continue;
+                }
+                out.caps.insert(out.caps.end(), cap.begin(), cap.end());
+                const int lp = std::clamp(static_cast<int>(std::lround(job.parts * static_cast<double>(L.size()) /
+                                                                       static_cast<double>(L.size() + R.size()))),
+                                          1, job.parts - 1);
+                const auto l = static_cast<std::int32_t>(out.tree.size());
+                out.tree.emplace_back();
+                out.tree.emplace_back();
+                out.tree[job.node].axis = a;
+                out.tree[job.node].offset = c;
+                out.tree[job.node].left = l;
+                out.tree[job.node].right = l + 1;
+                job.S = std::vector<Tri>(); // free before the children's lists grow
+                jobs.push_back({std::move(R), job.parts - lp, l + 1});
+                jobs.push_back({std::move(L), lp, l});
+                done = true;
+                break;
+            }
+            if (done) break;
         }
         if (!done) {
             ++out.uncut;
