@@ -140,3 +140,62 @@ TEST(PlaneCuts, PiecesMeshedOnTheirOwnConform)
     const double volume = walk.volume;
     EXPECT_NEAR(volume, signedVolume(plc.pts, plc.tris), 1e-9 * signedVolume(plc.pts, plc.tris));
 }
+
+namespace {
+
+/// The closed, outward surface of the box [lo, hi] as a structured grid of n[0] x n[1] x n[2] cells per
+/// axis, each quad split in two: its side walls are made of edges exactly parallel to the axes.
+Plc gridBox(const Vec3& lo, const Vec3& hi, const std::array<int, 3>& n, Plc into = {}, double jitter = 0)
+{
+    std::map<std::array<int, 3>, std::int32_t> id;
+    auto point = [&](std::array<int, 3> g) {
+        auto it = id.find(g);
+        if (it != id.end()) return it->second;
+        Vec3 x;
+        for (int k = 0; k < 3; ++k) x[k] = g[k] == n[k] ? hi[k] : lo[k] + (hi[k] - lo[k]) * g[k] / n[k];
+        // Heights moved per vertical grid line (edges stay vertical, rows no longer level).
+        if (jitter > 0 && g[2] > 0 && g[2] < n[2])
+            x[2] += jitter * (hi[2] - lo[2]) / n[2] * std::sin(1.7 * g[0] + 2.9 * g[1] + 0.37 * g[2]);
+        into.pts.push_back(x);
+        return id[g] = static_cast<std::int32_t>(into.pts.size() - 1);
+    };
+    for (int d = 0; d < 3; ++d) {
+        const int e1 = (d + 1) % 3, e2 = (d + 2) % 3; // (e1, e2, d) right-handed
+        for (int side = 0; side < 2; ++side)
+            for (int i = 0; i < n[e1]; ++i)
+                for (int j = 0; j < n[e2]; ++j) {
+                    std::array<std::int32_t, 4> q;
+                    const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+                    for (int k = 0; k < 4; ++k) {
+                        std::array<int, 3> g;
+                        g[d] = side ? n[d] : 0, g[e1] = i + di[k], g[e2] = j + dj[k];
+                        q[k] = point(g);
+                    }
+                    if (side) {
+                        into.tris.push_back({q[0], q[1], q[2]});
+                        into.tris.push_back({q[0], q[2], q[3]});
+                    } else {
+                        into.tris.push_back({q[0], q[2], q[1]});
+                        into.tris.push_back({q[0], q[3], q[2]});
+                    }
+                }
+    }
+    return into;
+}
+
+} // namespace
+
+TEST(PlaneCuts, WallsOfAxisParallelEdgesAreCutAcross)
+{
+    // Two tall columns whose side walls are grids of vertical edges at different heights (as CAD boxes
+    // and homer's feet): no height is a grid line of both, so the cut across the longest axis (z)
+    // crosses vertical edges, whose two ends project to one point. The cap is then triangulated in a
+    // sheared projection instead of refused (an axis-parallel projection refuses the first position).
+    Plc plc = gridBox(Vec3(0, 0, 0), Vec3(1, 1, 4), {3, 3, 10}, {}, 0.3);
+    plc = gridBox(Vec3(2, 0, 0), Vec3(3, 1, 4), {3, 3, 13}, plc, 0.3);
+    const PlcPieces pieces = cutPlc(plc.pts, plc.tris, 2, fieldOf(plc, 0.5));
+    ASSERT_EQ(pieces.tris.size(), 2u) << pieces.refusedCuts << " refused";
+    EXPECT_EQ(pieces.tree[0].axis, 2);
+    EXPECT_EQ(pieces.refusals.count("two loop points project to one"), 0u);
+    expectValidPieces(plc, pieces);
+}
