@@ -296,13 +296,11 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         const GradedSizeField& field = *fieldPtr;
         background = backgroundPoints(field, plo, phi);
         if (options.seedInterior) {
-            Stopwatch seeding;
             CoreSeeds cs = coreSeeds(pts, tris, field, plo, phi);
             seeds = std::move(cs.points);
             seedSize = std::move(cs.size);
-            if (options.verbose)
-                logInfo("core fill: " + std::to_string(seeds.size()) + " interior seed points (" +
-                        std::to_string(seeding.seconds()) + " s)");
+            logInfo("core fill: graded size field and " + std::to_string(seeds.size()) + " interior seed points (" +
+                    std::to_string(sizing.seconds()) + " s)");
         }
         // Octree points inside the PLC's box are what the background adds: with none (a thin body
         // such as a wing, whose interior is all near a wall) it interpolates over the PLC points
