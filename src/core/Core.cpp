@@ -361,7 +361,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
 
     Stopwatch watch;
     const BackgroundPoints* bg = background.points.empty() || !options.tetgenMetric ? nullptr : &background;
-    auto geometric = [](int code) { return code == 3 || code == 4 || code == 5 || code == 10 || code < 0; };
+    auto geometric = [](int code) { return tetgenToleranceFailure(code) || code < 0; };
     auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
     TetOutput out;
     bool seededOut = false;

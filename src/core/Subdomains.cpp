@@ -71,7 +71,7 @@ void appendPiece(TetOutput& all, OpenFaces& open, const TetOutput& r, const std:
 void retryAndVerify(TetOutput& r, const std::string& switches, const std::function<void(tetgenio&)>& fill,
                     const std::vector<Vec3>& points, const std::vector<std::int32_t>& global)
 {
-    if (r.status == 3 || r.status == 4 || r.status == 5 || r.status == 10) {
+    if (tetgenToleranceFailure(r.status)) {
         tetgenio in;
         fill(in);
         r = runTetgen(switches + "T1e-15", in);

@@ -20,6 +20,10 @@ namespace eiko {
 /// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
 std::string tetgenReason(int code);
 
+/// TetGen's exit codes for intersecting, coincident or nearly coplanar facets (3, 4, 5, 10): what its
+/// coplanarity tolerance (-T) can cause on sliver triangles, so worth one retry with -T1e-15.
+inline bool tetgenToleranceFailure(int code) { return code == 3 || code == 4 || code == 5 || code == 10; }
+
 /// What the core needs from TetGen's output, owned (so that it can come back from a child process).
 struct TetOutput {
     int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status

@@ -4,6 +4,7 @@
 #include "common/Error.h"
 #include "core/Core.h"
 #include "io/MeshIO.h"
+#include "io/ReadWholeFile.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
 
@@ -77,10 +78,7 @@ void expectSameMesh(const HybridMesh& a, const HybridMesh& b, bool regions)
 
 std::vector<std::string> foamTokens(const fs::path& file)
 {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string s = ss.str();
+    std::string s = readWholeFile(file.string());
     const auto body = s.find("}\n", s.find("FoamFile"));
     s = s.substr(body + 2);
     for (auto& c : s)
@@ -155,10 +153,7 @@ TEST(MeshIO, FoamPolyMeshOrderingRules)
         prevO = o, prevN = n;
     }
     // boundary file: patches contiguous, covering [ni, nf)
-    std::ifstream b(pm / "boundary");
-    std::stringstream bs;
-    bs << b.rdbuf();
-    const std::string text = bs.str();
+    const std::string text = readWholeFile((pm / "boundary").string());
     EXPECT_NE(text.find("farfield"), std::string::npos);
     EXPECT_NE(text.find("type            patch;"), std::string::npos);
     EXPECT_NE(text.find("type            wall;"), std::string::npos);
@@ -198,19 +193,10 @@ TEST(MeshIO, ReadErrorsAreInputErrors)
 {
     const fs::path d = tmpDir();
     EXPECT_THROW(readMesh((d / "missing.vtu").string()), InputError);
-    const fs::path p = d / "full.msh";
-    writeMesh(hybrid(), p.string());
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string s = ss.str();
     for (const char* ext : {"msh", "vtu", "su2"}) {
         const fs::path src = d / (std::string("src.") + ext);
         writeMesh(hybrid(), src.string());
-        std::ifstream a(src);
-        std::stringstream as;
-        as << a.rdbuf();
-        const std::string full = as.str();
+        const std::string full = readWholeFile(src.string());
         for (double cut : {0.1, 0.5, 0.93}) {
             const fs::path t = d / (std::string("trunc.") + ext);
             std::ofstream(t) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
@@ -226,10 +212,7 @@ TEST(MeshIO, MalformedVtuIsAnInputError)
     const fs::path d = tmpDir();
     const fs::path src = d / "good.vtu";
     writeMesh(hybrid(), src.string());
-    std::ifstream a(src);
-    std::stringstream as;
-    as << a.rdbuf();
-    const std::string good = as.str();
+    const std::string good = readWholeFile(src.string());
     auto replaced = [&](const std::string& what, const std::string& with) {
         std::string t = good;
         const std::size_t at = t.find(what);
@@ -307,11 +290,7 @@ TEST(MeshIO, FoamReadBackIsTheSameMesh)
     fs::remove_all(d);
     writeMesh(hybrid(), d.string());
     const fs::path faces = d / "constant" / "polyMesh" / "faces";
-    std::ifstream in(faces);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string full = ss.str();
-    in.close();
+    const std::string full = readWholeFile(faces.string());
     std::ofstream(faces) << full.substr(0, full.size() / 2);
     EXPECT_THROW(readMesh(d.string()), InputError);
     std::string binary = full;
@@ -555,10 +534,7 @@ TEST(MeshIO, CgnsReadErrorsAreInputErrors)
     // truncated copies of a real file
     const fs::path src = d / "src.cgns";
     writeMesh(hybrid(), src.string());
-    std::ifstream in(src, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string full = ss.str();
+    const std::string full = readWholeFile(src.string());
     for (double cut : {0.02, 0.1, 0.5, 0.93}) {
         const fs::path t = d / "trunc.cgns";
         std::ofstream(t, std::ios::binary) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
