@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "core/PlaneCuts.h"
 
+#include "common/Release.h"
 #include "surface/AabbTree.h"
 #include "surface/SelfIntersection.h"
 
@@ -9,6 +10,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cstring>
@@ -33,6 +36,36 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 
 constexpr const char* kCoincident = "two loop points project to one";
+
+/// The points one cut reads and the cap points it adds: the pieces' points so far (shared, read-only
+/// while the cuts of one bisection level run in parallel) and the cut's own, numbered after them.
+class CutPoints {
+public:
+    explicit CutPoints(const std::vector<Vec3>& base) : base_(base), n0_(base.size()) {}
+    const Vec3& operator[](std::size_t g) const { return g < n0_ ? base_[g] : added[g - n0_]; }
+    Vec3& addedAt(std::size_t g) { return added[g - n0_]; }
+    std::size_t size() const { return n0_ + added.size(); }
+    std::size_t baseSize() const { return n0_; }
+    void push_back(const Vec3& x) { added.push_back(x); }
+    void resize(std::size_t n) { added.resize(n - n0_); }
+    std::vector<Vec3> added;
+    std::vector<double> addedSize; ///< the graded size h at each added point
+
+private:
+    const std::vector<Vec3>& base_;
+    std::size_t n0_;
+};
+
+/// trianglesIntersect (surface/SelfIntersection.h) on CutPoints: the six corners copied, shared ids kept.
+bool trianglesIntersect(const CutPoints& P, const Tri& t, const Tri& u)
+{
+    std::vector<Vec3> p{P[t[0]], P[t[1]], P[t[2]], P[u[0]], P[u[1]], P[u[2]]};
+    Tri v{3, 4, 5};
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i)
+            if (u[j] == t[i]) v[j] = i;
+    return eiko::trianglesIntersect(p, Tri{0, 1, 2}, v);
+}
 
 inline std::uint64_t edgeKey(std::int32_t a, std::int32_t b)
 {
@@ -71,9 +104,9 @@ void markNesting(CDT& cdt)
 }
 
 /// The cap closing `loop` (directed as in the left triangles of S) at x[a] = c, facing +a. nullptr: its
-/// triangles in capTris, its interior points appended to P and capSize. Else why not, P unchanged, and
+/// triangles in capTris, its interior points added to P. Else why not, P unchanged, and
 /// `flip` the straddling (straddles[f]) triangles of S it crossed, round which the loop may go instead.
-const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const std::vector<Tri>& S,
+const char* buildCap(CutPoints& P, const std::vector<Tri>& S,
                      const std::vector<std::array<std::int32_t, 2>>& loop, const std::vector<char>& straddles, int a,
                      double c, const GradedSizeField& field, std::vector<Tri>& capTris, std::vector<std::int32_t>& flip,
                      bool sheared)
@@ -272,8 +305,8 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
         for (std::size_t k = 0; k < innerSize.size(); ++k) {
             if (renum[k] < 0) continue;
             renum[k] = static_cast<std::int32_t>(next);
-            P[next] = P[firstNew + k];
-            capSize.push_back(innerSize[k]);
+            P.addedAt(next) = P[firstNew + k];
+            P.addedSize.push_back(innerSize[k]);
             ++next;
         }
         P.resize(next);
@@ -286,8 +319,8 @@ const char* buildCap(std::vector<Vec3>& P, std::vector<double>& capSize, const s
 }
 
 /// One cut of the closed piece `S` at x[a] = c into `left` and `right` (each closed, facing out of
-/// itself), the cap's new points appended to `P`. nullptr, or why the cap is refused (P unchanged).
-const char* cutOnce(std::vector<Vec3>& P, std::vector<double>& capSize, const std::vector<Tri>& S, int a, double c,
+/// itself), the cap's new points added to `P`. nullptr, or why the cap is refused (P unchanged).
+const char* cutOnce(CutPoints& P, const std::vector<Tri>& S, int a, double c,
              const GradedSizeField& field, std::vector<Tri>& left, std::vector<Tri>& right, std::vector<Tri>& cap)
 {
     auto centroidA = [&](const Tri& t) { return (P[t[0]][a] + P[t[1]][a] + P[t[2]][a]) / 3.0; };
@@ -355,8 +388,8 @@ const char* cutOnce(std::vector<Vec3>& P, std::vector<double>& capSize, const st
             continue;
         }
         std::vector<std::int32_t> flip;
-        const char* why = buildCap(P, capSize, S, loop, straddles, a, c, field, capTris, flip, false);
-        if (why && !std::strcmp(why, kCoincident)) why = buildCap(P, capSize, S, loop, straddles, a, c, field, capTris, flip, true);
+        const char* why = buildCap(P, S, loop, straddles, a, c, field, capTris, flip, false);
+        if (why && !std::strcmp(why, kCoincident)) why = buildCap(P, S, loop, straddles, a, c, field, capTris, flip, true);
         if (!why) break;
         if (flip.empty() || redraw == 8) return why;
         for (const std::int32_t f : flip) isLeft[f] ^= 1;
@@ -385,6 +418,92 @@ std::int32_t PlcPieces::pieceOf(const Vec3& x, double clearance) const
     return tree.empty() ? -1 : tree[n].piece;
 }
 
+namespace {
+
+/// One piece's bisection: where it was cut (axis −1: no position passed) and its two halves, with ids
+/// of the cap points it added numbered after `P.baseSize()`.
+struct Bisection {
+    int axis = -1;
+    double offset = 0;
+    std::vector<Tri> left, right, cap;
+    std::vector<Vec3> added;
+    std::vector<double> addedSize;
+    int refused = 0;
+    std::map<std::string, int> refusals;
+};
+
+/// Cuts `S` (a closed piece of `parts` parts) in two: along the longest side of the piece's box, at the
+/// quantile of the centroids that splits the parts in two; other quantiles nearby if the cap there is
+/// refused, then the other two axes (a finer surface has more near-tangent stretches for a given plane:
+/// homer at 10 M triangles refused all 13 positions of its first cut across the longest side).
+Bisection bisect(const std::vector<Vec3>& points, const std::vector<Tri>& S, int parts, const GradedSizeField& field)
+{
+    Bisection out;
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (const Tri& t : S)
+        for (const std::int32_t g : t) lo = lo.cwiseMin(points[g]), hi = hi.cwiseMax(points[g]);
+    std::array<int, 3> axes{0, 1, 2};
+    std::sort(axes.begin(), axes.end(), [&](int x, int y) { return hi[x] - lo[x] > hi[y] - lo[y]; });
+    for (const int a : axes) {
+        std::vector<double> cen(S.size());
+        for (std::size_t f = 0; f < S.size(); ++f)
+            cen[f] = (points[S[f][0]][a] + points[S[f][1]][a] + points[S[f][2]][a]) / 3.0;
+        std::sort(cen.begin(), cen.end());
+        std::vector<double> coord;
+        coord.reserve(S.size());
+        for (const Tri& t : S) coord.push_back(points[t[0]][a]);
+        std::sort(coord.begin(), coord.end());
+        coord.erase(std::unique(coord.begin(), coord.end()), coord.end());
+        const double q0 = static_cast<double>(parts / 2) / parts;
+        // Candidates near that quantile, those where the plane meets the surface most transversally
+        // first: a cap fails where the surface runs nearly parallel to it (its loop folds over).
+        std::vector<std::pair<std::size_t, double>> candidates; // (near-tangent straddling triangles, c)
+        std::vector<double> tried;
+        std::vector<std::pair<double, double>> tangentSpan; // x[a] range of each triangle facing along the axis
+        for (const Tri& t : S) {
+            const Vec3 &x = points[t[0]], &y = points[t[1]], &z = points[t[2]];
+            const Vec3 n = (y - x).cross(z - x);
+            if (std::abs(n[a]) > 0.9 * n.norm())
+                tangentSpan.emplace_back(std::min({x[a], y[a], z[a]}), std::max({x[a], y[a], z[a]}));
+        }
+        for (int i = 0; i <= 12; ++i) {
+            const double dq = (i % 2 ? 1 : -1) * 0.03 * ((i + 1) / 2);
+            const double q = std::clamp(q0 + dq, 0.05, 0.95);
+            const auto k = static_cast<std::size_t>(q * static_cast<double>(cen.size() - 1));
+            // Through the surface point nearest that centroid: where the surface is a structured grid
+            // of faces along the axis (a box), the loop then follows a grid line instead of zigzagging
+            // across it (whose edges along the axis would project to points).
+            const double t = cen[k];
+            auto it = std::lower_bound(coord.begin(), coord.end(), t);
+            double c = it == coord.end() ? coord.back() : *it;
+            if (it != coord.begin() && std::abs(*std::prev(it) - t) < std::abs(c - t)) c = *std::prev(it);
+            if (std::find(tried.begin(), tried.end(), c) != tried.end()) continue;
+            tried.push_back(c);
+            std::size_t tangent = 0;
+            for (const auto& span : tangentSpan) tangent += span.first <= c && span.second >= c;
+            candidates.emplace_back(tangent, c);
+        }
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (const auto& cand : candidates) {
+            CutPoints P(points);
+            if (const char* why = cutOnce(P, S, a, cand.second, field, out.left, out.right, out.cap)) {
+                ++out.refused;
+                ++out.refusals[why];
+                continue;
+            }
+            out.axis = a;
+            out.offset = cand.second;
+            out.added = std::move(P.added);
+            out.addedSize = std::move(P.addedSize);
+            return out;
+        }
+    }
+    return out;
+}
+
+} // namespace
+
 PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int parts, const GradedSizeField& field)
 {
     PlcPieces out;
@@ -394,103 +513,55 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
         int parts;
         std::int32_t node;
     };
-    std::vector<Job> jobs;
     out.tree.emplace_back();
-    jobs.push_back({tris, std::max(1, parts), 0});
-    while (!jobs.empty()) {
-        Job job = std::move(jobs.back());
-        jobs.pop_back();
-        auto leaf = [&]() {
-            out.tree[job.node].piece = static_cast<std::int32_t>(out.tris.size());
-            out.tris.push_back(std::move(job.S));
-        };
-        if (job.parts <= 1 || job.S.size() < 8) {
-            leaf();
-            continue;
-        }
-        // Along the longest side of the piece's box, at the quantile of the centroids that splits the
-        // parts in two; other quantiles nearby if the cap there is refused, then the other two axes
-        // (a finer surface has more near-tangent stretches for a given plane: homer at 10 M triangles
-        // refused all 13 positions of its first cut across the longest side).
-        Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-        for (const Tri& t : job.S)
-            for (const std::int32_t g : t) lo = lo.cwiseMin(out.points[g]), hi = hi.cwiseMax(out.points[g]);
-        std::array<int, 3> axes{0, 1, 2};
-        std::sort(axes.begin(), axes.end(), [&](int x, int y) { return hi[x] - lo[x] > hi[y] - lo[y]; });
-        bool done = false;
-        for (const int a : axes) {
-            std::vector<double> cen(job.S.size());
-            for (std::size_t f = 0; f < job.S.size(); ++f)
-                cen[f] = (out.points[job.S[f][0]][a] + out.points[job.S[f][1]][a] + out.points[job.S[f][2]][a]) / 3.0;
-            std::sort(cen.begin(), cen.end());
-            std::vector<double> coord;
-            coord.reserve(job.S.size());
-            for (const Tri& t : job.S) coord.push_back(out.points[t[0]][a]);
-            std::sort(coord.begin(), coord.end());
-            coord.erase(std::unique(coord.begin(), coord.end()), coord.end());
-            const int leftParts = job.parts / 2;
-            const double q0 = static_cast<double>(leftParts) / job.parts;
-            // Candidates near that quantile, those where the plane meets the surface most transversally
-            // first: a cap fails where the surface runs nearly parallel to it (its loop folds over).
-            std::vector<std::pair<std::size_t, double>> candidates; // (near-tangent straddling triangles, c)
-            std::vector<double> tried;
-            std::vector<std::pair<double, double>> tangentSpan; // x[a] range of each triangle facing along the axis
-            for (const Tri& t : job.S) {
-                const Vec3 &x = out.points[t[0]], &y = out.points[t[1]], &z = out.points[t[2]];
-                const Vec3 n = (y - x).cross(z - x);
-                if (std::abs(n[a]) > 0.9 * n.norm())
-                    tangentSpan.emplace_back(std::min({x[a], y[a], z[a]}), std::max({x[a], y[a], z[a]}));
-            }
-            for (int i = 0; i <= 12; ++i) {
-                const double dq = (i % 2 ? 1 : -1) * 0.03 * ((i + 1) / 2);
-                const double q = std::clamp(q0 + dq, 0.05, 0.95);
-                const auto k = static_cast<std::size_t>(q * static_cast<double>(cen.size() - 1));
-                // Through the surface point nearest that centroid: where the surface is a structured grid
-                // of faces along the axis (a box), the loop then follows a grid line instead of zigzagging
-                // across it (whose edges along the axis would project to points).
-                const double t = cen[k];
-                auto it = std::lower_bound(coord.begin(), coord.end(), t);
-                double c = it == coord.end() ? coord.back() : *it;
-                if (it != coord.begin() && std::abs(*std::prev(it) - t) < std::abs(c - t)) c = *std::prev(it);
-                if (std::find(tried.begin(), tried.end(), c) != tried.end()) continue;
-                tried.push_back(c);
-                std::size_t tangent = 0;
-                for (const auto& span : tangentSpan) tangent += span.first <= c && span.second >= c;
-                candidates.emplace_back(tangent, c);
-            }
-            std::stable_sort(candidates.begin(), candidates.end(),
-                             [](const auto& x, const auto& y) { return x.first < y.first; });
-            for (const auto& cand : candidates) {
-                const double c = cand.second;
-                std::vector<Tri> L, R, cap;
-                if (const char* why = cutOnce(out.points, out.capSize, job.S, a, c, field, L, R, cap)) {
-                    ++out.refusedCuts;
-                    ++out.refusals[why];
-                    continue;
+    std::vector<Job> level;
+    level.push_back({tris, std::max(1, parts), 0});
+    // Level by level: the pieces of one level are cut in parallel (each reads the points so far and keeps
+    // its cap points to itself), then merged in order, so the result does not depend on the threads.
+    while (!level.empty()) {
+        std::vector<Bisection> cut(level.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, level.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i)
+                if (level[i].parts > 1 && level[i].S.size() >= 8) {
+                    cut[i] = bisect(out.points, level[i].S, level[i].parts, field);
+                    if (cut[i].axis >= 0) release(level[i].S); // free before the next level's lists grow
                 }
-                out.caps.insert(out.caps.end(), cap.begin(), cap.end());
-                const int lp = std::clamp(static_cast<int>(std::lround(job.parts * static_cast<double>(L.size()) /
-                                                                       static_cast<double>(L.size() + R.size()))),
-                                          1, job.parts - 1);
-                const auto l = static_cast<std::int32_t>(out.tree.size());
-                out.tree.emplace_back();
-                out.tree.emplace_back();
-                out.tree[job.node].axis = a;
-                out.tree[job.node].offset = c;
-                out.tree[job.node].left = l;
-                out.tree[job.node].right = l + 1;
-                job.S = std::vector<Tri>(); // free before the children's lists grow
-                jobs.push_back({std::move(R), job.parts - lp, l + 1});
-                jobs.push_back({std::move(L), lp, l});
-                done = true;
-                break;
+        });
+        const std::size_t n0 = out.points.size();
+        std::vector<Job> next;
+        for (std::size_t i = 0; i < level.size(); ++i) {
+            Job& job = level[i];
+            Bisection& b = cut[i];
+            out.refusedCuts += b.refused;
+            for (const auto& [why, n] : b.refusals) out.refusals[why] += n;
+            if (b.axis < 0) {
+                out.uncut += job.parts > 1 && job.S.size() >= 8;
+                out.tree[job.node].piece = static_cast<std::int32_t>(out.tris.size());
+                out.tris.push_back(std::move(job.S));
+                continue;
             }
-            if (done) break;
+            const auto shift = static_cast<std::int32_t>(out.points.size() - n0);
+            for (std::vector<Tri>* list : {&b.left, &b.right, &b.cap})
+                for (Tri& t : *list)
+                    for (std::int32_t& g : t)
+                        if (static_cast<std::size_t>(g) >= n0) g += shift;
+            out.points.insert(out.points.end(), b.added.begin(), b.added.end());
+            out.capSize.insert(out.capSize.end(), b.addedSize.begin(), b.addedSize.end());
+            out.caps.insert(out.caps.end(), b.cap.begin(), b.cap.end());
+            const double nl = static_cast<double>(b.left.size()), nr = static_cast<double>(b.right.size());
+            const int lp = std::clamp(static_cast<int>(std::lround(job.parts * nl / (nl + nr))), 1, job.parts - 1);
+            const auto l = static_cast<std::int32_t>(out.tree.size());
+            out.tree.emplace_back();
+            out.tree.emplace_back();
+            out.tree[job.node].axis = b.axis;
+            out.tree[job.node].offset = b.offset;
+            out.tree[job.node].left = l;
+            out.tree[job.node].right = l + 1;
+            next.push_back({std::move(b.left), lp, l});
+            next.push_back({std::move(b.right), job.parts - lp, l + 1});
+            b = Bisection{};
         }
-        if (!done) {
-            ++out.uncut;
-            leaf();
-        }
+        level = std::move(next);
     }
     return out;
 }

@@ -404,10 +404,13 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
             failed.status = r.status;
             return failed;
         }
-        if (verbose)
-            logInfo("core fill: plane-cut piece " + std::to_string(p) + ": " + std::to_string(pc.tris.size()) +
-                    " boundary triangles, " + std::to_string(pieceSeeds[p].size()) + " seeds, " +
-                    std::to_string(r.numberoftetrahedra) + " tets");
+        // Progress, and the per-piece cost that varies 20-fold between pieces (benchmarks/scale_NOTES.md).
+        std::ostringstream m;
+        m << "core fill: piece " << p + 1 << " of " << parts << ": " << pc.tris.size() << " boundary triangles, "
+          << pieceSeeds[p].size() << " seeds -> " << r.numberoftetrahedra << " tets, "
+          << r.numberofpoints - nLocal - static_cast<int>(pieceSeeds[p].size()) << " Steiner points in "
+          << r.seconds << " s";
+        logInfo(m.str());
         appendPiece(all, open, r, fluidSide(r, pc.tris, nLocal, where), pc.global);
         local[p] = Piece{};
     }

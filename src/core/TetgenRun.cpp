@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <unordered_map>
 
@@ -113,6 +114,13 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
 
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
 {
+    if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir) {
+        static int run = 0;
+        std::string base = std::string(dir) + "/run" + std::to_string(run++);
+        in.save_nodes(&base[0]);
+        in.save_poly(&base[0]);
+        std::cerr << "eikomesh: TetGen input -" << switches << " saved as " << base << ".poly" << std::endl;
+    }
     TetgenJob job;
     std::string sw = switches;
     int fds[2];
@@ -127,6 +135,7 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         } catch (int code) {
             job.done.status = code > 0 ? code : 2;
         }
+        job.done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
         return job;
     }
     if (pid == 0) { // child: never returns
@@ -194,6 +203,7 @@ TetOutput finishTetgen(TetgenJob& job)
         r = TetOutput{};
         r.status = 2;
     }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
     r.bind();
     return r;
 }

@@ -10,6 +10,7 @@
 #include <sys/types.h>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -27,6 +28,7 @@ inline bool tetgenToleranceFailure(int code) { return code == 3 || code == 4 || 
 /// What the core needs from TetGen's output, owned (so that it can come back from a child process).
 struct TetOutput {
     int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
+    double seconds = 0; ///< wall time of the run (startTetgen to finishTetgen)
     std::vector<REAL> points;
     std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;
@@ -58,11 +60,14 @@ struct TetOutput {
 struct TetgenJob {
     pid_t pid = -1;
     int fd = -1;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     TetOutput done; ///< the in-process result when fork() was unavailable
 };
 
 /// Starts tetrahedralize(switches, in) (with the background mesh `bg` for -m, see tetrahedralizeWith in
-/// TetgenRun.cpp) in a child process; `in` may be freed once this returns.
+/// TetgenRun.cpp) in a child process; `in` may be freed once this returns. With the environment variable
+/// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
+/// process), so that one run can be repeated with the tetgen program: `tetgen -<switches> DIR/run<N>.poly`.
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
 /// Waits for the job and reads its output back (status < 0: the child died of signal −status).
 TetOutput finishTetgen(TetgenJob& job);
