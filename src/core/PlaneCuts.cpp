@@ -56,15 +56,10 @@ private:
     std::size_t n0_;
 };
 
-/// trianglesIntersect (surface/SelfIntersection.h) on CutPoints: the six corners copied, shared ids kept.
+/// trianglesIntersect (surface/SelfIntersection.h) on CutPoints.
 bool trianglesIntersect(const CutPoints& P, const Tri& t, const Tri& u)
 {
-    std::vector<Vec3> p{P[t[0]], P[t[1]], P[t[2]], P[u[0]], P[u[1]], P[u[2]]};
-    Tri v{3, 4, 5};
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i)
-            if (u[j] == t[i]) v[j] = i;
-    return eiko::trianglesIntersect(p, Tri{0, 1, 2}, v);
+    return eiko::trianglesIntersect({&P[t[0]], &P[t[1]], &P[t[2]]}, {&P[u[0]], &P[u[1]], &P[u[2]]}, t, u);
 }
 
 inline std::uint64_t edgeKey(std::int32_t a, std::int32_t b)

@@ -117,7 +117,7 @@ void leafPairs(const Tree& t, std::int32_t a, std::int32_t b, std::vector<std::p
 
 } // namespace
 
-bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
+bool trianglesIntersect(const std::array<const Vec3*, 3>& tp, const std::array<const Vec3*, 3>& up, const Tri& t, const Tri& u)
 {
     // Shared vertices by index.
     int nShared = 0, ti[3] = {-1, -1, -1}, ui[3] = {-1, -1, -1};
@@ -128,15 +128,15 @@ bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
                 ui[nShared] = j;
                 ++nShared;
             }
-    const Vec3 &a = p[t[0]], &b = p[t[1]], &c = p[t[2]];
-    const Vec3 &d = p[u[0]], &e = p[u[1]], &f = p[u[2]];
+    const Vec3 &a = *tp[0], &b = *tp[1], &c = *tp[2];
+    const Vec3 &d = *up[0], &e = *up[1], &f = *up[2];
     if (nShared >= 3) return true; // the same triangle twice (duplicate faces)
     if (nShared == 2) {
         // Shared edge: contact beyond it only if coplanar and the apexes lie on the same side.
-        const Vec3& x = p[t[3 - ti[0] - ti[1]]];
-        const Vec3& y = p[u[3 - ui[0] - ui[1]]];
-        const Vec3& s0 = p[t[ti[0]]];
-        const Vec3& s1 = p[t[ti[1]]];
+        const Vec3& x = *tp[3 - ti[0] - ti[1]];
+        const Vec3& y = *up[3 - ui[0] - ui[1]];
+        const Vec3& s0 = *tp[ti[0]];
+        const Vec3& s1 = *tp[ti[1]];
         if (orient3d(s0, s1, x, y) != 0) return false;
         int o = 0;
         const int drop = dropAxis(s0, s1, x, o);
@@ -145,10 +145,10 @@ bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
     if (nShared == 1) {
         // Shared vertex: contact beyond it iff an opposite edge meets the other triangle.
         const int i = ti[0], j = ui[0];
-        const Vec3& t1 = p[t[(i + 1) % 3]];
-        const Vec3& t2 = p[t[(i + 2) % 3]];
-        const Vec3& u1 = p[u[(j + 1) % 3]];
-        const Vec3& u2 = p[u[(j + 2) % 3]];
+        const Vec3& t1 = *tp[(i + 1) % 3];
+        const Vec3& t2 = *tp[(i + 2) % 3];
+        const Vec3& u1 = *up[(j + 1) % 3];
+        const Vec3& u2 = *up[(j + 2) % 3];
         return segTri(t1, t2, d, e, f) || segTri(u1, u2, a, b, c);
     }
     // Disjoint index sets: reject by the planes first.
@@ -158,6 +158,11 @@ bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
     if ((sa > 0 && sb > 0 && sc > 0) || (sa < 0 && sb < 0 && sc < 0)) return false;
     return segTri(a, b, d, e, f) || segTri(b, c, d, e, f) || segTri(c, a, d, e, f) ||
            segTri(d, e, a, b, c) || segTri(e, f, a, b, c) || segTri(f, d, a, b, c);
+}
+
+bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
+{
+    return trianglesIntersect({&p[t[0]], &p[t[1]], &p[t[2]]}, {&p[u[0]], &p[u[1]], &p[u[2]]}, t, u);
 }
 
 SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char>& skip)

@@ -27,5 +27,8 @@ SelfIntersections findSelfIntersections(const Surface& surface, const std::vecto
 /// than in the vertices they share by index? Both triangles must be non-degenerate.
 bool trianglesIntersect(const std::vector<Vec3>& p, const std::array<std::int32_t, 3>& t,
                         const std::array<std::int32_t, 3>& u);
+/// The same with the corners given directly (tp[i] is the point of id t[i]): for points kept elsewhere.
+bool trianglesIntersect(const std::array<const Vec3*, 3>& tp, const std::array<const Vec3*, 3>& up,
+                        const std::array<std::int32_t, 3>& t, const std::array<std::int32_t, 3>& u);
 
 } // namespace eiko
