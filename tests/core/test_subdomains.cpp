@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -105,4 +107,32 @@ TEST(Subdomains, TetSetRoundTripsThroughTetOutput)
         const int u = whole.neighborlist[i];
         EXPECT_EQ(back.neighborlist[i], u >= 0 && u < whole.numberoftetrahedra ? u : -1) << i;
     }
+}
+
+TEST(TetgenRun, DumpSavesTheInputForTheTetgenProgram)
+{
+    // EIKO_TETGEN_DUMP=DIR: each run's input is saved as a .node/.poly pair the tetgen program reads back
+    // (how a slow piece of a large core is reproduced on its own, benchmarks/scale_NOTES.md).
+    const std::string dir = ::testing::TempDir() + "eiko_tetgen_dump";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    ::setenv("EIKO_TETGEN_DUMP", dir.c_str(), 1);
+    const Surface s = test::icosphere(1); // 80 triangles
+    const TetOutput out = unrefined(s);
+    ::unsetenv("EIKO_TETGEN_DUMP");
+    ASSERT_EQ(out.status, 0);
+    EXPECT_GT(out.seconds, 0.0);
+    std::string poly, node;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.path().extension() == ".poly") poly = e.path().string();
+        if (e.path().extension() == ".node") node = e.path().string();
+    }
+    ASSERT_FALSE(poly.empty());
+    ASSERT_FALSE(node.empty());
+    tetgenio back;
+    std::string base = poly.substr(0, poly.size() - 5);
+    ASSERT_TRUE(back.load_poly(&base[0]));
+    EXPECT_EQ(back.numberofpoints, out.numberofpoints); // -pY adds no points: the input's
+    EXPECT_EQ(back.numberoffacets, static_cast<int>(s.faces.size()));
+    std::filesystem::remove_all(dir);
 }
