@@ -520,67 +520,127 @@ void writeMsh2(const HybridMesh& m, std::ostream& o)
     o << "$EndElements\n";
 }
 
-/// Token reader over a whole file, for the Gmsh and SU2 readers.
-struct Tokens {
-    std::string path, data;
-    std::size_t pos = 0;
-    explicit Tokens(const std::string& p) : path(p)
+/// Token reader for the Gmsh and SU2 readers through a 4 MiB window of the file (issue #7: a reader holds a
+/// bounded buffer, not the file). Every number is parsed with at least kAhead bytes (or the file's end) in
+/// the window, so none is cut by a refill.
+class Tokens {
+public:
+    std::string path;
+    explicit Tokens(const std::string& p) : path(p), in_(p, std::ios::binary)
     {
-        data = readWholeFile(p);
+        if (!in_) throw InputError(p, "cannot open the file");
     }
     bool eof()
     {
         skip();
-        return pos >= data.size();
+        return pos_ >= buf_.size();
+    }
+    /// The next non-space character, '\0' at the end.
+    char peek()
+    {
+        skip();
+        return pos_ < buf_.size() ? buf_[pos_] : '\0';
     }
     void skip()
     {
-        while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+        for (;;) {
+            while (pos_ < buf_.size() && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
+            if (pos_ < buf_.size() || !refill()) return;
+        }
     }
     std::string word()
     {
         skip();
-        if (pos >= data.size()) throw InputError(path, "unexpected end of file");
-        const std::size_t a = pos;
-        if (data[pos] == '"') {
-            const std::size_t b = data.find('"', pos + 1);
-            if (b == std::string::npos) throw InputError(path, "unterminated string");
-            pos = b + 1;
-            return data.substr(a + 1, b - a - 1);
+        if (pos_ >= buf_.size()) throw InputError(path, "unexpected end of file");
+        if (buf_[pos_] == '"') {
+            for (;;) {
+                const std::size_t b = buf_.find('"', pos_ + 1);
+                if (b != std::string::npos) {
+                    std::string w = buf_.substr(pos_ + 1, b - pos_ - 1);
+                    pos_ = b + 1;
+                    return w;
+                }
+                if (!refill()) throw InputError(path, "unterminated string");
+            }
         }
-        while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
-        return data.substr(a, pos - a);
+        std::size_t k = 0; // relative to pos_, which a refill moves
+        for (;;) {
+            while (pos_ + k < buf_.size() && !std::isspace(static_cast<unsigned char>(buf_[pos_ + k]))) ++k;
+            if (pos_ + k < buf_.size() || !refill()) break;
+        }
+        std::string w = buf_.substr(pos_, k);
+        pos_ += k;
+        return w;
     }
+    /// The rest of the current line (without its newline).
     std::string line()
     {
-        const std::size_t b = data.find('\n', pos);
-        std::string l = data.substr(pos, b == std::string::npos ? std::string::npos : b - pos);
-        pos = b == std::string::npos ? data.size() : b + 1;
-        return l;
+        for (;;) {
+            const std::size_t b = buf_.find('\n', pos_);
+            if (b != std::string::npos) {
+                std::string l = buf_.substr(pos_, b - pos_);
+                pos_ = b + 1;
+                return l;
+            }
+            if (!refill()) {
+                std::string l = buf_.substr(pos_);
+                pos_ = buf_.size();
+                return l;
+            }
+        }
     }
-    long long integer()
-    {
-        skip();
-        long long x = 0;
-        auto r = std::from_chars(data.data() + pos, data.data() + data.size(), x);
-        if (r.ec != std::errc()) throw InputError(path, "expected an integer near byte " + std::to_string(pos));
-        pos = r.ptr - data.data();
-        return x;
-    }
-    double real()
-    {
-        skip();
-        double x = 0;
-        auto r = std::from_chars(data.data() + pos, data.data() + data.size(), x);
-        if (r.ec != std::errc()) throw InputError(path, "expected a number near byte " + std::to_string(pos));
-        pos = r.ptr - data.data();
-        return x;
-    }
+    long long integer() { return number<long long>("an integer"); }
+    double real() { return number<double>("a number"); }
     void expect(const std::string& w)
     {
         const std::string got = word();
         if (got != w) throw InputError(path, "expected '" + w + "', found '" + got + "'");
     }
+    /// Moves past the next occurrence of `s`; false if there is none.
+    bool skipPast(const std::string& s)
+    {
+        for (;;) {
+            const std::size_t e = buf_.find(s, pos_);
+            if (e != std::string::npos) {
+                pos_ = e + s.size();
+                return true;
+            }
+            pos_ = std::max(pos_, buf_.size() - std::min(buf_.size(), s.size())); // a match may straddle the refill
+            if (!refill()) return false;
+        }
+    }
+
+private:
+    static constexpr std::size_t kChunk = std::size_t(1) << 22, kAhead = 4096;
+    template <class T> T number(const char* what)
+    {
+        skip();
+        if (buf_.size() - pos_ < kAhead) refill();
+        T x{};
+        auto r = std::from_chars(buf_.data() + pos_, buf_.data() + buf_.size(), x);
+        if (r.ec != std::errc())
+            throw InputError(path, std::string("expected ") + what + " near byte " + std::to_string(consumed_ + pos_));
+        pos_ = static_cast<std::size_t>(r.ptr - buf_.data());
+        return x;
+    }
+    /// Drops the consumed bytes and appends the next chunk; false at the end of the file.
+    bool refill()
+    {
+        if (!in_) return false;
+        buf_.erase(0, pos_);
+        consumed_ += pos_;
+        pos_ = 0;
+        const std::size_t old = buf_.size();
+        buf_.resize(old + kChunk);
+        in_.read(buf_.data() + old, static_cast<std::streamsize>(kChunk));
+        const auto got = static_cast<std::size_t>(in_.gcount());
+        buf_.resize(old + got);
+        if (in_.bad()) throw InputError(path, "read error");
+        return got > 0;
+    }
+    std::ifstream in_;
+    std::string buf_;
+    std::size_t pos_ = 0, consumed_ = 0;
 };
 
 int gmshNodes(int type, CellType& t, bool& volume)
@@ -751,9 +811,7 @@ HybridMesh readMsh(const std::string& path)
             T.expect("$EndElements");
         } else if (!section.empty() && section[0] == '$') {
             const std::string end = "$End" + section.substr(1);
-            const std::size_t e = T.data.find(end, T.pos);
-            if (e == std::string::npos) throw InputError(path, "section " + section + " is not closed");
-            T.pos = e + end.size();
+            if (!T.skipPast(end)) throw InputError(path, "section " + section + " is not closed");
         } else {
             throw InputError(path, "unexpected '" + section + "'");
         }
@@ -806,8 +864,7 @@ HybridMesh readSu2(const std::string& path)
     };
     std::vector<std::pair<CellType, std::array<std::int32_t, 8>>> cells;
     while (!T.eof()) {
-        T.skip();
-        if (T.data[T.pos] == '%') {
+        if (T.peek() == '%') {
             T.line();
             continue;
         }

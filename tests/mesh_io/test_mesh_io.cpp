@@ -119,6 +119,25 @@ TEST_P(RoundTrip, KeepsEverything)
 
 INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values("vtu", "msh", "msh2", "su2"));
 
+TEST(MeshIO, FilesLargerThanTheReadersWindowRoundTrip)
+{
+    // The MSH and SU2 readers hold a 4 MiB window of the file (issue #7): numbers, words and skipped
+    // sections that cross a refill must read as they would from the whole file.
+    const HybridMesh m = [] {
+        const Surface s = test::icosphere(4);
+        CoreOptions o;
+        o.maxSize = 0.06;
+        return buildHybridMesh(s, test::extrude(s, {0.02}, false), o);
+    }();
+    for (const std::string fmt : {"msh", "msh2", "su2"}) {
+        const fs::path p = tmpDir() / ("big." + std::string(fmt == "msh2" ? "msh" : fmt));
+        writeMesh(m, p.string(), fmt);
+        ASSERT_GT(fs::file_size(p), std::uintmax_t(8) << 20) << fmt; // at least two refills
+        const HybridMesh r = readMesh(p.string());
+        expectSameMesh(m, r, fmt != "su2");
+    }
+}
+
 TEST(MeshIO, FormatByExtension)
 {
     EXPECT_EQ(meshFormatFor("a.vtu"), "vtu");
