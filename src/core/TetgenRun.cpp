@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <unordered_map>
 
@@ -114,7 +115,13 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
 
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
 {
-    if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir) {
+    // TetGen's save_* fopen() without checking: a directory that is not there would crash it.
+    std::error_code ec;
+    if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir && !(std::filesystem::is_directory(dir, ec) && ::access(dir, W_OK) == 0)) {
+        static bool warned = false;
+        if (!warned) std::cerr << "eikomesh: EIKO_TETGEN_DUMP=" << dir << " is not a writable directory: nothing saved" << std::endl;
+        warned = true;
+    } else if (dir && *dir) {
         static int run = 0;
         std::string base = std::string(dir) + "/run" + std::to_string(run++);
         in.save_nodes(&base[0]);

@@ -67,7 +67,8 @@ struct TetgenJob {
 /// Starts tetrahedralize(switches, in) (with the background mesh `bg` for -m, see tetrahedralizeWith in
 /// TetgenRun.cpp) in a child process; `in` may be freed once this returns. With the environment variable
 /// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
-/// process), so that one run can be repeated with the tetgen program: `tetgen -<switches> DIR/run<N>.poly`.
+/// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
+/// `tetgen -<switches> DIR/run<N>.poly`.
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
 /// Waits for the job and reads its output back (status < 0: the child died of signal −status).
 TetOutput finishTetgen(TetgenJob& job);
