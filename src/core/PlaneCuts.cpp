@@ -45,7 +45,6 @@ public:
     const Vec3& operator[](std::size_t g) const { return g < n0_ ? base_[g] : added[g - n0_]; }
     Vec3& addedAt(std::size_t g) { return added[g - n0_]; }
     std::size_t size() const { return n0_ + added.size(); }
-    std::size_t baseSize() const { return n0_; }
     void push_back(const Vec3& x) { added.push_back(x); }
     void resize(std::size_t n) { added.resize(n - n0_); }
     std::vector<Vec3> added;
@@ -416,7 +415,7 @@ std::int32_t PlcPieces::pieceOf(const Vec3& x, double clearance) const
 namespace {
 
 /// One piece's bisection: where it was cut (axis −1: no position passed) and its two halves, with ids
-/// of the cap points it added numbered after `P.baseSize()`.
+/// of the cap points it added numbered after the points it read.
 struct Bisection {
     int axis = -1;
     double offset = 0;
@@ -508,6 +507,7 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
         int parts;
         std::int32_t node;
     };
+    auto cuttable = [](const Job& job) { return job.parts > 1 && job.S.size() >= 8; };
     out.tree.emplace_back();
     std::vector<Job> level;
     level.push_back({tris, std::max(1, parts), 0});
@@ -517,7 +517,7 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
         std::vector<Bisection> cut(level.size());
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, level.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t i = r.begin(); i < r.end(); ++i)
-                if (level[i].parts > 1 && level[i].S.size() >= 8) {
+                if (cuttable(level[i])) {
                     cut[i] = bisect(out.points, level[i].S, level[i].parts, field);
                     if (cut[i].axis >= 0) release(level[i].S); // free before the next level's lists grow
                 }
@@ -530,7 +530,7 @@ PlcPieces cutPlc(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, int
             out.refusedCuts += b.refused;
             for (const auto& [why, n] : b.refusals) out.refusals[why] += n;
             if (b.axis < 0) {
-                out.uncut += job.parts > 1 && job.S.size() >= 8;
+                out.uncut += cuttable(job); // tried, no position passed
                 out.tree[job.node].piece = static_cast<std::int32_t>(out.tris.size());
                 out.tris.push_back(std::move(job.S));
                 continue;

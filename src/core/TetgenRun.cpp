@@ -115,18 +115,20 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
 
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
 {
-    // TetGen's save_* fopen() without checking: a directory that is not there would crash it.
-    std::error_code ec;
-    if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir && !(std::filesystem::is_directory(dir, ec) && ::access(dir, W_OK) == 0)) {
-        static bool warned = false;
-        if (!warned) std::cerr << "eikomesh: EIKO_TETGEN_DUMP=" << dir << " is not a writable directory: nothing saved" << std::endl;
-        warned = true;
-    } else if (dir && *dir) {
-        static int run = 0;
-        std::string base = std::string(dir) + "/run" + std::to_string(run++);
-        in.save_nodes(&base[0]);
-        in.save_poly(&base[0]);
-        std::cerr << "eikomesh: TetGen input -" << switches << " saved as " << base << ".poly" << std::endl;
+    if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir) {
+        // TetGen's save_* fopen() without checking: a directory that is not there would crash it.
+        std::error_code ec;
+        if (!std::filesystem::is_directory(dir, ec) || ::access(dir, W_OK) != 0) {
+            static bool warned = false;
+            if (!warned) std::cerr << "eikomesh: EIKO_TETGEN_DUMP=" << dir << " is not a writable directory: nothing saved" << std::endl;
+            warned = true;
+        } else {
+            static int run = 0;
+            std::string base = std::string(dir) + "/run" + std::to_string(run++);
+            in.save_nodes(&base[0]);
+            in.save_poly(&base[0]);
+            std::cerr << "eikomesh: TetGen input -" << switches << " saved as " << base << ".poly" << std::endl;
+        }
     }
     TetgenJob job;
     std::string sw = switches;
