@@ -6,12 +6,17 @@
 #include "common/Keys.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <poll.h>
 #include <sys/wait.h>
@@ -33,7 +38,94 @@ std::string tetgenReason(int code)
 }
 
 
+bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
+{
+    const Vec3 p[4] = {Vec3(a[0], a[1], a[2]), Vec3(b[0], b[1], b[2]), Vec3(c[0], c[1], c[2]), Vec3(d[0], d[1], d[2])};
+    // Circumcentre relative to p[3]: solve 2 (p_i - p_3) . x = |p_i - p_3|^2.
+    Eigen::Matrix3d m;
+    Eigen::Vector3d rhs;
+    for (int i = 0; i < 3; ++i) {
+        const Vec3 e = p[i] - p[3];
+        m.row(i) = e.transpose();
+        rhs[i] = 0.5 * e.squaredNorm();
+    }
+    const double det = m.determinant();
+    double shortest = std::numeric_limits<double>::max();
+    for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) shortest = std::min(shortest, (p[i] - p[j]).norm());
+    if (!(std::abs(det) > 1e-300) || shortest <= 0) return true;
+    if (radiusEdge > 0 && m.partialPivLu().solve(rhs).norm() > radiusEdge * shortest) return true;
+    if (minDihedralDeg <= 0) return false;
+    // Unit normals of the faces opposite each corner, pointing away from it; the dihedral angle at the
+    // edge shared by faces i and j is pi minus the angle between their normals.
+    Vec3 n[4];
+    for (int i = 0; i < 4; ++i) {
+        const Vec3& u = p[(i + 1) % 4];
+        const Vec3 nn = (p[(i + 2) % 4] - u).cross(p[(i + 3) % 4] - u);
+        const double len = nn.norm();
+        if (!(len > 0)) return true;
+        n[i] = (nn.dot(p[i] - u) > 0 ? -nn : nn) / len;
+    }
+    const double cosMin = std::cos(minDihedralDeg * M_PI / 180.0);
+    for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+            if (-n[i].dot(n[j]) > cosMin) return true;
+    return false;
+}
+
+QualitySwitch takeQualitySwitch(const std::string& switches)
+{
+    QualitySwitch q{switches, 2.0, 0.0, false}; // TetGen 1.5's defaults for a bare -q
+    const std::size_t at = switches.find('q');
+    if (at == std::string::npos) return q;
+    auto number = [&](std::size_t& i, double& value) {
+        const std::size_t from = i;
+        while (i < switches.size() && (std::isdigit(static_cast<unsigned char>(switches[i])) || switches[i] == '.' ||
+                                       ((switches[i] == 'e' || switches[i] == 'E') && i > from) ||
+                                       ((switches[i] == '-' || switches[i] == '+') && i > from &&
+                                        (switches[i - 1] == 'e' || switches[i - 1] == 'E'))))
+            ++i;
+        if (i > from) value = std::strtod(switches.substr(from, i - from).c_str(), nullptr);
+    };
+    std::size_t end = at + 1;
+    number(end, q.radiusEdge);
+    if (end < switches.size() && switches[end] == '/') number(++end, q.minDihedral);
+    q.present = true;
+    // A ratio TetGen cannot reach and no angle: its own test never splits, the callback decides.
+    q.switches = switches.substr(0, at) + "q1000000/0" + switches.substr(end);
+    return q;
+}
+
 namespace {
+
+struct ArrayHash { // FNV-1a over the coordinates' bits: TetGen's points are exact copies of ours
+    std::size_t operator()(const std::array<REAL, 3>& p) const
+    {
+        std::uint64_t h = 1469598103934665603ull;
+        for (REAL x : p) {
+            std::uint64_t u;
+            std::memcpy(&u, &x, sizeof u);
+            h = (h ^ u) * 1099511628211ull;
+        }
+        return static_cast<std::size_t>(h);
+    }
+};
+
+/// What the tetunsuitable callback needs: one TetGen run per thread at a time (children are forked).
+struct QualityContext {
+    std::unordered_set<std::array<REAL, 3>, ArrayHash> plc;
+    double radiusEdge = 0, minDihedral = 0;
+};
+thread_local const QualityContext* tQuality = nullptr;
+
+bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
+{
+    const QualityContext& q = *tQuality;
+    if (!failsQuality(a, b, c, d, q.radiusEdge, q.minDihedral)) return false;
+    int onPlc = 0;
+    for (const REAL* p : {a, b, c, d}) onPlc += q.plc.count({p[0], p[1], p[2]}) > 0;
+    return onPlc < 3;
+}
 
 void copyOut(const tetgenio& o, TetOutput& r)
 {
@@ -82,6 +174,28 @@ template <class T> bool readAll(int fd, T* data, std::size_t n)
 /// insertpoint() with assignmeshsize). Throws int like TetGen.
 void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
 {
+    const char* own = std::getenv("EIKO_TETGEN_Q");
+    QualitySwitch qs = takeQualitySwitch(switches);
+    QualityContext context;
+    if (qs.present && !(own && std::string(own) == "tetgen")) {
+        context.radiusEdge = qs.radiusEdge;
+        context.minDihedral = qs.minDihedral;
+        for (int f = 0; f < in.numberoffacets; ++f)
+            for (int g = 0; g < in.facetlist[f].numberofpolygons; ++g) {
+                const tetgenio::polygon& pl = in.facetlist[f].polygonlist[g];
+                for (int k = 0; k < pl.numberofvertices; ++k) {
+                    const REAL* p = in.pointlist + 3 * (pl.vertexlist[k] - in.firstnumber);
+                    context.plc.insert({p[0], p[1], p[2]});
+                }
+            }
+        switches = qs.switches;
+        in.tetunsuitable = tetUnsuitable;
+        tQuality = &context;
+    }
+    struct Reset {
+        tetgenio& in;
+        ~Reset() { in.tetunsuitable = nullptr, tQuality = nullptr; }
+    } reset{in};
     if (!bg) {
         tetrahedralize(&switches[0], &in, &out);
         return;

@@ -25,6 +25,21 @@ std::string tetgenReason(int code);
 /// coplanarity tolerance (-T) can cause on sliver triangles, so worth one retry with -T1e-15.
 inline bool tetgenToleranceFailure(int code) { return code == 3 || code == 4 || code == 5 || code == 10; }
 
+/// TetGen's -q test on one tetrahedron: true when its radius-edge ratio (circumradius / shortest edge)
+/// exceeds `radiusEdge` or one of its dihedral angles is below `minDihedralDeg` (0: no angle test).
+/// A degenerate (flat) tetrahedron fails.
+bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg);
+
+/// A TetGen switch string with its quality switch -q<r>/<d> taken out of TetGen's hands: `switches`
+/// has q<r>/<d> replaced by a bound TetGen never acts on, and the bounds are here, for startTetgen's
+/// own test (see there). `present` is false (and `switches` unchanged) without a q.
+struct QualitySwitch {
+    std::string switches;
+    double radiusEdge = 0, minDihedral = 0;
+    bool present = false;
+};
+QualitySwitch takeQualitySwitch(const std::string& switches);
+
 /// What the core needs from TetGen's output, owned (so that it can come back from a child process).
 struct TetOutput {
     int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
@@ -65,7 +80,17 @@ struct TetgenJob {
 };
 
 /// Starts tetrahedralize(switches, in) (with the background mesh `bg` for -m, see tetrahedralizeWith in
-/// TetgenRun.cpp) in a child process; `in` may be freed once this returns. With the environment variable
+/// TetgenRun.cpp) in a child process; `in` may be freed once this returns.
+///
+/// -q is applied through TetGen's `tetunsuitable` callback, with TetGen's own test switched off
+/// (takeQualitySwitch): the same radius-edge and dihedral test, except that a tetrahedron with three or
+/// four corners on the PLC (in.facetlist's vertices) is never split for quality. Under -Y such a
+/// tetrahedron sits on a kept face or spans between kept faces; its circumcentre encroaches upon them, so
+/// TetGen can only reject it, at the cost of a large Bowyer-Watson cavity each time it is queued again.
+/// On a 117 k-triangle piece of homer L5 with thin wall triangles that was 106 of TetGen's 110 s; the
+/// callback's run took 1.2 s of refinement for as many Steiner points (18,018 against 18,151) and the same
+/// quality histograms (benchmarks/scale_NOTES.md). The volume bound (-a) still splits any tetrahedron.
+/// EIKO_TETGEN_Q=tetgen in the environment keeps TetGen's own test (to compare the two). With the environment variable
 /// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
 /// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
 /// `tetgen -<switches> DIR/run<N>.poly`.
