@@ -15,8 +15,8 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <unordered_map>
-#include <unordered_set>
 
 #include <poll.h>
 #include <sys/wait.h>
@@ -111,20 +111,69 @@ struct ArrayHash { // FNV-1a over the coordinates' bits: TetGen's points are exa
     }
 };
 
-/// What the tetunsuitable callback needs: one TetGen run per thread at a time (children are forked).
+/// What the tetunsuitable callback needs: the PLC's points by coordinates and, per point, the facets it
+/// is a vertex of (CSR). One TetGen run per thread at a time (the children are forked).
 struct QualityContext {
-    std::unordered_set<std::array<REAL, 3>, ArrayHash> plc;
+    std::unordered_map<std::array<REAL, 3>, std::int32_t, ArrayHash> plcPoint;
+    std::vector<std::int32_t> facetStart{0}, facetOf;
     double radiusEdge = 0, minDihedral = 0;
+
+    explicit QualityContext(const tetgenio& in)
+    {
+        std::vector<std::pair<std::int32_t, std::int32_t>> incidence; // (point, facet)
+        for (int f = 0; f < in.numberoffacets; ++f)
+            for (int g = 0; g < in.facetlist[f].numberofpolygons; ++g) {
+                const tetgenio::polygon& pl = in.facetlist[f].polygonlist[g];
+                for (int k = 0; k < pl.numberofvertices; ++k) {
+                    const REAL* p = in.pointlist + 3 * (pl.vertexlist[k] - in.firstnumber);
+                    const auto id = static_cast<std::int32_t>(plcPoint.size());
+                    incidence.emplace_back(plcPoint.emplace(std::array<REAL, 3>{p[0], p[1], p[2]}, id).first->second, f);
+                }
+            }
+        std::sort(incidence.begin(), incidence.end());
+        incidence.erase(std::unique(incidence.begin(), incidence.end()), incidence.end());
+        facetStart.assign(plcPoint.size() + 1, 0);
+        for (const auto& [v, f] : incidence) ++facetStart[v + 1];
+        for (std::size_t v = 0; v < plcPoint.size(); ++v) facetStart[v + 1] += facetStart[v];
+        facetOf.reserve(incidence.size());
+        for (const auto& [v, f] : incidence) facetOf.push_back(f);
+    }
+    std::int32_t id(const REAL* p) const
+    {
+        auto it = plcPoint.find({p[0], p[1], p[2]});
+        return it == plcPoint.end() ? -1 : it->second;
+    }
+    /// Whether PLC points a, b, c are corners of one facet (a face on a kept facet, under -Y).
+    bool onOneFacet(std::int32_t a, std::int32_t b, std::int32_t c) const
+    {
+        auto has = [&](std::int32_t v, std::int32_t f) {
+            return std::binary_search(facetOf.begin() + facetStart[v], facetOf.begin() + facetStart[v + 1], f);
+        };
+        for (std::int32_t i = facetStart[a]; i < facetStart[a + 1]; ++i)
+            if (has(b, facetOf[i]) && has(c, facetOf[i])) return true;
+        return false;
+    }
 };
 thread_local const QualityContext* tQuality = nullptr;
 
+/// -q's test, except for a tet with a face on a kept facet (see startTetgen in TetgenRun.h).
 bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
 {
     const QualityContext& q = *tQuality;
     if (!failsQuality(a, b, c, d, q.radiusEdge, q.minDihedral)) return false;
+    const REAL* p[4] = {a, b, c, d};
+    std::int32_t id[4];
     int onPlc = 0;
-    for (const REAL* p : {a, b, c, d}) onPlc += q.plc.count({p[0], p[1], p[2]}) > 0;
-    return onPlc < 3;
+    for (int i = 0; i < 4; ++i) onPlc += (id[i] = q.id(p[i])) >= 0;
+    if (onPlc < 3) return true;
+    for (int skip = 0; skip < 4; ++skip) {
+        std::int32_t t[3];
+        int k = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != skip) t[k++] = id[i];
+        if (t[0] >= 0 && t[1] >= 0 && t[2] >= 0 && q.onOneFacet(t[0], t[1], t[2])) return false;
+    }
+    return true;
 }
 
 void copyOut(const tetgenio& o, TetOutput& r)
@@ -176,21 +225,14 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
 {
     const char* own = std::getenv("EIKO_TETGEN_Q");
     QualitySwitch qs = takeQualitySwitch(switches);
-    QualityContext context;
+    std::unique_ptr<QualityContext> context;
     if (qs.present && !(own && std::string(own) == "tetgen")) {
-        context.radiusEdge = qs.radiusEdge;
-        context.minDihedral = qs.minDihedral;
-        for (int f = 0; f < in.numberoffacets; ++f)
-            for (int g = 0; g < in.facetlist[f].numberofpolygons; ++g) {
-                const tetgenio::polygon& pl = in.facetlist[f].polygonlist[g];
-                for (int k = 0; k < pl.numberofvertices; ++k) {
-                    const REAL* p = in.pointlist + 3 * (pl.vertexlist[k] - in.firstnumber);
-                    context.plc.insert({p[0], p[1], p[2]});
-                }
-            }
+        context = std::make_unique<QualityContext>(in);
+        context->radiusEdge = qs.radiusEdge;
+        context->minDihedral = qs.minDihedral;
         switches = qs.switches;
         in.tetunsuitable = tetUnsuitable;
-        tQuality = &context;
+        tQuality = context.get();
     }
     struct Reset {
         tetgenio& in;

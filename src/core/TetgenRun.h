@@ -83,13 +83,13 @@ struct TetgenJob {
 /// TetgenRun.cpp) in a child process; `in` may be freed once this returns.
 ///
 /// -q is applied through TetGen's `tetunsuitable` callback, with TetGen's own test switched off
-/// (takeQualitySwitch): the same radius-edge and dihedral test, except that a tetrahedron with three or
-/// four corners on the PLC (in.facetlist's vertices) is never split for quality. Under -Y such a
-/// tetrahedron sits on a kept face or spans between kept faces; its circumcentre encroaches upon them, so
-/// TetGen can only reject it, at the cost of a large Bowyer-Watson cavity each time it is queued again.
-/// On a 117 k-triangle piece of homer L5 with thin wall triangles that was 106 of TetGen's 110 s; the
-/// callback's run took 1.2 s of refinement for as many Steiner points (18,018 against 18,151) and the same
-/// quality histograms (benchmarks/scale_NOTES.md). The volume bound (-a) still splits any tetrahedron.
+/// (takeQualitySwitch): the same radius-edge and dihedral test, except that a tetrahedron with a face on
+/// a facet of the PLC is never split for quality. Under -Y such a tetrahedron's circumcentre encroaches
+/// upon the kept face, so TetGen can only reject it, at the cost of a large Bowyer-Watson cavity each time
+/// it is queued again: on a 117 k-triangle piece of homer L5 with thin wall triangles that was 104 of
+/// TetGen's 110 s. With the callback the same piece refines in 1.9 s to as many Steiner points (17,997
+/// against 18,151) and the same quality histograms (benchmarks/scale_NOTES.md). Such tetrahedra still
+/// go when a neighbour's split retriangulates them, and the volume bound (-a) still splits any.
 /// EIKO_TETGEN_Q=tetgen in the environment keeps TetGen's own test (to compare the two). With the environment variable
 /// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
 /// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
