@@ -156,7 +156,8 @@ struct QualityContext {
 };
 thread_local const QualityContext* tQuality = nullptr;
 
-/// -q's test, except for a tet with a face on a kept facet (see startTetgen in TetgenRun.h).
+/// -q's test, except for a tet with a face on a kept facet or all four corners on the PLC (see startTetgen
+/// in TetgenRun.h).
 bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
 {
     const QualityContext& q = *tQuality;
@@ -166,6 +167,7 @@ bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
     int onPlc = 0;
     for (int i = 0; i < 4; ++i) onPlc += (id[i] = q.id(p[i])) >= 0;
     if (onPlc < 3) return true;
+    if (onPlc == 4) return false; // spans between kept faces: its circumcentre encroaches upon one
     for (int skip = 0; skip < 4; ++skip) {
         std::int32_t t[3];
         int k = 0;

@@ -84,12 +84,14 @@ struct TetgenJob {
 ///
 /// -q is applied through TetGen's `tetunsuitable` callback, with TetGen's own test switched off
 /// (takeQualitySwitch): the same radius-edge and dihedral test, except that a tetrahedron with a face on
-/// a facet of the PLC is never split for quality. Under -Y such a tetrahedron's circumcentre encroaches
-/// upon the kept face, so TetGen can only reject it, at the cost of a large Bowyer-Watson cavity each time
-/// it is queued again: on a 117 k-triangle piece of homer L5 with thin wall triangles that was 104 of
-/// TetGen's 110 s. With the callback the same piece refines in 1.9 s to as many Steiner points (17,997
-/// against 18,151) and the same quality histograms (benchmarks/scale_NOTES.md). Such tetrahedra still
-/// go when a neighbour's split retriangulates them, and the volume bound (-a) still splits any.
+/// a facet of the PLC, or with all four corners on the PLC, is never split for quality. Under -Y such a
+/// tetrahedron's circumcentre encroaches upon a kept face, so TetGen can only reject it, at the cost of a
+/// large Bowyer-Watson cavity each time it is queued again: on a 117 k-triangle piece of homer L5 with
+/// thin wall triangles that was 104 of TetGen's 110 s; with the callback the piece refines in ~2 s to as
+/// many Steiner points and the same quality histograms (benchmarks/scale_NOTES.md). Declining every
+/// tetrahedron with three PLC corners as well is faster still but leaves needles at the wall that the
+/// sliver removal cannot mend (homer L4: 5 cells past checkMesh's aspect ratio 1000). Declined
+/// tetrahedra still go when a neighbour's split retriangulates them, and -a still splits any.
 /// EIKO_TETGEN_Q=tetgen in the environment keeps TetGen's own test (to compare the two). With the environment variable
 /// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
 /// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
