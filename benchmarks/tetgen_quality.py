@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: AGPL-3.0-or-later
 """The core's quality refinement: eikomesh's -q test (TetGen's tetunsuitable callback, which never splits a
-tetrahedron with 3-4 corners on the kept faces; core/TetgenRun.h) against TetGen's own -q test
-(EIKO_TETGEN_Q=tetgen), same input, same machine, one run after the other.
+tetrahedron with a face on a kept facet or all four corners on the PLC; core/TetgenRun.h) against TetGen's own
+-q test (EIKO_TETGEN_Q=tetgen), same input, same machine, one run after the other.
 
 For each surface: `core_fill SURFACE --json` (TetGen core only, checked by eikomesh check's library) in
 both modes, then `eikomesh quality --json` on each mesh; prints core and TetGen seconds, tets, check

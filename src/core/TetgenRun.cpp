@@ -49,12 +49,13 @@ bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, do
         m.row(i) = e.transpose();
         rhs[i] = 0.5 * e.squaredNorm();
     }
-    const double det = m.determinant();
+    const Eigen::PartialPivLU<Eigen::Matrix3d> lu(m);
+    const double det = lu.determinant();
     double shortest = std::numeric_limits<double>::max();
     for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) shortest = std::min(shortest, (p[i] - p[j]).norm());
     if (!(std::abs(det) > 1e-300) || shortest <= 0) return true;
-    if (radiusEdge > 0 && m.partialPivLu().solve(rhs).norm() > radiusEdge * shortest) return true;
+    if (radiusEdge > 0 && lu.solve(rhs).norm() > radiusEdge * shortest) return true;
     if (minDihedralDeg <= 0) return false;
     // Unit normals of the faces opposite each corner, pointing away from it; the dihedral angle at the
     // edge shared by faces i and j is pi minus the angle between their normals.

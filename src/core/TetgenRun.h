@@ -92,8 +92,9 @@ struct TetgenJob {
 /// tetrahedron with three PLC corners as well is faster still but leaves needles at the wall that the
 /// sliver removal cannot mend (homer L4: 5 cells past checkMesh's aspect ratio 1000). Declined
 /// tetrahedra still go when a neighbour's split retriangulates them, and -a still splits any.
-/// EIKO_TETGEN_Q=tetgen in the environment keeps TetGen's own test (to compare the two). With the environment variable
-/// EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
+/// EIKO_TETGEN_Q=tetgen in the environment keeps TetGen's own test (to compare the two).
+///
+/// With the environment variable EIKO_TETGEN_DUMP=DIR every input is also saved as DIR/run<N>.node/.poly (N counts the runs of the
 /// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
 /// `tetgen -<switches> DIR/run<N>.poly`.
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);

@@ -13,12 +13,28 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 struct TetWalk {
     std::map<std::array<std::int32_t, 3>, int> uses; ///< sorted face -> tets using it
     double volume = 0;                               ///< sum of |tet volume|
 };
+
+/// TetGen run on the PLC of points `pts` and triangles `tris` (points not on a triangle are isolated
+/// vertices, as the core's seeds).
+inline eiko::TetOutput tetrahedralizePlc(const std::vector<eiko::Vec3>& pts, const std::vector<eiko::Tri>& tris,
+                                         const std::string& switches)
+{
+    tetgenio in;
+    in.firstnumber = 0;
+    in.numberofpoints = static_cast<int>(pts.size());
+    in.pointlist = new REAL[3 * pts.size()];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
+    eiko::setTriangleFacets(in, tris);
+    return eiko::runTetgen(switches, in);
+}
 
 /// Walks `all`: no tet is flat, and the tet across slot j shares exactly the face opposite corner j.
 inline TetWalk walkTets(const eiko::TetOutput& all)

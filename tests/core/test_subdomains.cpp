@@ -32,16 +32,9 @@ TetOutput unrefined(const Surface& s)
                 const Vec3 x(0.25 * i + 0.01 * j, 0.25 * j + 0.01 * k, 0.25 * k + 0.01 * i); // no 5 co-spherical
                 if (x.norm() < 0.75) pts.push_back(x);
             }
-    tetgenio in;
-    in.firstnumber = 0;
-    in.numberofpoints = static_cast<int>(pts.size());
-    in.pointlist = new REAL[3 * pts.size()];
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
     std::vector<Tri> tris;
     for (const auto& f : s.faces) tris.push_back({f[0], f[1], f[2]});
-    setTriangleFacets(in, tris);
-    return runTetgen("pYnQ", in);
+    return tetrahedralizePlc(pts, tris, "pYnQ");
 }
 
 } // namespace

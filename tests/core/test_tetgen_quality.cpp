@@ -49,18 +49,6 @@ void thinCube(const std::array<int, 3>& div, std::vector<Vec3>& pts, std::vector
     }
 }
 
-TetOutput refine(const std::vector<Vec3>& pts, const std::vector<Tri>& tris, const char* switches)
-{
-    tetgenio in;
-    in.firstnumber = 0;
-    in.numberofpoints = static_cast<int>(pts.size());
-    in.pointlist = new REAL[3 * pts.size()];
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
-    setTriangleFacets(in, tris);
-    return runTetgen(switches, in);
-}
-
 /// Tets with fewer than three corners on the PLC that fail -q1.5/10: the ones the refinement must fix.
 int badOffWall(const TetOutput& out, int numPlc)
 {
@@ -119,9 +107,9 @@ TEST(TetgenQuality, CallbackRefinesAsTetgenDoesAwayFromTheWall)
     thinCube({48, 8, 8}, pts, tris);
     const int numPlc = static_cast<int>(pts.size());
     const char* sw = "pYq1.5/10a0.0002nQ";
-    const TetOutput ours = refine(pts, tris, sw);
+    const TetOutput ours = tetrahedralizePlc(pts, tris, sw);
     ::setenv("EIKO_TETGEN_Q", "tetgen", 1);
-    const TetOutput theirs = refine(pts, tris, sw);
+    const TetOutput theirs = tetrahedralizePlc(pts, tris, sw);
     ::unsetenv("EIKO_TETGEN_Q");
     ASSERT_EQ(ours.status, 0);
     ASSERT_EQ(theirs.status, 0);
