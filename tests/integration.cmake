@@ -7,7 +7,7 @@ if(NOT EIKO_PYTHON3)
   find_program(EIKO_PYTHON3 NAMES python3)
 endif()
 if(EIKO_PYTHON3 AND EIKO_BUILD_BENCHMARKS) # core_fill is a benchmarks/ target
-  foreach(mode foam-core foam-layers foam-external foam-gmsh foam-cad meshio gmsh check-cli)
+  foreach(mode foam-core foam-layers foam-external foam-gmsh foam-cad meshio vtk gmsh check-cli)
     add_test(NAME integration_${mode}
              COMMAND ${EIKO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration/mesh_tools.py ${mode}
                      --eikomesh $<TARGET_FILE:eikomesh> --core-fill $<TARGET_FILE:core_fill>

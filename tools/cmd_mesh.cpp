@@ -429,7 +429,7 @@ void registerMesh(CLI::App& app)
     cmd->add_option("surface", a->surface, "closed surface: .stl .obj .off .ply");
     cmd->add_option("-o,--output", a->output,
                     "output mesh: .vtu .msh (Gmsh 4.1) .msh2 .su2, or a directory for an OpenFOAM polyMesh");
-    cmd->add_option("--format", a->format, "vtu | msh | msh2 | su2 | foam (default: from the extension)");
+    cmd->add_option("--format", a->format, "vtu (binary) | vtu-ascii | msh | msh2 | su2 | foam | cgns (default: from the extension)");
     cmd->add_option("--layers", a->layers, "number of prism layers N (0: tetrahedra only)")
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();

@@ -2,7 +2,7 @@
 # eikomesh set-up: installs the Debian 12 packages eikomesh needs (only those missing), then configures and
 # builds into build/ (Release). Idempotent: a second run only rebuilds what changed.
 #   tools/setup.sh            build dependencies only
-#   tools/setup.sh --test     also the test tools (OpenFOAM, meshio, gmsh, clang for fuzzing)
+#   tools/setup.sh --test     also the test tools (OpenFOAM, meshio, VTK, gmsh, clang for fuzzing)
 # SPDX-License-Identifier: AGPL-3.0-or-later
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,7 +12,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libopenvdb-dev libboost-iostreams-dev libtbb-dev libtet1.5-dev libeigen3-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libcgns-dev libcgal-dev)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(openfoam python3 python3-numpy python3-scipy python3-meshio python3-matplotlib gmsh clang
+  pkgs+=(openfoam python3 python3-numpy python3-scipy python3-meshio python3-vtk9 python3-matplotlib gmsh clang
          libclang-rt-14-dev libopenvdb-tools cgns-convert)
 fi
 

@@ -1,5 +1,5 @@
-// eikomesh — volume mesh writers and readers: VTK XML UnstructuredGrid (ascii), Gmsh MSH 4.1 and 2.2,
-// SU2 native. Formats: VTK file formats (kitware.com, "VTK File Formats", XML UnstructuredGrid);
+// eikomesh — volume mesh writers and readers: VTK XML UnstructuredGrid (raw appended binary or ascii),
+// Gmsh MSH 4.1 and 2.2, SU2 native. Formats: VTK file formats (kitware.com, "VTK File Formats", XML UnstructuredGrid);
 // Gmsh reference manual §10 "File formats" (MSH 4.1 and legacy 2.2); SU2 mesh file documentation
 // (su2code.github.io, "Mesh File"). SU2 and VTK number wedge nodes with the base triangle's normal
 // pointing away from the top; HybridMesh (and Gmsh) towards it, hence the wedge permutation.
@@ -17,7 +17,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <type_traits>
 #include <sstream>
 #include <unordered_map>
 
@@ -154,72 +156,162 @@ std::string gmshName(const std::string& s)
 }
 
 // --- VTU ----------------------------------------------------------------------------------------
+//
+// One description of the document (vtuDocument) drives three sinks: ascii (numbers inline), and for
+// the default binary encoding a header pass (tags with each array's offset into the appended block)
+// and a data pass (VTK's raw appended layout: per array a UInt64 byte count, then little-endian values).
+// Offsets are known before any data is written, so the file streams out in one pass over the mesh:
+// nothing of the size of the file is built in memory (issue #7).
 
-void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<std::string, std::vector<double>>>& cellData)
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the raw VTU writer copies values as little-endian bytes");
+
+template <class T> const char* vtkTypeName()
 {
-    Line L;
-    o << "<?xml version=\"1.0\"?>\n"
-         "<!-- eikomesh hybrid mesh; FieldData carries the boundary patches -->\n"
-         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-         "<UnstructuredGrid>\n<FieldData>\n";
+    if (std::is_same_v<T, double>) return "Float64";
+    if (std::is_same_v<T, std::int64_t>) return "Int64";
+    if (std::is_same_v<T, std::int32_t>) return "Int32";
+    return "UInt8";
+}
+
+/// The document's arrays in order; `gen(put)` calls put(value) for each value of an array.
+template <class Sink>
+void vtuDocument(const HybridMesh& m, const std::vector<std::pair<std::string, std::vector<double>>>& cellData, Sink& s)
+{
     std::string names;
     for (const auto& n : m.patchNames) names += n + "\n";
-    o << "<DataArray type=\"UInt8\" Name=\"PatchNames\" NumberOfTuples=\"" << names.size() << "\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < names.size(); ++i) {
-        L.num(static_cast<int>(static_cast<unsigned char>(names[i])));
-        if (i % 32 == 31 || i + 1 == names.size()) L.flush(o);
-    }
-    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"BoundaryFaces\" NumberOfComponents=\"4\" NumberOfTuples=\""
-      << m.boundaryFaces.size() << "\" format=\"ascii\">\n";
-    for (const auto& f : m.boundaryFaces) {
-        for (int k = 0; k < 4; ++k) L.num(f[k]);
-        L.flush(o);
-    }
-    o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"BoundaryPatch\" NumberOfTuples=\"" << m.boundaryPatch.size()
-      << "\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < m.boundaryPatch.size(); ++i) {
-        L.num(m.boundaryPatch[i]);
-        if (i % 16 == 15 || i + 1 == m.boundaryPatch.size()) L.flush(o);
-    }
-    o << "</DataArray>\n</FieldData>\n<Piece NumberOfPoints=\"" << m.numPoints() << "\" NumberOfCells=\"" << m.numCells()
-      << "\">\n<Points>\n<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (const auto& p : m.points) L.num(p.x()).num(p.y()).num(p.z()).flush(o);
-    o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (std::size_t c = 0; c < m.numCells(); ++c) {
-        const int* ord = toVtkOrder(m.cellType[c]);
-        for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[ord[k]]);
-        L.flush(o);
-    }
-    o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    for (std::size_t c = 0; c < m.numCells(); ++c) {
-        L.num(static_cast<long long>(m.cellOffset[c + 1]));
-        if (c % 16 == 15 || c + 1 == m.numCells()) L.flush(o);
-    }
-    o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-    for (std::size_t c = 0; c < m.numCells(); ++c) {
-        L.num(vtkType(m.cellType[c]));
-        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
-    }
-    o << "</DataArray>\n</Cells>\n<CellData Scalars=\"region\">\n<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n";
-    for (std::size_t c = 0; c < m.numCells(); ++c) {
-        L.num(static_cast<int>(regionOfCell(m, c)));
-        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
-    }
-    o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"patch\" format=\"ascii\">\n";
-    for (std::size_t c = 0; c < m.numCells(); ++c) {
-        L.num(c < m.cellPatch.size() ? m.cellPatch[c] : -1);
-        if (c % 32 == 31 || c + 1 == m.numCells()) L.flush(o);
-    }
-    o << "</DataArray>\n";
-    for (const auto& [name, values] : cellData) {
-        o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
-        for (std::size_t c = 0; c < values.size(); ++c) {
-            L.num(values[c]);
-            if (c % 8 == 7 || c + 1 == values.size()) L.flush(o);
+    const std::size_t nc = m.numCells();
+    s.text("<UnstructuredGrid>\n<FieldData>\n");
+    s.template array<std::uint8_t>("PatchNames", 1, names.size(), 32, [&](auto&& put) {
+        for (char c : names) put(static_cast<std::uint8_t>(c));
+    });
+    s.template array<std::int32_t>("BoundaryFaces", 4, m.boundaryFaces.size(), 4, [&](auto&& put) {
+        for (const auto& f : m.boundaryFaces)
+            for (int k = 0; k < 4; ++k) put(static_cast<std::int32_t>(f[k]));
+    });
+    s.template array<std::int32_t>("BoundaryPatch", 1, m.boundaryPatch.size(), 16, [&](auto&& put) {
+        for (auto p : m.boundaryPatch) put(static_cast<std::int32_t>(p));
+    });
+    s.text("</FieldData>\n<Piece NumberOfPoints=\"" + std::to_string(m.numPoints()) + "\" NumberOfCells=\"" +
+           std::to_string(nc) + "\">\n<Points>\n");
+    s.template array<double>("Points", 3, m.numPoints(), 3, [&](auto&& put) {
+        for (const auto& p : m.points) put(p.x()), put(p.y()), put(p.z());
+    });
+    s.text("</Points>\n<Cells>\n");
+    // Node indices are int32 in HybridMesh; offsets too while they fit (VTK widens either on reading).
+    s.template array<std::int32_t>("connectivity", 1, m.cellNodes.size(), 8, [&](auto&& put) {
+        for (std::size_t c = 0; c < nc; ++c) {
+            const int* ord = toVtkOrder(m.cellType[c]);
+            for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) put(static_cast<std::int32_t>(m.cell(c)[ord[k]]));
         }
+    });
+    auto offsetsAs = [&](auto zero) {
+        using T = decltype(zero);
+        s.template array<T>("offsets", 1, nc, 16, [&](auto&& put) {
+            for (std::size_t c = 0; c < nc; ++c) put(static_cast<T>(m.cellOffset[c + 1]));
+        });
+    };
+    if (m.cellNodes.size() <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) offsetsAs(std::int32_t{});
+    else offsetsAs(std::int64_t{});
+    s.template array<std::uint8_t>("types", 1, nc, 32, [&](auto&& put) {
+        for (std::size_t c = 0; c < nc; ++c) put(static_cast<std::uint8_t>(vtkType(m.cellType[c])));
+    });
+    s.text("</Cells>\n<CellData Scalars=\"region\">\n");
+    s.template array<std::int32_t>("region", 1, nc, 32, [&](auto&& put) {
+        for (std::size_t c = 0; c < nc; ++c) put(static_cast<std::int32_t>(regionOfCell(m, c)));
+    });
+    s.template array<std::int32_t>("patch", 1, nc, 32, [&](auto&& put) {
+        for (std::size_t c = 0; c < nc; ++c) put(static_cast<std::int32_t>(c < m.cellPatch.size() ? m.cellPatch[c] : -1));
+    });
+    for (const auto& [name, values] : cellData)
+        s.template array<double>(name, 1, values.size(), 8, [&](auto&& put) {
+            for (double v : values) put(v);
+        });
+    s.text("</CellData>\n</Piece>\n</UnstructuredGrid>\n");
+}
+
+std::string dataArrayTag(const char* type, const std::string& name, int components, std::size_t tuples, const std::string& format)
+{
+    std::string t = std::string("<DataArray type=\"") + type + "\" Name=\"" + name + "\"";
+    if (components > 1) t += " NumberOfComponents=\"" + std::to_string(components) + "\"";
+    return t + " NumberOfTuples=\"" + std::to_string(tuples) + "\" format=\"" + format + "\"";
+}
+
+struct VtuAsciiSink {
+    std::ostream& o;
+    Line L;
+    void text(const std::string& t) { o << t; }
+    template <class T, class Gen> void array(const std::string& name, int comps, std::size_t tuples, int perLine, Gen&& gen)
+    {
+        o << dataArrayTag(vtkTypeName<T>(), name, comps, tuples, "ascii") << ">\n";
+        int k = 0;
+        gen([&](T v) {
+            if constexpr (std::is_floating_point_v<T>) L.num(static_cast<double>(v));
+            else L.num(static_cast<long long>(v));
+            if (++k == perLine) L.flush(o), k = 0;
+        });
+        if (k) L.flush(o);
         o << "</DataArray>\n";
     }
-    o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+};
+
+/// Tags with offsets into the appended block (byte counts known from the array sizes).
+struct VtuRawHeaderSink {
+    std::ostream& o;
+    std::uint64_t offset = 0;
+    void text(const std::string& t) { o << t; }
+    template <class T, class Gen> void array(const std::string& name, int comps, std::size_t tuples, int, Gen&&)
+    {
+        o << dataArrayTag(vtkTypeName<T>(), name, comps, tuples, "appended") << " offset=\"" << offset << "\"/>\n";
+        offset += sizeof(std::uint64_t) + sizeof(T) * comps * tuples;
+    }
+};
+
+/// The appended block through a 1 MiB buffer.
+struct VtuRawDataSink {
+    std::ostream& o;
+    std::vector<char> buf = std::vector<char>(std::size_t(1) << 20);
+    std::size_t n = 0;
+    void text(const std::string&) {}
+    template <class T> void put(T v)
+    {
+        if (n + sizeof(T) > buf.size()) flush();
+        std::memcpy(buf.data() + n, &v, sizeof(T));
+        n += sizeof(T);
+    }
+    void flush()
+    {
+        o.write(buf.data(), static_cast<std::streamsize>(n));
+        n = 0;
+    }
+    template <class T, class Gen> void array(const std::string& name, int comps, std::size_t tuples, int, Gen&& gen)
+    {
+        const std::uint64_t bytes = sizeof(T) * comps * tuples;
+        put(bytes);
+        std::uint64_t wrote = 0;
+        gen([&](T v) { put(v), wrote += sizeof(T); });
+        if (wrote != bytes) throw std::logic_error("writeVtu: array '" + name + "' wrote a different size than declared");
+    }
+};
+
+void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<std::string, std::vector<double>>>& cellData,
+              bool binary)
+{
+    o << "<?xml version=\"1.0\"?>\n"
+         "<!-- eikomesh hybrid mesh; FieldData carries the boundary patches -->\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+    if (!binary) {
+        VtuAsciiSink s{o, {}};
+        vtuDocument(m, cellData, s);
+    } else {
+        VtuRawHeaderSink h{o};
+        vtuDocument(m, cellData, h);
+        o << "<AppendedData encoding=\"raw\">\n_";
+        VtuRawDataSink d{o};
+        vtuDocument(m, cellData, d);
+        d.flush();
+        o << "\n</AppendedData>\n";
+    }
+    o << "</VTKFile>\n";
 }
 
 /// Forward reader over a file through a bounded buffer (4 MiB): a VTU of a 100 M-cell mesh is ~12 GB of
@@ -292,6 +384,35 @@ public:
         pos_ += static_cast<std::size_t>(r.ptr - b);
         return true;
     }
+    /// Copies the next n bytes (n <= 64); false when the file ends first.
+    bool bytes(void* out, std::size_t n)
+    {
+        if (avail(n) < n) return false;
+        std::memcpy(out, buf_.data() + pos_, n);
+        pos_ += n;
+        return true;
+    }
+    /// Skips n bytes; false when the file ends first.
+    bool skipBytes(std::uint64_t n)
+    {
+        while (n > 0) {
+            const std::size_t have = avail(1);
+            if (have == 0) return false;
+            const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(n, have));
+            pos_ += k, n -= k;
+        }
+        return true;
+    }
+    /// Skips whitespace; the next character, or '\0' at the end of the file.
+    char peekNonSpace()
+    {
+        for (;;) {
+            if (!avail(1)) return '\0';
+            while (pos_ < len_ && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
+            if (pos_ < len_) return buf_[pos_];
+        }
+    }
+    void advance() { ++pos_; }
     std::uintmax_t fileSize() const
     {
         std::error_code ec;
@@ -317,8 +438,47 @@ std::string tagAttr(const std::string& tag, const std::string& name)
     return b == std::string::npos ? std::string() : tag.substr(a + key.size(), b - a - key.size());
 }
 
-/// Reader for the ascii VTU files writeVtu produces (and ascii VTU unstructured grids in general),
-/// streaming: the arrays go straight into the mesh, other arrays (cell data) are skipped.
+/// A DataArray's scalar type: byte size and kind ('i' signed, 'u' unsigned, 'f' floating).
+struct VtkScalar {
+    int size = 0;
+    char kind = 0;
+};
+bool vtkScalarOf(const std::string& type, VtkScalar& s)
+{
+    static const std::map<std::string, VtkScalar> kTypes = {
+        {"Int8", {1, 'i'}},  {"UInt8", {1, 'u'}},  {"Int16", {2, 'i'}},   {"UInt16", {2, 'u'}},
+        {"Int32", {4, 'i'}}, {"UInt32", {4, 'u'}}, {"Int64", {8, 'i'}},   {"UInt64", {8, 'u'}},
+        {"Float32", {4, 'f'}}, {"Float64", {8, 'f'}}, {"Char", {1, 'i'}}, {"UChar", {1, 'u'}}};
+    const auto it = kTypes.find(type);
+    if (it == kTypes.end()) return false;
+    s = it->second;
+    return true;
+}
+/// A little-endian value of type s as a double (indices are checked against int32 ranges afterwards).
+double decodeLittleEndian(const unsigned char* b, VtkScalar s)
+{
+    auto get = [&](auto v) {
+        std::memcpy(&v, b, sizeof v);
+        return static_cast<double>(v);
+    };
+    switch (s.kind == 'f' ? s.size * 10 : s.kind == 'i' ? s.size : -s.size) {
+    case 1: return get(std::int8_t{});
+    case -1: return get(std::uint8_t{});
+    case 2: return get(std::int16_t{});
+    case -2: return get(std::uint16_t{});
+    case 4: return get(std::int32_t{});
+    case -4: return get(std::uint32_t{});
+    case 8: return get(std::int64_t{});
+    case -8: return get(std::uint64_t{});
+    case 40: return get(float{});
+    default: return get(double{});
+    }
+}
+
+/// Reader for the VTU files writeVtu produces — raw appended binary (the default) or ascii — and such
+/// VTU unstructured grids in general, streaming: the arrays go straight into the mesh, other arrays (cell
+/// data) are skipped. Inline base64 ("binary"), base64-encoded or compressed appended data and
+/// big-endian files are refused with the reason.
 HybridMesh readVtu(const std::string& path)
 {
     ChunkReader r(path);
@@ -327,18 +487,76 @@ HybridMesh readVtu(const std::string& path)
     std::vector<std::int64_t> offsets; // the file's end offsets
     std::string patchNames;
     std::vector<std::int32_t> boundary;
-    bool sawPoints = false, sawConn = false, sawOffsets = false, sawTypes = false, done = false;
+    bool sawPoints = false, sawConn = false, sawOffsets = false, sawTypes = false, done = false, sawAppended = false;
     auto integer = [&](double x, double lo, double hi, const std::string& array) {
         if (!(x >= lo && x <= hi) || x != std::floor(x))
             throw InputError(path, "DataArray '" + array + "': value " + std::to_string(x) + " is not an integer in range");
         return static_cast<std::int64_t>(x);
     };
     constexpr double kMaxI32 = 2147483647.0;
+    // One array's values, from next(x) until it returns false, into the mesh.
+    auto consume = [&](const std::string& name, auto&& next) {
+        double x;
+        if (name == "Points") {
+            sawPoints = true;
+            double c[3];
+            int k = 0;
+            while (next(x)) {
+                c[k++] = x;
+                if (k == 3) m.points.emplace_back(c[0], c[1], c[2]), k = 0;
+            }
+            if (k) throw InputError(path, "point array length is not a multiple of 3");
+        } else if (name == "connectivity") {
+            sawConn = true;
+            while (next(x)) m.cellNodes.push_back(static_cast<std::int32_t>(integer(x, 0, kMaxI32, name)));
+        } else if (name == "offsets") {
+            sawOffsets = true;
+            while (next(x)) offsets.push_back(integer(x, 0, 9.2e18, name));
+        } else if (name == "types") {
+            sawTypes = true;
+            while (next(x)) {
+                CellType t;
+                if (!fromVtkType(static_cast<int>(integer(x, 0, 255, name)), t))
+                    throw InputError(path, "cell " + std::to_string(m.cellType.size()) + ": VTK type " +
+                                               std::to_string(static_cast<int>(x)) + " is not a tet/pyramid/wedge/hex");
+                m.cellType.push_back(t);
+            }
+        } else if (name == "region") {
+            while (next(x)) m.cellRegion.push_back(static_cast<Region>(integer(x, -32768, 32767, name)));
+        } else if (name == "patch") {
+            while (next(x)) m.cellPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else if (name == "PatchNames") {
+            while (next(x)) patchNames += static_cast<char>(integer(x, 0, 255, name));
+        } else if (name == "BoundaryFaces") {
+            while (next(x)) boundary.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else if (name == "BoundaryPatch") {
+            while (next(x)) m.boundaryPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
+        } else {
+            while (next(x)) {
+            }
+        }
+    };
+    struct AppendedArray {
+        std::string name;
+        VtkScalar type;
+        std::uint64_t offset;
+    };
+    std::vector<AppendedArray> appended;
+    int headerBytes = 4; // header_type UInt32 unless the file says otherwise
+    std::string byteOrder, compressor;
     while (r.nextTag()) {
         const std::string tag = r.tagText();
         if (tag.rfind("/VTKFile", 0) == 0) {
             done = true;
             break;
+        }
+        if (tag.rfind("VTKFile", 0) == 0) {
+            const std::string h = tagAttr(tag, "header_type");
+            if (h == "UInt64") headerBytes = 8;
+            else if (!h.empty() && h != "UInt32") throw InputError(path, "header_type '" + h + "' is not UInt32 or UInt64");
+            byteOrder = tagAttr(tag, "byte_order");
+            compressor = tagAttr(tag, "compressor");
+            continue;
         }
         if (tag.rfind("Piece", 0) == 0) {
             // Reserved from the declared counts, bounded by what the file can hold (untouched capacity
@@ -354,52 +572,63 @@ HybridMesh readVtu(const std::string& path)
             if (points > 0) m.points.reserve(static_cast<std::size_t>(std::min(points, bound)));
             continue;
         }
-        if (tag.rfind("DataArray", 0) != 0) continue;
-        const std::string name = tagAttr(tag, "Name");
-        if (!tag.empty() && tag.back() == '/') continue; // empty array
-        if (tagAttr(tag, "format") != "ascii")
-            throw InputError(path, "DataArray '" + name + "' is not ascii (only ascii VTU is read)");
-        double x;
-        if (name == "Points") {
-            sawPoints = true;
-            double c[3];
-            int k = 0;
-            while (r.number(x, name)) {
-                c[k++] = x;
-                if (k == 3) m.points.emplace_back(c[0], c[1], c[2]), k = 0;
+        if (tag.rfind("AppendedData", 0) == 0) {
+            sawAppended = true;
+            if (!compressor.empty()) throw InputError(path, "compressed VTU (" + compressor + ") is not read; write it uncompressed");
+            if (byteOrder == "BigEndian") throw InputError(path, "big-endian VTU is not read");
+            const std::string enc = tagAttr(tag, "encoding");
+            if (enc != "raw") throw InputError(path, "appended data encoded as '" + enc + "' is not read (raw only)");
+            if (r.peekNonSpace() != '_') throw InputError(path, "appended data does not start with '_'");
+            r.advance();
+            std::stable_sort(appended.begin(), appended.end(),
+                             [](const AppendedArray& a, const AppendedArray& b) { return a.offset < b.offset; });
+            std::uint64_t at = 0; // bytes past the '_'
+            for (const AppendedArray& a : appended) {
+                if (a.offset < at) throw InputError(path, "appended array '" + a.name + "' overlaps the one before it");
+                if (!r.skipBytes(a.offset - at)) throw InputError(path, "truncated in the appended data");
+                std::uint64_t bytes = 0;
+                if (!r.bytes(&bytes, static_cast<std::size_t>(headerBytes)))
+                    throw InputError(path, "truncated in the appended data ('" + a.name + "')");
+                if (bytes % static_cast<std::uint64_t>(a.type.size))
+                    throw InputError(path, "appended array '" + a.name + "': " + std::to_string(bytes) +
+                                               " bytes is not a whole number of values");
+                std::uint64_t left = bytes / static_cast<std::uint64_t>(a.type.size);
+                consume(a.name, [&](double& x) {
+                    if (left == 0) return false;
+                    unsigned char b[8];
+                    if (!r.bytes(b, static_cast<std::size_t>(a.type.size)))
+                        throw InputError(path, "truncated in appended array '" + a.name + "'");
+                    x = decodeLittleEndian(b, a.type);
+                    --left;
+                    return true;
+                });
+                at = a.offset + static_cast<std::uint64_t>(headerBytes) + bytes;
             }
-            if (k) throw InputError(path, "point array length is not a multiple of 3");
-        } else if (name == "connectivity") {
-            sawConn = true;
-            while (r.number(x, name)) m.cellNodes.push_back(static_cast<std::int32_t>(integer(x, 0, kMaxI32, name)));
-        } else if (name == "offsets") {
-            sawOffsets = true;
-            while (r.number(x, name)) offsets.push_back(integer(x, 0, 9.2e18, name));
-        } else if (name == "types") {
-            sawTypes = true;
-            while (r.number(x, name)) {
-                CellType t;
-                if (!fromVtkType(static_cast<int>(integer(x, 0, 255, name)), t))
-                    throw InputError(path, "cell " + std::to_string(m.cellType.size()) + ": VTK type " +
-                                               std::to_string(static_cast<int>(x)) + " is not a tet/pyramid/wedge/hex");
-                m.cellType.push_back(t);
-            }
-        } else if (name == "region") {
-            while (r.number(x, name)) m.cellRegion.push_back(static_cast<Region>(integer(x, -32768, 32767, name)));
-        } else if (name == "patch") {
-            while (r.number(x, name)) m.cellPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
-        } else if (name == "PatchNames") {
-            while (r.number(x, name)) patchNames += static_cast<char>(integer(x, 0, 255, name));
-        } else if (name == "BoundaryFaces") {
-            while (r.number(x, name)) boundary.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
-        } else if (name == "BoundaryPatch") {
-            while (r.number(x, name)) m.boundaryPatch.push_back(static_cast<std::int32_t>(integer(x, -1, kMaxI32, name)));
-        } else {
-            while (r.number(x, name)) {
-            }
+            appended.clear();
+            continue;
         }
+        if (tag.rfind("DataArray", 0) != 0) continue;
+        const std::string name = tagAttr(tag, "Name"), format = tagAttr(tag, "format");
+        if (format == "appended") {
+            if (sawAppended) throw InputError(path, "DataArray '" + name + "' comes after the AppendedData");
+            AppendedArray a{name, {}, 0};
+            if (!vtkScalarOf(tagAttr(tag, "type"), a.type))
+                throw InputError(path, "DataArray '" + name + "': unknown type '" + tagAttr(tag, "type") + "'");
+            const std::string off = tagAttr(tag, "offset");
+            const auto res = std::from_chars(off.data(), off.data() + off.size(), a.offset);
+            if (off.empty() || res.ec != std::errc() || res.ptr != off.data() + off.size())
+                throw InputError(path, "DataArray '" + name + "': bad offset '" + off + "'");
+            appended.push_back(std::move(a));
+            continue;
+        }
+        if (!tag.empty() && tag.back() == '/') continue; // empty array
+        if (format != "ascii")
+            throw InputError(path, "DataArray '" + name + "' is '" + format +
+                                       "' (inline base64): only ascii and raw appended VTU are read");
+        consume(name, [&](double& x) { return r.number(x, name); });
     }
     if (!done) throw InputError(path, "truncated: no </VTKFile>");
+    if (!appended.empty()) throw InputError(path, "appended DataArray '" + appended.front().name + "' but no AppendedData");
     if (!sawPoints || !sawConn || !sawOffsets || !sawTypes)
         throw InputError(path, std::string("no '") +
                                    (!sawPoints ? "Points" : !sawConn ? "connectivity" : !sawOffsets ? "offsets" : "types") +
@@ -933,10 +1162,11 @@ std::string meshFormatFor(const std::string& path, const std::string& format)
 {
     if (!format.empty()) {
         const std::string f = lower(format);
-        if (f == "vtu" || f == "msh2" || f == "su2" || f == "foam" || f == "cgns") return f;
+        if (f == "vtu" || f == "vtu-ascii" || f == "msh2" || f == "su2" || f == "foam" || f == "cgns") return f;
+        if (f == "vtuascii" || f == "vtu_ascii") return "vtu-ascii";
         if (f == "msh" || f == "msh4" || f == "msh41") return "msh";
         if (f == "openfoam" || f == "polymesh") return "foam";
-        throw InputError(path, "unknown mesh format '" + format + "' (vtu, msh, msh2, su2, foam, cgns)");
+        throw InputError(path, "unknown mesh format '" + format + "' (vtu, vtu-ascii, msh, msh2, su2, foam, cgns)");
     }
     std::string p = path;
     while (p.size() > 1 && p.back() == '/') p.pop_back();
@@ -972,7 +1202,7 @@ void writeMesh(const HybridMesh& mesh, const std::string& path, const std::strin
 #endif
     }
     writeFileAtomically(path, [&](std::ofstream& o) {
-        if (f == "vtu") writeVtu(mesh, o, cellData);
+        if (f == "vtu" || f == "vtu-ascii") writeVtu(mesh, o, cellData, f == "vtu");
         else if (f == "msh") writeMsh4(mesh, o);
         else if (f == "msh2") writeMsh2(mesh, o);
         else writeSu2(mesh, o);

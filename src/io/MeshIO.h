@@ -10,11 +10,12 @@
 
 namespace eiko {
 
-/// Format name for a path: "vtu", "msh" (4.1), "msh2" (2.2, by format only), "su2", "foam" (no
+/// Format name for a path: "vtu", "vtu-ascii" (by format only), "msh" (4.1), "msh2" (2.2, by format only), "su2", "foam" (no
 /// extension, or ending in /polyMesh). Throws InputError for an unknown extension.
 std::string meshFormatFor(const std::string& path, const std::string& format = "");
 
-/// Format by extension or `format`: "vtu" (VTK XML, ParaView), "msh" (Gmsh 4.1), "msh2" (Gmsh 2.2), "su2",
+/// Format by extension or `format`: "vtu" (VTK XML, ParaView; raw appended binary, VTK's own layout, about a
+/// third of the ascii size), "vtu-ascii" (the same document with ascii arrays), "msh" (Gmsh 4.1), "msh2" (Gmsh 2.2), "su2",
 /// "foam" (an OpenFOAM case directory: writes <dir>/constant/polyMesh/{points,faces,owner,neighbour,boundary}
 /// and a minimal <dir>/system/controlDict when there is none — a path with no extension or ending in
 /// /polyMesh means foam). Atomic (temp + rename). cellData: named per-cell fields written where the
@@ -24,7 +25,7 @@ std::string meshFormatFor(const std::string& path, const std::string& format = "
 void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format = "",
                const std::vector<std::pair<std::string, std::vector<double>>>& cellData = {});
 
-/// Read back a mesh eikomesh wrote (.vtu ascii, .msh 4.1/2.2, .su2, an ascii OpenFOAM polyMesh, .cgns when
+/// Read back a mesh eikomesh wrote (.vtu raw appended or ascii, .msh 4.1/2.2, .su2, an ascii OpenFOAM polyMesh, .cgns when
 /// built with CGNS). Throws InputError.
 HybridMesh readMesh(const std::string& path);
 

@@ -237,16 +237,16 @@ def meshio_check(args):
     ok = True
     for name in ["sphere-internal", "sphere-external"]:
         base = os.path.join(args.work, "meshio_" + name)
-        for ext, fmt in [("vtu", "vtu"), ("msh", "msh"), ("msh", "msh2"), ("su2", "su2")]:
+        for ext, fmt in [("vtu", "vtu"), ("vtu", "vtu-ascii"), ("msh", "msh"), ("msh", "msh2"), ("su2", "su2")]:
             out = "%s_%s.%s" % (base, fmt, ext)
             j = extruded(args, out, fmt, external=name.endswith("external"))
             counts, npts = meshio_counts(out)
             want = {"wedge": j["cells"]["prism"], "tetra": j["cells"]["tet"]}
             got = {k: counts.get(k, 0) for k in want}
             good = got == want and npts == j["points"]
-            if fmt != "vtu":  # boundary faces travel as triangles (Gmsh elements, SU2 markers)
+            if not fmt.startswith("vtu"):  # boundary faces travel as triangles (Gmsh elements, SU2 markers)
                 good &= counts.get("triangle", 0) > 0
-            print("meshio %-22s %-5s %s points %d -> %s" % (name, fmt, got, npts, "ok" if good else "MISMATCH"))
+            print("meshio %-22s %-9s %s points %d -> %s" % (name, fmt, got, npts, "ok" if good else "MISMATCH"))
             ok &= good
         # CGNS: meshio cannot read unstructured CGNS; the CGNS project's own cgnscheck validates it
         cgnscheck = shutil.which("cgnscheck")
@@ -258,6 +258,45 @@ def meshio_check(args):
         errors = [l for l in p.stdout.splitlines() if "ERROR" in l.upper()]
         print("cgnscheck %-19s exit %d, %d errors" % (name, p.returncode, len(errors)))
         ok &= p.returncode == 0 and not errors
+    return ok
+
+
+def vtk_check(args):
+    """VTK's own XML reader (what ParaView uses) on both .vtu encodings: the cell counts by type, the
+    cell and field arrays, and every cell's volume (vtkCellSizeFilter) positive."""
+    try:
+        import vtk
+    except ImportError:
+        skip("VTK's Python module not installed (Debian package python3-vtk9)")
+    ok = True
+    vtk_types = {13: "prism", 10: "tet"}
+    for name in ["sphere-internal", "sphere-external"]:
+        for fmt in ["vtu", "vtu-ascii"]:
+            out = os.path.join(args.work, "vtk_%s_%s.vtu" % (name, fmt))
+            j = extruded(args, out, fmt, external=name.endswith("external"))
+            r = vtk.vtkXMLUnstructuredGridReader()
+            r.SetFileName(out)
+            r.Update()
+            g = r.GetOutput()
+            counts = {}
+            for i in range(g.GetNumberOfCells()):
+                t = vtk_types.get(g.GetCellType(i), "other")
+                counts[t] = counts.get(t, 0) + 1
+            want = {"prism": j["cells"]["prism"], "tet": j["cells"]["tet"]}
+            cd, fd = g.GetCellData(), g.GetFieldData()
+            arrays = {cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())}
+            fields = {fd.GetArrayName(i) for i in range(fd.GetNumberOfArrays())}
+            size = vtk.vtkCellSizeFilter()
+            size.SetInputData(g)
+            size.ComputeVolumeOn()
+            size.Update()
+            v = size.GetOutput().GetCellData().GetArray("Volume")
+            nonpositive = sum(1 for i in range(v.GetNumberOfTuples()) if v.GetValue(i) <= 0)
+            good = (counts == want and g.GetNumberOfPoints() == j["points"] and {"region", "patch"} <= arrays
+                    and {"PatchNames", "BoundaryFaces", "BoundaryPatch"} <= fields and nonpositive == 0)
+            print("vtk %-16s %-9s %s points %d, %d cells with volume <= 0 -> %s"
+                  % (name, fmt, counts, g.GetNumberOfPoints(), nonpositive, "ok" if good else "MISMATCH"))
+            ok &= good
     return ok
 
 
@@ -386,7 +425,7 @@ def main():
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
     modes = {"foam-core": foam_core, "foam-layers": foam_layers, "foam-external": foam_external,
-             "foam-gmsh": foam_gmsh, "foam-cad": foam_cad, "meshio": meshio_check, "gmsh": gmsh_check, "check-cli": check_cli}
+             "foam-gmsh": foam_gmsh, "foam-cad": foam_cad, "meshio": meshio_check, "vtk": vtk_check, "gmsh": gmsh_check, "check-cli": check_cli}
     ok = modes[args.mode](args)
     print("PASS" if ok else "FAIL")
     if ok:

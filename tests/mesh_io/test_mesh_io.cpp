@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <iostream>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -106,7 +109,7 @@ TEST_P(RoundTrip, KeepsEverything)
 {
     const std::string fmt = GetParam();
     for (const HybridMesh* m : {&hybrid(), &external()}) {
-        const fs::path p = tmpDir() / ("m." + std::string(fmt == "msh2" ? "msh" : fmt));
+        const fs::path p = tmpDir() / ("m." + std::string(fmt == "msh2" ? "msh" : fmt == "vtu-ascii" ? "vtu" : fmt));
         std::vector<double> field(m->numCells());
         for (std::size_t c = 0; c < field.size(); ++c) field[c] = 0.5 * c;
         writeMesh(*m, p.string(), fmt, {{"NES", field}});
@@ -117,7 +120,7 @@ TEST_P(RoundTrip, KeepsEverything)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values("vtu", "msh", "msh2", "su2"));
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values("vtu", "vtu-ascii", "msh", "msh2", "su2"));
 
 TEST(MeshIO, FilesLargerThanTheReadersWindowRoundTrip)
 {
@@ -129,13 +132,20 @@ TEST(MeshIO, FilesLargerThanTheReadersWindowRoundTrip)
         o.maxSize = 0.06;
         return buildHybridMesh(s, test::extrude(s, {0.02}, false), o);
     }();
-    for (const std::string fmt : {"msh", "msh2", "su2"}) {
-        const fs::path p = tmpDir() / ("big." + std::string(fmt == "msh2" ? "msh" : fmt));
-        writeMesh(m, p.string(), fmt);
-        ASSERT_GT(fs::file_size(p), std::uintmax_t(8) << 20) << fmt; // at least two refills
+    std::map<std::string, std::uintmax_t> bytes;
+    std::vector<double> nes(m.numCells()); // full-precision values, as real cell data has
+    for (std::size_t c = 0; c < nes.size(); ++c) nes[c] = std::fmod(0.1 * std::sqrt(static_cast<double>(c)), 1.0);
+    for (const std::string fmt : {"msh", "msh2", "su2", "vtu-ascii", "vtu"}) {
+        const fs::path p = tmpDir() / ("big." + std::string(fmt == "msh2" ? "msh" : fmt == "vtu-ascii" ? "vtu" : fmt));
+        writeMesh(m, p.string(), fmt, {{"NES", nes}});
+        bytes[fmt] = fs::file_size(p);
+        ASSERT_GT(bytes[fmt], std::uintmax_t(8) << 20) << fmt; // at least two refills
         const HybridMesh r = readMesh(p.string());
         expectSameMesh(m, r, fmt != "su2");
     }
+    // raw binary: 4-byte indices and 8-byte doubles against their ascii digits
+    EXPECT_LT(bytes["vtu"], bytes["vtu-ascii"]);
+    std::cout << "vtu raw " << bytes["vtu"] << " bytes, ascii " << bytes["vtu-ascii"] << "\n";
 }
 
 TEST(MeshIO, FormatByExtension)
@@ -230,7 +240,7 @@ TEST(MeshIO, MalformedVtuIsAnInputError)
     // a crash or a silently different mesh.
     const fs::path d = tmpDir();
     const fs::path src = d / "good.vtu";
-    writeMesh(hybrid(), src.string());
+    writeMesh(hybrid(), src.string(), "vtu-ascii");
     const std::string good = readWholeFile(src.string());
     auto replaced = [&](const std::string& what, const std::string& with) {
         std::string t = good;
@@ -238,9 +248,12 @@ TEST(MeshIO, MalformedVtuIsAnInputError)
         EXPECT_NE(at, std::string::npos) << what;
         return at == std::string::npos ? t : t.replace(at, what.size(), with);
     };
-    const std::string conn = "Name=\"connectivity\" format=\"ascii\">\n";
-    const std::string types = "Name=\"types\" format=\"ascii\">\n";
-    const std::string offsets = "Name=\"offsets\" format=\"ascii\">\n";
+    // The whole opening tag of array `name`, newline included.
+    auto openTag = [&](const std::string& name) {
+        const std::size_t a = good.rfind('<', good.find("Name=\"" + name + "\""));
+        return good.substr(a, good.find(">\n", a) + 2 - a);
+    };
+    const std::string conn = openTag("connectivity"), types = openTag("types"), offsets = openTag("offsets");
     const std::map<std::string, std::string> bad = {
         {"letters in the connectivity", replaced(conn, conn + "x ")},
         {"a negative node", replaced(conn, conn + "-1 ")},
@@ -264,6 +277,70 @@ TEST(MeshIO, MalformedVtuIsAnInputError)
     }
     const HybridMesh back = readMesh(src.string());
     expectSameMesh(hybrid(), back, true);
+}
+
+/// The raw appended VTU (the default): corrupted headers, sizes and values are InputErrors naming the file.
+TEST(MeshIO, MalformedRawVtuIsAnInputError)
+{
+    const fs::path d = tmpDir();
+    const fs::path src = d / "raw.vtu";
+    writeMesh(hybrid(), src.string());
+    const std::string good = readWholeFile(src.string());
+    ASSERT_NE(good.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+    auto replaced = [&](const std::string& what, const std::string& with) {
+        std::string t = good;
+        const std::size_t at = t.find(what);
+        EXPECT_NE(at, std::string::npos) << what;
+        return at == std::string::npos ? t : t.replace(at, what.size(), with);
+    };
+    // Byte position of array `name`'s first value in the file.
+    const std::size_t data = good.find('_', good.find("<AppendedData")) + 1;
+    auto valueAt = [&](const std::string& name) {
+        const std::size_t tag = good.find("Name=\"" + name + "\"");
+        const std::size_t off = good.find("offset=\"", tag) + 8;
+        return data + std::stoull(good.substr(off, good.find('"', off) - off)) + 8;
+    };
+    auto patched = [&](const std::string& name, std::int32_t v) {
+        std::string t = good;
+        std::memcpy(&t[valueAt(name)], &v, sizeof v);
+        return t;
+    };
+    std::string hugeCount = good;
+    const std::uint64_t huge = std::uint64_t(1) << 40;
+    std::memcpy(&hugeCount[data], &huge, sizeof huge);
+    std::string oddCount = good;
+    const std::uint64_t odd = 7;
+    std::memcpy(&oddCount[valueAt("Points") - 8], &odd, sizeof odd);
+    const std::map<std::string, std::string> bad = {
+        {"a negative node", patched("connectivity", -1)},
+        {"a node past the points", patched("connectivity", 1 << 30)},
+        {"an unknown cell type", [&] {
+             std::string t = good;
+             t[valueAt("types")] = 3;
+             return t;
+         }()},
+        {"offsets off by one", patched("offsets", 3)},
+        {"a byte count past the end", hugeCount},
+        {"a byte count not a whole number of values", oddCount},
+        {"base64 encoding", replaced("encoding=\"raw\"", "encoding=\"base64\"")},
+        {"compressed", replaced("header_type=", "compressor=\"vtkZLibDataCompressor\" header_type=")},
+        {"big-endian", replaced("LittleEndian", "BigEndian")},
+        {"a bad offset", replaced("offset=\"0\"", "offset=\"x\"")},
+        {"an unknown type", replaced("type=\"Float64\"", "type=\"Float128\"")},
+        {"no appended data", good.substr(0, good.find("<AppendedData")) + "</VTKFile>\n"},
+        {"truncated data", good.substr(0, data + (good.size() - data) / 2)},
+    };
+    for (const auto& [why, text] : bad) {
+        const fs::path t = d / "bad.vtu";
+        std::ofstream(t, std::ios::binary) << text;
+        try {
+            const HybridMesh m = readMesh(t.string());
+            ADD_FAILURE() << why << ": read without error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("bad.vtu"), std::string::npos) << why << ": " << e.what();
+        }
+    }
+    expectSameMesh(hybrid(), readMesh(src.string()), true);
 }
 
 TEST(MeshIO, FailedWriteLeavesNoFile)
