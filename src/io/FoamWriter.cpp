@@ -9,6 +9,7 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "mesh/FaceNeighbours.h"
 #include "mesh/MeshCheck.h"
 
 #include <algorithm>
@@ -30,11 +31,6 @@ using Key = FaceKey;
 using KeyHash = FaceKeyHash;
 inline Key keyOf(const std::int32_t* v, int n) { return faceKey(v, n); }
 
-struct Face {
-    std::array<std::int32_t, 4> v; ///< oriented out of the owner
-    std::int32_t owner = -1, neighbour = -1;
-    std::int32_t patch = -1;
-};
 
 void header(std::ostream& o, const char* cls, const char* object, const std::string& note = {})
 {
@@ -47,17 +43,22 @@ void header(std::ostream& o, const char* cls, const char* object, const std::str
     o << "    location    \"constant/polyMesh\";\n    object      " << object << ";\n}\n\n";
 }
 
-void writeLabels(std::ostream& o, const std::vector<std::int32_t>& v)
-{
-    o << v.size() << "\n(\n";
-    char buf[32];
-    for (auto x : v) {
+/// An OpenFOAM labelList streamed out: "N\n(\n", a label per line, ")\n" when destroyed.
+class LabelWriter {
+public:
+    LabelWriter(std::ostream& o, std::size_t n) : o_(o) { o_ << n << "\n(\n"; }
+    ~LabelWriter() { o_ << ")\n"; }
+    void put(std::int32_t x)
+    {
+        char buf[16];
         char* p = std::to_chars(buf, buf + sizeof buf, x).ptr;
         *p++ = '\n';
-        o.write(buf, p - buf);
+        o_.write(buf, p - buf);
     }
-    o << ")\n";
-}
+
+private:
+    std::ostream& o_;
+};
 
 void writeControlDict(const std::string& path)
 {
@@ -108,54 +109,22 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
     const bool polyMeshOnly = fs::path(p).filename() == "polyMesh";
     const std::string polyDir = polyMeshOnly ? p : p + "/constant/polyMesh";
 
-    // --- faces: sorted (nodes, cell) entries; equal faces become neighbours, the lower cell owns --
-    struct Entry {
-        Key key;
-        std::int32_t cell;
-        std::uint8_t face;
-    };
-    std::vector<Entry> entries;
-    entries.reserve(mesh.numCells() * 4);
-    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
-        const auto& T = cellFaces(mesh.cellType[c]);
-        const auto* cv = mesh.cell(c);
-        for (int f = 0; f < T.numFaces; ++f) {
-            std::int32_t v[4] = {-1, -1, -1, -1};
-            for (int k = 0; k < T.faceSize[f]; ++k) v[k] = cv[T.node[f][k]];
-            entries.push_back({keyOf(v, T.faceSize[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
-        }
-    }
-    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-        return a.key != b.key ? a.key < b.key : a.cell < b.cell;
-    });
-    std::vector<Face> faces;
-    faces.reserve(entries.size() / 2 + 16);
-    for (std::size_t i = 0; i < entries.size();) {
-        std::size_t j = i + 1;
-        while (j < entries.size() && entries[j].key == entries[i].key) ++j;
-        if (j - i > 2)
-            throw MeshingError("OpenFOAM writer: a face is shared by " + std::to_string(j - i) + " cells (cell " +
-                               std::to_string(entries[i].cell) + "); run `eikomesh check`");
-        const Entry& o = entries[i];
-        const auto& T = cellFaces(mesh.cellType[o.cell]);
-        Face F;
-        F.v = {-1, -1, -1, -1};
-        for (int k = 0; k < T.faceSize[o.face]; ++k) F.v[k] = mesh.cell(o.cell)[T.node[o.face][k]];
-        F.owner = o.cell;
-        if (j - i == 2) {
-            if (entries[i + 1].cell == o.cell)
-                throw MeshingError("OpenFOAM writer: cell " + std::to_string(o.cell) + " has two equal faces");
-            F.neighbour = entries[i + 1].cell;
-        }
-        faces.push_back(F);
-        i = j;
-    }
-    std::vector<Entry>().swap(entries);
+    // --- faces: the cell across each cell face; the lower cell owns (no table of all faces: ~40 B per
+    // cell, issue #7) ----------------------------------------------------------------------------
+    std::int64_t shared3 = -1;
+    const std::vector<std::int32_t> nb = faceNeighbours(mesh, &shared3);
+    if (shared3 >= 0)
+        throw MeshingError("OpenFOAM writer: a face of cell " + std::to_string(shared3) +
+                           " is shared by three or more cells; run `eikomesh check`");
     std::unordered_map<Key, std::int32_t, KeyHash> bpatch;
     bpatch.reserve(mesh.boundaryFaces.size());
     for (std::size_t b = 0; b < mesh.boundaryFaces.size(); ++b)
         bpatch[keyOf(mesh.boundaryFaces[b].data(), Surface::arity(mesh.boundaryFaces[b]))] = mesh.boundaryPatch[b];
-
+    auto faceNodes = [&](std::int32_t c, int f, std::int32_t* v) { // oriented out of c
+        const auto& T = cellFaces(mesh.cellType[c]);
+        for (int k = 0; k < T.faceSize[f]; ++k) v[k] = mesh.cell(c)[T.node[f][k]];
+        return T.faceSize[f];
+    };
     // OpenFOAM words: no blanks, quotes, braces, parentheses, semicolons or slashes; unique.
     std::vector<std::string> patchNames;
     for (std::size_t q = 0; q < mesh.patchNames.size(); ++q) {
@@ -168,43 +137,70 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
             u = w + "_" + std::to_string(k);
         patchNames.push_back(u);
     }
+    // Boundary cell faces by patch (cell order within a patch); internal ones are counted, then written
+    // cell by cell in upper-triangular order straight from `nb`.
+    struct BoundaryFace {
+        std::int32_t cell;
+        std::int32_t patch;
+        std::uint8_t face;
+    };
+    std::vector<BoundaryFace> boundary;
+    boundary.reserve(mesh.boundaryFaces.size());
     std::int32_t defaultPatch = -1;
     std::size_t numDefault = 0, numInternal = 0;
-    for (auto& F : faces) {
-        if (F.neighbour >= 0) {
-            ++numInternal;
-            continue;
-        }
-        auto it = bpatch.find(keyOf(F.v.data(), F.v[3] >= 0 ? 4 : 3));
-        if (it != bpatch.end()) {
-            F.patch = it->second;
-        } else {
-            if (defaultPatch < 0) {
-                patchNames.push_back("defaultFaces");
-                defaultPatch = static_cast<std::int32_t>(patchNames.size() - 1);
+    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
+        const int nf = cellFaces(mesh.cellType[c]).numFaces;
+        for (int f = 0; f < nf; ++f) {
+            const std::int32_t d = nb[mesh.cellOffset[c] + f];
+            if (d >= 0) {
+                numInternal += static_cast<std::size_t>(d) > c;
+                continue;
             }
-            F.patch = defaultPatch;
-            ++numDefault;
+            std::int32_t v[4];
+            const int n = faceNodes(static_cast<std::int32_t>(c), f, v);
+            auto it = bpatch.find(keyOf(v, n));
+            std::int32_t patch;
+            if (it != bpatch.end()) {
+                patch = it->second;
+            } else {
+                if (defaultPatch < 0) {
+                    patchNames.push_back("defaultFaces");
+                    defaultPatch = static_cast<std::int32_t>(patchNames.size() - 1);
+                }
+                patch = defaultPatch;
+                ++numDefault;
+            }
+            boundary.push_back({static_cast<std::int32_t>(c), patch, static_cast<std::uint8_t>(f)});
         }
     }
+    std::unordered_map<Key, std::int32_t, KeyHash>().swap(bpatch);
     if (numDefault)
         logWarning("OpenFOAM writer: " + std::to_string(numDefault) +
                    " cell faces are on no boundary patch; written to patch 'defaultFaces'");
-
-    // Internal faces by (owner, neighbour), then boundary faces by patch (stable: keeps cell order).
-    std::stable_sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) {
-        const bool ai = a.neighbour >= 0, bi = b.neighbour >= 0;
-        if (ai != bi) return ai;
-        if (ai) return a.owner != b.owner ? a.owner < b.owner : a.neighbour < b.neighbour;
-        return a.patch < b.patch;
-    });
+    std::stable_sort(boundary.begin(), boundary.end(), [](const BoundaryFace& a, const BoundaryFace& b) { return a.patch < b.patch; });
     std::vector<std::size_t> patchStart(patchNames.size(), 0), patchSize(patchNames.size(), 0);
-    for (std::size_t f = numInternal; f < faces.size(); ++f) ++patchSize[faces[f].patch];
+    for (const auto& B : boundary) ++patchSize[B.patch];
     std::size_t start = numInternal;
     for (std::size_t p = 0; p < patchNames.size(); ++p) patchStart[p] = start, start += patchSize[p];
+    const std::size_t numFaces = numInternal + boundary.size();
+    // Every internal face once, in upper-triangular order: cell c's faces towards higher cells, by neighbour.
+    auto forInternal = [&](auto&& visit) {
+        std::pair<std::int32_t, int> mine[6];
+        for (std::size_t c = 0; c < mesh.numCells(); ++c) {
+            const int nf = cellFaces(mesh.cellType[c]).numFaces;
+            int m = 0;
+            for (int f = 0; f < nf; ++f) {
+                const std::int32_t d = nb[mesh.cellOffset[c] + f];
+                if (d >= 0 && static_cast<std::size_t>(d) > c) mine[m++] = {d, f};
+            }
+            for (int i = 1; i < m; ++i) // insertion sort (std::sort trips GCC's -Warray-bounds on 6)
+                for (int j = i; j > 0 && mine[j] < mine[j - 1]; --j) std::swap(mine[j], mine[j - 1]);
+            for (int k = 0; k < m; ++k) visit(static_cast<std::int32_t>(c), mine[k].second, mine[k].first);
+        }
+    };
 
     const std::string note = "nPoints:" + std::to_string(mesh.numPoints()) + "  nCells:" + std::to_string(mesh.numCells()) +
-                             "  nFaces:" + std::to_string(faces.size()) + "  nInternalFaces:" + std::to_string(numInternal);
+                             "  nFaces:" + std::to_string(numFaces) + "  nInternalFaces:" + std::to_string(numInternal);
 
     writeDirectoryAtomically(polyDir, [&](const std::string& dir) {
         writeFileAtomically(dir + "/points", [&](std::ofstream& o) {
@@ -225,33 +221,35 @@ void writeFoamCase(const HybridMesh& mesh, const std::string& path)
         });
         writeFileAtomically(dir + "/faces", [&](std::ofstream& o) {
             header(o, "faceList", "faces");
-            o << faces.size() << "\n(\n";
+            o << numFaces << "\n(\n";
             char buf[128];
-            for (const auto& F : faces) {
-                const int n = F.v[3] >= 0 ? 4 : 3;
+            auto put = [&](std::int32_t c, int f) {
+                std::int32_t v[4];
+                const int n = faceNodes(c, f, v);
                 char* e = buf;
                 *e++ = static_cast<char>('0' + n);
                 *e++ = '(';
                 for (int k = 0; k < n; ++k) {
-                    e = std::to_chars(e, buf + sizeof buf, F.v[k]).ptr;
+                    e = std::to_chars(e, buf + sizeof buf, v[k]).ptr;
                     *e++ = k + 1 < n ? ' ' : ')';
                 }
                 *e++ = '\n';
                 o.write(buf, e - buf);
-            }
+            };
+            forInternal([&](std::int32_t c, int f, std::int32_t) { put(c, f); });
+            for (const auto& B : boundary) put(B.cell, B.face);
             o << ")\n";
         });
         writeFileAtomically(dir + "/owner", [&](std::ofstream& o) {
             header(o, "labelList", "owner", note);
-            std::vector<std::int32_t> v(faces.size());
-            for (std::size_t f = 0; f < faces.size(); ++f) v[f] = faces[f].owner;
-            writeLabels(o, v);
+            LabelWriter w(o, numFaces);
+            forInternal([&](std::int32_t c, int, std::int32_t) { w.put(c); });
+            for (const auto& B : boundary) w.put(B.cell);
         });
         writeFileAtomically(dir + "/neighbour", [&](std::ofstream& o) {
             header(o, "labelList", "neighbour", note);
-            std::vector<std::int32_t> v(numInternal);
-            for (std::size_t f = 0; f < numInternal; ++f) v[f] = faces[f].neighbour;
-            writeLabels(o, v);
+            LabelWriter w(o, numInternal);
+            forInternal([&](std::int32_t, int, std::int32_t d) { w.put(d); });
         });
         writeFileAtomically(dir + "/boundary", [&](std::ofstream& o) {
             header(o, "polyBoundaryMesh", "boundary");

@@ -1206,7 +1206,7 @@ void writeMesh(const HybridMesh& mesh, const std::string& path, const std::strin
         else if (f == "msh") writeMsh4(mesh, o);
         else if (f == "msh2") writeMsh2(mesh, o);
         else writeSu2(mesh, o);
-    });
+    }, /*binary=*/f == "vtu");
 }
 
 HybridMesh readMesh(const std::string& path)
