@@ -449,6 +449,22 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
             out.bind();
         }
     }
+    if (out.status < 0 && bg && !split) {
+        // TetGen 1.5 can abort locating points in the background mesh of -m (an assertion in scoutpoint
+        // on a degenerate orientation: fandisk.off with --layers 0, with and without seeds and -T). The
+        // seeds alone then carry the graded sizes.
+        std::string noMetric = switches;
+        noMetric.erase(std::remove(noMetric.begin(), noMetric.end(), 'm'), noMetric.end());
+        tetgenio seeded;
+        fillPlc(seeded, !seeds.empty());
+        TetOutput retry = runTetgen(noMetric, seeded, nullptr);
+        if (retry.status == 0) {
+            logInfo("core fill: TetGen failed (" + reason(out.status) + ") with the background size mesh (-m); succeeded without it");
+            out = std::move(retry);
+            out.bind();
+            seededOut = !seeds.empty();
+        }
+    }
     if (out.status != 0) {
         const int code = out.status;
         std::string msg = "core fill (TetGen) failed: " +

@@ -197,6 +197,18 @@ TEST(Core, SharpModelFromSharedData)
     expectValid(m, &s);
 }
 
+TEST(Core, TetgenAbortInTheBackgroundMeshFallsBackToTheSeeds)
+{
+    // fandisk's own surface as the core: TetGen 1.5 aborts (assertion in scoutpoint) locating points in
+    // the -m background mesh, with and without seeds; the mesh is made without -m, sizes from the seeds.
+    EIKO_REQUIRE_SHARED(path, "fandisk.off");
+    const Surface s = readSurface(path);
+    CoreOptions o;
+    o.maxSize = 0.05 * s.diagonal();
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), o);
+    expectValid(m, &s);
+}
+
 TEST(Core, InternalFlowAroundAnInnerBodyLeavesItEmpty)
 {
     // Fluid between an outer sphere (r = 2, outward) and an inner one (r = 0.5, faces into the body):
