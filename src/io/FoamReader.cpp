@@ -3,89 +3,124 @@
 // a face's normal points out of its owner; faces past nInternalFaces are boundary faces, grouped by patch.
 // Cells are rebuilt from their faces as tetrahedra, pyramids, prisms or hexahedra in HybridMesh node
 // order (mesh/MeshCheck.h cellFaces()); any other polyhedron is reported, not guessed.
+// Each file streams through a 4 MiB window (comments and the FoamFile header are skipped as they come);
+// faces are held as one offsets and one node array, each cell's faces as a counting-sorted index, so
+// a 100 M-cell case costs its arrays and no per-face or per-cell allocation.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/MeshIO.h"
 
 #include "common/Error.h"
-#include "io/ReadWholeFile.h"
 #include "mesh/MeshCheck.h"
 
 #include <algorithm>
-#include <cctype>
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
 
 namespace fs = std::filesystem;
 
 namespace eiko {
 namespace {
 
-/// The file's text with comments removed and the FoamFile header dictionary skipped; binary files
-/// are refused (eikomesh writes ascii; `foamFormatConvert -ascii` converts others).
-std::string body(const fs::path& file)
-{
-    const std::string raw = readWholeFile(file.string());
-    std::string s;
-    s.reserve(raw.size());
-    for (std::size_t i = 0; i < raw.size(); ++i) {
-        if (raw[i] == '/' && i + 1 < raw.size() && raw[i + 1] == '/') {
-            while (i < raw.size() && raw[i] != '\n') ++i;
-        } else if (raw[i] == '/' && i + 1 < raw.size() && raw[i + 1] == '*') {
-            const std::size_t e = raw.find("*/", i + 2);
-            i = e == std::string::npos ? raw.size() : e + 1;
-        } else {
-            s.push_back(raw[i]);
-        }
-    }
-    const std::size_t h = s.find("FoamFile");
-    if (h != std::string::npos) {
-        const std::size_t close = s.find('}', h);
-        if (close == std::string::npos) throw InputError(file.string(), "unterminated FoamFile header");
-        const std::string header = s.substr(h, close - h);
-        if (header.find("binary") != std::string::npos)
-            throw InputError(file.string(), "binary polyMesh files are not read (convert with foamFormatConvert -ascii)");
-        s.erase(0, close + 1);
-    }
-    return s;
-}
+/// Bytes of a file held at once. tests/mesh_io/test_foam_reader.cpp puts numbers and comments across
+/// this edge (the first refill happens at exactly this file offset).
+constexpr std::size_t kWindowBytes = std::size_t(1) << 22;
+/// A number's text is read from a window of this many bytes: refills keep at least that much ahead.
+constexpr std::size_t kNumberBytes = 64;
+constexpr std::size_t kWordBytes = std::size_t(1) << 16;
 
-/// Reads numbers and parentheses from a body() string.
-class Tokens {
+inline bool isBlank(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
+
+/// The tokens of an ascii OpenFOAM file (numbers, words, parentheses, braces, strings), read through a
+/// bounded window: `//` and `/* */` comments are skipped as whitespace, the FoamFile header dictionary
+/// is read on construction (binary files are refused; eikomesh writes ascii and
+/// `foamFormatConvert -ascii` converts others). Errors are InputErrors naming the file and the line.
+class FoamStream {
 public:
-    Tokens(std::string text, std::string file) : s_(std::move(text)), file_(std::move(file)) {}
+    explicit FoamStream(const fs::path& file)
+        : file_(file.string()), in_(file, std::ios::binary), buf_(new char[kWindowBytes]) // untouched until read: small files stay small
+    {
+        if (!in_) throw InputError(file_, "cannot open");
+        std::error_code ec;
+        const auto n = fs::file_size(file, ec);
+        size_ = ec ? std::numeric_limits<std::uintmax_t>::max() : n;
+        header();
+    }
+
     [[noreturn]] void fail(const std::string& what) const
     {
-        throw InputError(file_, what + " (at byte " + std::to_string(i_) + " after the header)");
+        throw InputError(file_, what + " (line " + std::to_string(line_) + ", byte " + std::to_string(consumed_ + pos_) + ")");
     }
-    void skipSpace()
+
+    /// The next significant character, not consumed; '\0' at the end of the file.
+    char peek()
     {
-        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+        for (;;) {
+            while (pos_ < len_) {
+                const char c = buf_[pos_];
+                if (isBlank(c)) {
+                    line_ += c == '\n';
+                    ++pos_;
+                } else if (c != '/' || !comment()) {
+                    return c;
+                }
+            }
+            if (!avail(1)) return '\0';
+        }
     }
+    /// Consumes the character peek() returned.
+    void skip() { ++pos_; }
+
     void expect(char c)
     {
-        skipSpace();
-        if (i_ >= s_.size() || s_[i_] != c) fail(std::string("expected '") + c + "'");
-        ++i_;
+        if (peek() != c) fail(std::string("expected '") + c + "', found " + found());
+        ++pos_;
     }
+
     long long integer()
     {
-        skipSpace();
-        char* end = nullptr;
-        const long long v = std::strtoll(s_.c_str() + i_, &end, 10);
-        if (end == s_.c_str() + i_) fail("expected an integer");
-        i_ = static_cast<std::size_t>(end - s_.c_str());
+        const char c = peek();
+        const std::size_t n = avail(kNumberBytes);
+        const char* b = buf_.get() + pos_;
+        const char* e = b + std::min(n, kNumberBytes);
+        const char* s = c == '+' && n > 1 && b[1] != '-' ? b + 1 : b; // strtoll's leading '+'
+        long long v = 0;
+        const auto r = std::from_chars(s, e, v);
+        if (r.ec == std::errc::invalid_argument) fail("expected an integer, found " + found());
+        if (r.ec == std::errc::result_out_of_range) fail("an integer out of range");
+        if (r.ptr == e && n > kNumberBytes) fail("a number longer than " + std::to_string(kNumberBytes - 1) + " characters");
+        pos_ += static_cast<std::size_t>(r.ptr - b);
         return v;
     }
+
     double real()
     {
-        skipSpace();
-        char* end = nullptr;
-        const double v = std::strtod(s_.c_str() + i_, &end);
-        if (end == s_.c_str() + i_) fail("expected a number");
-        i_ = static_cast<std::size_t>(end - s_.c_str());
+        const char c = peek();
+        const std::size_t n = avail(kNumberBytes);
+        const char* b = buf_.get() + pos_;
+        const char* e = b + std::min(n, kNumberBytes);
+        const char* s = c == '+' && n > 1 && b[1] != '-' ? b + 1 : b;
+        double v = 0;
+        auto r = std::from_chars(s, e, v);
+        if (r.ec == std::errc::invalid_argument) fail("expected a number, found " + found());
+        if (r.ec == std::errc::result_out_of_range) { // over- or underflow: strtod's value (±HUGE_VAL, 0, subnormal)
+            const std::string text(b, r.ptr);
+            v = std::strtod(text.c_str(), nullptr);
+        }
+        if (r.ptr == e && n > kNumberBytes) fail("a number longer than " + std::to_string(kNumberBytes - 1) + " characters");
+        pos_ += static_cast<std::size_t>(r.ptr - b);
         return v;
     }
-    /// The list size N of "N ( ... )", then the opening parenthesis.
+
+    /// The list size N of "N ( ... )", then the opening parenthesis (on the same line or not).
     std::size_t listStart()
     {
         const long long n = integer();
@@ -93,33 +128,176 @@ public:
         expect('(');
         return static_cast<std::size_t>(n);
     }
+
+    /// A word: up to a blank, ';', a brace, a parenthesis or a comment.
     std::string word()
     {
-        skipSpace();
-        const std::size_t b = i_;
-        while (i_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[i_])) && s_[i_] != ';' && s_[i_] != '{' &&
-               s_[i_] != '}' && s_[i_] != '(' && s_[i_] != ')')
-            ++i_;
-        return s_.substr(b, i_ - b);
+        peek();
+        std::string w;
+        for (;;) {
+            if (pos_ == len_ && !avail(1)) return w;
+            const char c = buf_[pos_];
+            if (isBlank(c) || c == ';' || c == '{' || c == '}' || c == '(' || c == ')') return w;
+            if (c == '/' && avail(2) >= 2 && (buf_[pos_ + 1] == '/' || buf_[pos_ + 1] == '*')) return w;
+            w.push_back(c);
+            ++pos_;
+            if (w.size() > kWordBytes) fail("a word longer than " + std::to_string(kWordBytes) + " bytes");
+        }
     }
-    char peek()
+
+    /// Skips a "quoted string" (at its opening quote), escapes included.
+    void skipString()
     {
-        skipSpace();
-        return i_ < s_.size() ? s_[i_] : '\0';
+        const std::size_t line = line_;
+        ++pos_;
+        for (;;) {
+            if (pos_ == len_ && !avail(1)) fail("a string opened on line " + std::to_string(line) + " is not closed");
+            const char c = buf_[pos_++];
+            if (c == '"') return;
+            if (c == '\n') ++line_;
+            if (c == '\\' && (pos_ < len_ || avail(1))) line_ += buf_[pos_++] == '\n';
+        }
     }
-    void skip() { ++i_; }
+
+    /// How many entries of at least `minBytes` bytes each the rest of the file can hold, at most n: what
+    /// a list of n is reserved for, so that a corrupt size is an error at its end, not an allocation.
+    std::size_t plausible(std::size_t n, std::size_t minBytes) const
+    {
+        const std::uintmax_t at = consumed_ + pos_;
+        if (size_ == std::numeric_limits<std::uintmax_t>::max() || size_ < at) return std::min<std::size_t>(n, 1 << 20);
+        return static_cast<std::size_t>(std::min<std::uintmax_t>(n, (size_ - at) / minBytes + 1));
+    }
 
 private:
-    std::string s_, file_;
-    std::size_t i_ = 0;
+    /// At least n (<= kNumberBytes) bytes from pos_ in the window, fewer only at the end of the file.
+    std::size_t avail(std::size_t n)
+    {
+        if (len_ - pos_ >= n || eof_) return len_ - pos_;
+        consumed_ += pos_;
+        std::memmove(buf_.get(), buf_.get() + pos_, len_ - pos_);
+        len_ -= pos_;
+        pos_ = 0;
+        while (len_ < kWindowBytes && !eof_) {
+            in_.read(buf_.get() + len_, static_cast<std::streamsize>(kWindowBytes - len_));
+            len_ += static_cast<std::size_t>(in_.gcount());
+            if (in_.bad()) throw InputError(file_, "read error at byte " + std::to_string(consumed_ + len_));
+            if (!in_) eof_ = true;
+        }
+        return len_ - pos_;
+    }
+
+    /// At a '/': skips a comment and returns true, or returns false if it starts none.
+    bool comment()
+    {
+        if (avail(2) < 2) return false;
+        const char c = buf_[pos_ + 1];
+        if (c == '/') { // to the end of the line (the newline is left for peek to count)
+            pos_ += 2;
+            for (;;) {
+                const void* nl = std::memchr(buf_.get() + pos_, '\n', len_ - pos_);
+                if (nl) {
+                    pos_ = static_cast<std::size_t>(static_cast<const char*>(nl) - buf_.get());
+                    return true;
+                }
+                pos_ = len_;
+                if (!avail(1)) return true;
+            }
+        }
+        if (c != '*') return false;
+        const std::size_t line = line_;
+        pos_ += 2;
+        for (;;) {
+            if (pos_ == len_ && !avail(1)) fail("a /* comment opened on line " + std::to_string(line) + " is not closed");
+            const char* b = buf_.get() + pos_;
+            const void* star = std::memchr(b, '*', len_ - pos_);
+            const std::size_t n = star ? static_cast<std::size_t>(static_cast<const char*>(star) - b) : len_ - pos_;
+            line_ += static_cast<std::size_t>(std::count(b, b + n, '\n'));
+            pos_ += n;
+            if (!star) continue;
+            ++pos_; // past the '*'
+            if ((pos_ < len_ || avail(1)) && buf_[pos_] == '/') {
+                ++pos_;
+                return true;
+            }
+        }
+    }
+
+    std::string found()
+    {
+        if (pos_ == len_ && !avail(1)) return "the end of the file";
+        const char c = buf_[pos_];
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126)
+            return "byte " + std::to_string(static_cast<unsigned char>(c));
+        return std::string("'") + c + "'";
+    }
+
+    /// The FoamFile { key value; ... } dictionary, if the file starts with one.
+    void header()
+    {
+        const char c0 = peek();
+        if (!((c0 >= 'A' && c0 <= 'Z') || (c0 >= 'a' && c0 <= 'z') || c0 == '_')) return; // no header
+        const std::string w = word();
+        if (w != "FoamFile") fail("expected the FoamFile header or a list size, found '" + w + "'");
+        expect('{');
+        for (;;) {
+            const char c = peek();
+            if (c == '}') {
+                ++pos_;
+                return;
+            }
+            if (c == '\0') fail("the FoamFile header is not closed, found " + found());
+            if (c == '"') {
+                skipString();
+                continue;
+            }
+            const std::string key = word();
+            if (key.empty()) { // a stray ';', '(', ')' or '{'
+                ++pos_;
+                continue;
+            }
+            for (bool first = true;; first = false) {
+                const char v = peek();
+                if (v == ';') {
+                    ++pos_;
+                    break;
+                }
+                if (v == '}' || v == '\0') break;
+                if (v == '"') {
+                    skipString();
+                    continue;
+                }
+                const std::string value = word();
+                if (value.empty()) {
+                    ++pos_;
+                    continue;
+                }
+                if (first && key == "format" && value == "binary")
+                    fail("binary polyMesh files are not read (convert with foamFormatConvert -ascii)");
+            }
+        }
+    }
+
+    std::string file_;
+    std::ifstream in_;
+    std::unique_ptr<char[]> buf_;
+    std::size_t pos_ = 0, len_ = 0;
+    std::uintmax_t consumed_ = 0, size_ = 0;
+    std::size_t line_ = 1;
+    bool eof_ = false;
 };
 
-std::vector<std::int64_t> labelList(const fs::path& file)
+/// owner or neighbour: cell indices; negative ones are kept (as -1) for the caller to report.
+std::vector<std::int32_t> cellList(const fs::path& file)
 {
-    Tokens t(body(file), file.string());
+    FoamStream t(file);
     const std::size_t n = t.listStart();
-    std::vector<std::int64_t> v(n);
-    for (auto& x : v) x = t.integer();
+    std::vector<std::int32_t> v;
+    v.reserve(t.plausible(n, 1));
+    for (std::size_t i = 0; i < n; ++i) {
+        const long long c = t.integer();
+        if (c > std::numeric_limits<std::int32_t>::max()) t.fail("cell index " + std::to_string(c) + " is too large");
+        v.push_back(c < 0 ? -1 : static_cast<std::int32_t>(c));
+    }
     t.expect(')');
     return v;
 }
@@ -131,10 +309,12 @@ struct Patch {
 
 std::vector<Patch> boundaryFile(const fs::path& file)
 {
-    Tokens t(body(file), file.string());
+    FoamStream t(file);
     const std::size_t n = t.listStart();
-    std::vector<Patch> patches(n);
-    for (auto& p : patches) {
+    std::vector<Patch> patches;
+    patches.reserve(t.plausible(n, 16));
+    for (std::size_t i = 0; i < n; ++i) {
+        Patch p;
         p.name = t.word();
         if (p.name.empty()) t.fail("expected a patch name");
         t.expect('{');
@@ -147,25 +327,34 @@ std::vector<Patch> boundaryFile(const fs::path& file)
             else if (key == "startFace") p.startFace = static_cast<std::size_t>(t.integer()), haveStart = true;
             // skip the rest of the entry, lists such as inGroups 1(wall) included
             int depth = 0;
-            while (t.peek() != '\0' && !(depth == 0 && t.peek() == ';')) {
-                if (t.peek() == '(') ++depth;
-                if (t.peek() == ')') --depth;
-                t.skip();
+            for (char c; (c = t.peek()) != '\0' && !(depth == 0 && c == ';');) {
+                if (c == '(') ++depth;
+                if (c == ')') --depth;
+                if (c == '"') t.skipString();
+                else t.skip();
             }
             t.expect(';');
         }
         t.expect('}');
         if (!haveN || !haveStart) t.fail("patch '" + p.name + "' has no nFaces or startFace");
+        patches.push_back(std::move(p));
     }
+    t.expect(')');
     return patches;
 }
 
-/// Cell type from its faces' sizes, or nullopt-like false.
-bool cellTypeOf(const std::vector<std::vector<std::int32_t>>& faces, CellType& t)
+/// One face of a cell, oriented out of it; only triangles and quadrilaterals are held.
+struct CellFace {
+    int n;
+    std::int32_t v[4];
+};
+
+/// Cell type from its faces' sizes; false for any other polyhedron.
+bool cellTypeOf(const CellFace* faces, int nf, CellType& t)
 {
     int tri = 0, quad = 0;
-    for (const auto& f : faces) tri += f.size() == 3, quad += f.size() == 4;
-    if (tri + quad != static_cast<int>(faces.size())) return false;
+    for (int i = 0; i < nf; ++i) tri += faces[i].n == 3, quad += faces[i].n == 4;
+    if (tri + quad != nf) return false;
     if (tri == 4 && quad == 0) t = CellType::Tet;
     else if (tri == 4 && quad == 1) t = CellType::Pyramid;
     else if (tri == 2 && quad == 3) t = CellType::Wedge;
@@ -175,27 +364,27 @@ bool cellTypeOf(const std::vector<std::vector<std::int32_t>>& faces, CellType& t
 }
 
 /// Does the oriented cyclic face `f` hold a → b as consecutive nodes? Returns the position of a.
-int findPair(const std::vector<std::int32_t>& f, std::int32_t a, std::int32_t b)
+int findPair(const CellFace& f, std::int32_t a, std::int32_t b)
 {
-    const int n = static_cast<int>(f.size());
-    for (int i = 0; i < n; ++i)
-        if (f[i] == a && f[(i + 1) % n] == b) return i;
+    for (int i = 0; i < f.n; ++i)
+        if (f.v[i] == a && f.v[(i + 1) % f.n] == b) return i;
     return -1;
 }
 
 /// Node order of the cell (HybridMesh convention) from its outward faces; false if they do not close a
 /// cell of type t.
-bool orderNodes(const std::vector<std::vector<std::int32_t>>& faces, CellType t, std::int32_t* out)
+bool orderNodes(const CellFace* faces, int nf, CellType t, std::int32_t* out)
 {
     const CellFaceTable& T = cellFaces(t);
     const int nn = cellNodeCount(t);
     // seed: template face 0 onto each cell face of its size, in each rotation
-    for (const auto& seed : faces) {
-        if (static_cast<int>(seed.size()) != T.faceSize[0]) continue;
+    for (int s = 0; s < nf; ++s) {
+        const CellFace& seed = faces[s];
+        if (seed.n != T.faceSize[0]) continue;
         for (int rot = 0; rot < T.faceSize[0]; ++rot) {
             std::int32_t node[8];
             std::fill(node, node + 8, -1);
-            for (int k = 0; k < T.faceSize[0]; ++k) node[T.node[0][k]] = seed[(k + rot) % T.faceSize[0]];
+            for (int k = 0; k < T.faceSize[0]; ++k) node[T.node[0][k]] = seed.v[(k + rot) % T.faceSize[0]];
             // grow across template faces with an assigned consecutive pair
             for (int pass = 0; pass < 4; ++pass)
                 for (int f = 1; f < T.numFaces; ++f) {
@@ -203,13 +392,14 @@ bool orderNodes(const std::vector<std::vector<std::int32_t>>& faces, CellType t,
                     for (int k = 0; k < m; ++k) {
                         const std::int32_t a = node[T.node[f][k]], b = node[T.node[f][(k + 1) % m]];
                         if (a < 0 || b < 0) continue;
-                        for (const auto& cf : faces) {
-                            if (static_cast<int>(cf.size()) != m) continue;
+                        for (int i = 0; i < nf; ++i) {
+                            const CellFace& cf = faces[i];
+                            if (cf.n != m) continue;
                             const int at = findPair(cf, a, b);
                             if (at < 0) continue;
                             for (int j = 0; j < m; ++j) {
                                 std::int32_t& slot = node[T.node[f][(k + j) % m]];
-                                if (slot < 0) slot = cf[(at + j) % m];
+                                if (slot < 0) slot = cf.v[(at + j) % m];
                             }
                             break;
                         }
@@ -221,13 +411,15 @@ bool orderNodes(const std::vector<std::vector<std::int32_t>>& faces, CellType t,
             for (int f = 0; f < T.numFaces && complete; ++f) {
                 const int m = T.faceSize[f];
                 bool found = false;
-                for (const auto& cf : faces)
-                    if (static_cast<int>(cf.size()) == m && findPair(cf, node[T.node[f][0]], node[T.node[f][1]]) >= 0) {
-                        const int at = findPair(cf, node[T.node[f][0]], node[T.node[f][1]]);
-                        found = true;
-                        for (int j = 0; j < m && found; ++j) found = cf[(at + j) % m] == node[T.node[f][j]];
-                        if (found) break;
-                    }
+                for (int i = 0; i < nf; ++i) {
+                    const CellFace& cf = faces[i];
+                    if (cf.n != m) continue;
+                    const int at = findPair(cf, node[T.node[f][0]], node[T.node[f][1]]);
+                    if (at < 0) continue;
+                    found = true;
+                    for (int j = 0; j < m && found; ++j) found = cf.v[(at + j) % m] == node[T.node[f][j]];
+                    if (found) break;
+                }
                 complete = found;
             }
             if (complete) {
@@ -237,6 +429,12 @@ bool orderNodes(const std::vector<std::vector<std::int32_t>>& faces, CellType t,
         }
     }
     return false;
+}
+
+template <class T>
+void release(std::vector<T>& v)
+{
+    std::vector<T>().swap(v);
 }
 
 } // namespace
@@ -252,81 +450,131 @@ HybridMesh readFoamCase(const std::string& path)
 
     HybridMesh m;
     {
-        const fs::path file = dir / "points";
-        Tokens t(body(file), file.string());
+        FoamStream t(dir / "points");
         const std::size_t n = t.listStart();
-        m.points.resize(n);
-        for (auto& x : m.points) {
+        m.points.reserve(t.plausible(n, 7)); // "(0 0 0)"
+        for (std::size_t i = 0; i < n; ++i) {
             t.expect('(');
+            Vec3 x;
             for (int k = 0; k < 3; ++k) x[k] = t.real();
             t.expect(')');
+            m.points.push_back(x);
         }
         t.expect(')');
     }
-    std::vector<std::vector<std::int32_t>> faces;
+    // faces, CSR: face f's points are faceNodes[faceStart[f] .. faceStart[f + 1])
+    std::vector<std::int64_t> faceStart;
+    std::vector<std::int32_t> faceNodes;
     {
-        const fs::path file = dir / "faces";
-        Tokens t(body(file), file.string());
+        FoamStream t(dir / "faces");
         const std::size_t n = t.listStart();
-        faces.resize(n);
-        for (auto& f : faces) {
+        if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+            t.fail("more than " + std::to_string(std::numeric_limits<std::int32_t>::max()) + " faces");
+        const std::size_t r = t.plausible(n, 8); // "3(0 1 2)"
+        faceStart.reserve(r + 1);
+        faceNodes.reserve(r * 3 + r / 2);
+        faceStart.push_back(0);
+        const long long numPoints = static_cast<long long>(m.points.size());
+        for (std::size_t f = 0; f < n; ++f) {
             const std::size_t k = t.listStart();
             if (k < 3) t.fail("a face with fewer than 3 points");
-            f.resize(k);
-            for (auto& v : f) {
+            for (std::size_t j = 0; j < k; ++j) {
                 const long long id = t.integer();
-                if (id < 0 || static_cast<std::size_t>(id) >= m.points.size()) t.fail("a face refers to a missing point");
-                v = static_cast<std::int32_t>(id);
+                if (id < 0 || id >= numPoints) t.fail("a face refers to a missing point");
+                faceNodes.push_back(static_cast<std::int32_t>(id));
             }
             t.expect(')');
+            faceStart.push_back(static_cast<std::int64_t>(faceNodes.size()));
         }
         t.expect(')');
+        if (faceNodes.capacity() > faceNodes.size() + faceNodes.size() / 4) faceNodes.shrink_to_fit();
     }
-    const std::vector<std::int64_t> owner = labelList(dir / "owner"), neighbour = labelList(dir / "neighbour");
+    const std::size_t numFaces = faceStart.size() - 1;
+    std::vector<std::int32_t> owner = cellList(dir / "owner"), neighbour = cellList(dir / "neighbour");
     const std::vector<Patch> patches = boundaryFile(dir / "boundary");
-    if (owner.size() != faces.size())
-        throw InputError((dir / "owner").string(), std::to_string(owner.size()) + " owners for " + std::to_string(faces.size()) + " faces");
-    if (neighbour.size() > faces.size()) throw InputError((dir / "neighbour").string(), "more neighbours than faces");
+    if (owner.size() != numFaces)
+        throw InputError((dir / "owner").string(), std::to_string(owner.size()) + " owners for " + std::to_string(numFaces) + " faces");
+    if (neighbour.size() > numFaces) throw InputError((dir / "neighbour").string(), "more neighbours than faces");
     std::int64_t numCells = 0;
-    for (auto c : owner) numCells = std::max(numCells, c + 1);
-    for (auto c : neighbour) numCells = std::max(numCells, c + 1);
+    for (auto c : owner) numCells = std::max<std::int64_t>(numCells, c + 1);
+    for (auto c : neighbour) numCells = std::max<std::int64_t>(numCells, c + 1);
     for (auto c : owner)
         if (c < 0) throw InputError((dir / "owner").string(), "a negative cell index");
     for (auto c : neighbour)
         if (c < 0) throw InputError((dir / "neighbour").string(), "a negative cell index");
+    // every cell has at least 4 faces, every face at most 2 cells: more cells than faces leaves some with none
+    if (static_cast<std::uint64_t>(numCells) > numFaces)
+        throw InputError(path, std::to_string(numCells) + " cells (the largest owner or neighbour + 1) for " +
+                                   std::to_string(numFaces) + " faces: cells without faces");
 
-    // cell faces, each oriented out of the cell
-    std::vector<std::vector<std::int32_t>> cellFaceIds(static_cast<std::size_t>(numCells));
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-        cellFaceIds[owner[f]].push_back(static_cast<std::int32_t>(f));
-        if (f < neighbour.size()) cellFaceIds[neighbour[f]].push_back(static_cast<std::int32_t>(~f));
+    // cell faces by counting sort, in face order: face id, or ~id where the cell is the face's
+    // neighbour (the face then points into it). At most 2 * 2^31 entries: 32-bit offsets.
+    const std::size_t nc = static_cast<std::size_t>(numCells);
+    std::vector<std::uint32_t> cellStart(nc + 1, 0);
+    std::int64_t faceSides = 0; // sum over cells of their faces' sizes, for the node count
+    for (std::size_t f = 0; f < numFaces; ++f) {
+        const std::int64_t size = faceStart[f + 1] - faceStart[f];
+        ++cellStart[owner[f] + 1];
+        faceSides += size;
+        if (f < neighbour.size()) ++cellStart[neighbour[f] + 1], faceSides += size;
     }
-    std::vector<std::vector<std::int32_t>> cf;
-    for (std::int64_t c = 0; c < numCells; ++c) {
-        cf.clear();
-        for (std::int32_t id : cellFaceIds[c]) {
-            std::vector<std::int32_t> f = faces[id >= 0 ? id : ~id];
-            if (id < 0) std::reverse(f.begin(), f.end());
-            cf.push_back(std::move(f));
+    for (std::size_t c = 0; c < nc; ++c) cellStart[c + 1] += cellStart[c];
+    std::vector<std::int32_t> cellFaceIds(cellStart[nc]);
+    for (std::size_t f = 0; f < numFaces; ++f) { // cellStart[c] runs to the end of c's faces ...
+        cellFaceIds[cellStart[owner[f]]++] = static_cast<std::int32_t>(f);
+        if (f < neighbour.size()) cellFaceIds[cellStart[neighbour[f]]++] = ~static_cast<std::int32_t>(f);
+    }
+    for (std::size_t c = nc; c > 0; --c) cellStart[c] = cellStart[c - 1]; // ... and back to its start
+    cellStart[0] = 0;
+    const std::size_t numInternal = neighbour.size();
+    release(owner);
+    release(neighbour);
+
+    // a closed cell of F faces and E = sides / 2 edges has E - F + 2 nodes (Euler)
+    const std::int64_t nodes = faceSides / 2 - static_cast<std::int64_t>(cellFaceIds.size()) + 2 * numCells;
+    m.cellType.reserve(nc);
+    m.cellOffset.reserve(nc + 1);
+    m.cellRegion.reserve(nc);
+    m.cellPatch.reserve(nc);
+    m.cellNodes.reserve(static_cast<std::size_t>(std::clamp<std::int64_t>(nodes, 4 * numCells, 8 * numCells)));
+    CellFace cf[6];
+    for (std::size_t c = 0; c < nc; ++c) {
+        const int nf = static_cast<int>(cellStart[c + 1] - cellStart[c]);
+        bool ok = nf <= 6;
+        for (int i = 0; i < nf && ok; ++i) {
+            const std::int32_t id = cellFaceIds[cellStart[c] + i];
+            const std::size_t f = static_cast<std::size_t>(id >= 0 ? id : ~id);
+            const std::int32_t* v = faceNodes.data() + faceStart[f];
+            const std::int64_t k = faceStart[f + 1] - faceStart[f];
+            ok = k <= 4;
+            cf[i].n = static_cast<int>(k);
+            for (std::int64_t j = 0; j < k && ok; ++j) cf[i].v[j] = id >= 0 ? v[j] : v[k - 1 - j];
         }
         CellType t;
-        std::int32_t nodes[8];
-        if (!cellTypeOf(cf, t) || !orderNodes(cf, t, nodes))
-            throw InputError(path, "cell " + std::to_string(c) + " (" + std::to_string(cf.size()) +
+        std::int32_t nodes8[8];
+        if (!ok || !cellTypeOf(cf, nf, t) || !orderNodes(cf, nf, t, nodes8))
+            throw InputError(path, "cell " + std::to_string(c) + " (" + std::to_string(nf) +
                                        " faces) is not a tetrahedron, pyramid, prism or hexahedron whose faces close it; "
                                        "eikomesh check reads those four kinds");
-        m.addCell(t, nodes, kCoreRegion);
+        m.addCell(t, nodes8, kCoreRegion);
     }
+    release(cellFaceIds);
+    release(cellStart);
+
+    std::size_t numBoundary = 0;
+    for (const Patch& P : patches) numBoundary += std::min(P.nFaces, numFaces);
+    m.boundaryFaces.reserve(std::min(numBoundary, numFaces - numInternal));
+    m.boundaryPatch.reserve(m.boundaryFaces.capacity());
     for (std::size_t q = 0; q < patches.size(); ++q) {
         const Patch& P = patches[q];
-        if (P.startFace + P.nFaces > faces.size() || P.startFace < neighbour.size())
+        if (P.startFace > numFaces || P.nFaces > numFaces - P.startFace || P.startFace < numInternal)
             throw InputError((dir / "boundary").string(), "patch '" + P.name + "' lies outside the boundary faces");
         m.patchNames.push_back(P.name);
         for (std::size_t f = P.startFace; f < P.startFace + P.nFaces; ++f) {
-            if (faces[f].size() > 4)
-                throw InputError(path, "boundary face " + std::to_string(f) + " has " + std::to_string(faces[f].size()) + " points");
+            const std::int64_t k = faceStart[f + 1] - faceStart[f];
+            if (k > 4) throw InputError(path, "boundary face " + std::to_string(f) + " has " + std::to_string(k) + " points");
             Surface::Face F{-1, -1, -1, -1};
-            for (std::size_t k = 0; k < faces[f].size() && k < 4; ++k) F[k] = faces[f][k];
+            for (std::int64_t j = 0; j < k; ++j) F[j] = faceNodes[faceStart[f] + j];
             m.boundaryFaces.push_back(F);
             m.boundaryPatch.push_back(static_cast<std::int32_t>(q));
         }
