@@ -5,7 +5,6 @@
 // pointing away from the top; HybridMesh (and Gmsh) towards it, hence the wedge permutation.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/MeshIO.h"
-#include "io/ReadWholeFile.h"
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
@@ -26,20 +25,6 @@
 namespace fs = std::filesystem;
 
 namespace eiko {
-
-/// The whole file as one string, read straight into it: one copy of the file in memory (a
-/// stringstream + str() held two at the peak).
-std::string readWholeFile(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw InputError(path, "cannot open");
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw InputError(path, "cannot determine the file size");
-    std::string data(static_cast<std::size_t>(size), '\0');
-    in.seekg(0);
-    if (!in.read(data.data(), size)) throw InputError(path, "read error");
-    return data;
-}
 
 namespace {
 

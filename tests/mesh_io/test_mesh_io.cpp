@@ -4,7 +4,6 @@
 #include "common/Error.h"
 #include "core/Core.h"
 #include "io/MeshIO.h"
-#include "io/ReadWholeFile.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
 
@@ -15,6 +14,7 @@
 #include <iostream>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,6 +23,13 @@ using namespace eiko;
 namespace fs = std::filesystem;
 
 namespace {
+
+/// A whole (small) test file as a string.
+std::string readWholeFile(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 fs::path tmpDir()
 {
