@@ -4,6 +4,9 @@
 #include "mesh/MeshCheck.h"
 
 #include "common/Keys.h"
+#include "mesh/FaceNeighbours.h"
+
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -143,10 +146,11 @@ double faceVolume(const std::vector<Vec3>& P, const std::int32_t* v, int n, cons
     return s / 6.0;
 }
 
+/// The cells holding one face (the first two) and how many there are.
 struct Use {
-    std::int64_t cell[2] = {-1, -1};
+    std::int32_t cell[2] = {-1, -1};
     std::uint8_t face[2] = {0, 0};
-    std::int32_t count = 0;
+    int count = 0;
 };
 
 } // namespace
@@ -241,22 +245,9 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
         if (mesh.patchNames[i] == "farfield") farfield = static_cast<std::int32_t>(i);
     r.external = options.external || farfield >= 0;
 
-    // --- cells: validity, corner Jacobians, volumes, face incidences ------------------------------
-    // Cell faces as (sorted nodes, cell, local face), sorted: equal faces become neighbours
-    // (a sort is several times faster than a hash map at millions of faces).
-    // 24 B per face (issue #7: a 100 M-cell mesh has ~440 M of them): the sorted entries are the
-    // face table too, no second copy.
-    struct Entry {
-        FaceKey key;
-        std::int32_t cell;
-        std::uint8_t face;
-    };
+    // --- cells: validity, corner Jacobians, volumes ------------------------------------------------
     if (mesh.numCells() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
         throw std::length_error("checkMesh: more than 2^31 cells");
-    std::size_t numCellFaces = 0;
-    for (const CellType t : mesh.cellType) numCellFaces += t == CellType::Tet ? 4 : t == CellType::Hex ? 6 : 5;
-    std::vector<Entry> entries;
-    entries.reserve(numCellFaces);
     std::vector<std::uint8_t> valid(mesh.numCells(), 1);
     double volume = 0;
     r.minCellVolume = mesh.numCells() ? INFINITY : 0;
@@ -296,35 +287,11 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
         const double cv = cellVolume(mesh, c);
         volume += cv;
         r.minCellVolume = std::min(r.minCellVolume, cv);
-        const auto& T = cellFaces(t);
-        for (int f = 0; f < T.numFaces; ++f) {
-            std::int32_t fv[4];
-            for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = v[T.node[f][k]];
-            entries.push_back({sortedKey(fv, T.faceSize[f]), static_cast<std::int32_t>(c), static_cast<std::uint8_t>(f)});
-        }
     }
     r.cellVolume = volume;
-    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-        return a.key != b.key ? a.key < b.key : a.cell < b.cell;
-    });
-    // A face is a run of equal keys in the sorted entries, starting at i.
-    auto useAt = [&](std::size_t i) {
-        Use u;
-        for (std::size_t j = i; j < entries.size() && entries[j].key == entries[i].key; ++j) {
-            if (u.count < 2) {
-                u.cell[u.count] = entries[j].cell;
-                u.face[u.count] = entries[j].face;
-            }
-            ++u.count;
-        }
-        return u;
-    };
-    const std::size_t noFace = entries.size();
-    auto findFace = [&](const FaceKey& k) {
-        auto it = std::lower_bound(entries.begin(), entries.end(), k, [](const Entry& a, const FaceKey& b) { return a.key < b; });
-        return (it != entries.end() && it->key == k) ? static_cast<std::size_t>(it - entries.begin()) : noFace;
-    };
-
+    // Which cells hold a face: a node -> cells index of the valid cells (~20 B per cell; a sorted table
+    // of all cell faces was 24 B per face, ~100 B per cell: issue #7, 100 M cells).
+    const NodeCells index(mesh, &valid);
     auto faceNodes = [&](std::int64_t c, int f, std::int32_t* fv) {
         const auto& T = cellFaces(mesh.cellType[c]);
         for (int k = 0; k < T.faceSize[f]; ++k) fv[k] = mesh.cell(c)[T.node[f][k]];
@@ -348,12 +315,12 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " duplicated at " + faceWhere(mesh, F.data(), n));
             continue;
         }
-        const std::size_t at = findFace(key);
-        if (at == noFace) {
+        Use use;
+        use.count = index.cellsWithFace(F.data(), n, -1, use.cell, use.face, 2);
+        if (use.count == 0) {
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " is no cell's face, at " + faceWhere(mesh, F.data(), n));
             continue;
         }
-        const Use use = useAt(at);
         if (use.count != 1) {
             record(r.badBoundaryFaces, "boundary face " + std::to_string(b) + " lies between cells, at " + faceWhere(mesh, F.data(), n));
             continue;
@@ -365,26 +332,54 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
     }
 
     // --- interior faces: two cells, opposite orientation; none shared by 3+ ------------------------
-    for (std::size_t i = 0; i < entries.size();) {
-        const FaceKey& key = entries[i].key;
-        const Use u = useAt(i);
-        i += static_cast<std::size_t>(u.count);
-        std::int32_t a[4], b[4];
-        const int n = faceNodes(u.cell[0], u.face[0], a);
-        if (u.count >= 3) {
-            record(r.overSharedFaces, "face at " + faceWhere(mesh, a, n) + " shared by " + std::to_string(u.count) + " cells, e.g. " +
-                                          cellWhere(mesh, u.cell[0]) + " and cell " + std::to_string(u.cell[1]));
-        } else if (u.count == 2) {
-            faceNodes(u.cell[1], u.face[1], b);
-            if (canonical(a, n) != canonicalReversed(b, n))
-                record(r.misorientedFaces, "face at " + faceWhere(mesh, a, n) + " between cells " + std::to_string(u.cell[0]) +
-                                               " and " + std::to_string(u.cell[1]));
-        } else if (!bfaces.count(key)) {
-            record(r.unmatchedCellFaces, "face " + std::to_string(u.face[0]) + " of " + cellWhere(mesh, u.cell[0]) +
-                                             ", face centre " + faceWhere(mesh, a, n));
+    // Each face once, from the lowest cell that has it; parallel over chunks of cells, each chunk's
+    // findings merged in chunk order (the same report as one serial pass).
+    {
+        constexpr std::size_t kChunk = 1 << 16;
+        const std::size_t chunks = (mesh.numCells() + kChunk - 1) / kChunk;
+        struct Found {
+            MeshCheckItem overShared, misoriented, unmatched;
+        };
+        std::vector<Found> found(chunks);
+        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t k) {
+            Found& F = found[k];
+            for (std::size_t c = k * kChunk; c < std::min(mesh.numCells(), (k + 1) * kChunk); ++c) {
+                if (!valid[c]) continue;
+                const auto& T = cellFaces(mesh.cellType[c]);
+                for (int f = 0; f < T.numFaces; ++f) {
+                    std::int32_t a[4], b[4];
+                    const int n = faceNodes(static_cast<std::int64_t>(c), f, a);
+                    Use u;
+                    u.count = 1 + index.cellsWithFace(a, n, static_cast<std::int64_t>(c), u.cell + 1, u.face + 1, 1);
+                    if (u.count > 1 && u.cell[1] < static_cast<std::int32_t>(c)) continue;
+                    u.cell[0] = static_cast<std::int32_t>(c), u.face[0] = static_cast<std::uint8_t>(f);
+                    if (u.count >= 3) {
+                        record(F.overShared, "face at " + faceWhere(mesh, a, n) + " shared by " + std::to_string(u.count) +
+                                                 " cells, e.g. " + cellWhere(mesh, u.cell[0]) + " and cell " +
+                                                 std::to_string(u.cell[1]));
+                    } else if (u.count == 2) {
+                        faceNodes(u.cell[1], u.face[1], b);
+                        if (canonical(a, n) != canonicalReversed(b, n))
+                            record(F.misoriented, "face at " + faceWhere(mesh, a, n) + " between cells " +
+                                                      std::to_string(u.cell[0]) + " and " + std::to_string(u.cell[1]));
+                    } else if (!bfaces.count(sortedKey(a, n))) {
+                        record(F.unmatched, "face " + std::to_string(f) + " of " + cellWhere(mesh, u.cell[0]) +
+                                                ", face centre " + faceWhere(mesh, a, n));
+                    }
+                }
+            }
+        });
+        auto merge = [](MeshCheckItem& into, const MeshCheckItem& from) {
+            for (const auto& w : from.where)
+                if (into.where.size() < kMaxWhere) into.where.push_back(w);
+            into.count += from.count;
+        };
+        for (const Found& F : found) {
+            merge(r.overSharedFaces, F.overShared);
+            merge(r.misorientedFaces, F.misoriented);
+            merge(r.unmatchedCellFaces, F.unmatched);
         }
     }
-    std::vector<Entry>().swap(entries);
     std::unordered_map<FaceKey, std::size_t, FaceKeyHash>().swap(bfaces);
 
     // --- the boundary is closed: each edge used twice, in opposite directions --------------------
