@@ -297,6 +297,23 @@ def vtk_check(args):
             print("vtk %-16s %-9s %s points %d, %d cells with volume <= 0 -> %s"
                   % (name, fmt, counts, g.GetNumberOfPoints(), nonpositive, "ok" if good else "MISMATCH"))
             ok &= good
+        # and back: the file VTK itself writes (raw appended, UInt32 headers, its own array types) passes
+        # `eikomesh check` with the same cell count
+        again = os.path.join(args.work, "vtk_%s_rewritten.vtu" % name)
+        w = vtk.vtkXMLUnstructuredGridWriter()
+        w.SetInputData(g)
+        w.SetFileName(again)
+        w.SetDataModeToAppended()
+        w.EncodeAppendedDataOff()
+        w.SetCompressorTypeToNone()
+        w.SetHeaderTypeToUInt32()
+        w.Write()
+        p = run([args.eikomesh, "check", again, "--json"], ok=(0, 1, 2, 3))
+        j = json.loads(p.stdout[p.stdout.index("{"):]) if "{" in p.stdout else {}
+        good = p.returncode == 0 and j.get("ok") and j.get("cells") == g.GetNumberOfCells()
+        print("eikomesh check on VTK's own rewrite of %s: exit %d, %s cells -> %s"
+              % (name, p.returncode, j.get("cells"), "ok" if good else "FAIL"))
+        ok &= bool(good)
     return ok
 
 
