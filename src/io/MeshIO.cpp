@@ -207,10 +207,12 @@ void vtuDocument(const HybridMesh& m, const std::vector<std::pair<std::string, s
     s.template array<std::int32_t>("patch", 1, nc, 32, [&](auto&& put) {
         for (std::size_t c = 0; c < nc; ++c) put(static_cast<std::int32_t>(c < m.cellPatch.size() ? m.cellPatch[c] : -1));
     });
-    for (const auto& [name, values] : cellData)
-        s.template array<double>(name, 1, values.size(), 8, [&](auto&& put) {
+    for (const auto& field : cellData) { // (no structured binding: clang 14 cannot capture one)
+        const std::vector<double>& values = field.second;
+        s.template array<double>(field.first, 1, values.size(), 8, [&](auto&& put) {
             for (double v : values) put(v);
         });
+    }
     s.text("</CellData>\n</Piece>\n</UnstructuredGrid>\n");
 }
 
