@@ -144,8 +144,8 @@ endif()
 
 if(EIKO_BUILD_FUZZERS)
   # libFuzzer targets (clang): build with `tests/fuzz/run.sh`. Only the readers and what they link
-  # (eiko_io, eiko_surface, eiko_common) are built and instrumented.
-  foreach(lib eiko_common eiko_surface eiko_io)
+  # (eiko_io, eiko_mesh, eiko_surface, eiko_common) are built and instrumented.
+  foreach(lib eiko_common eiko_surface eiko_mesh eiko_io)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   endforeach()
   file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/*.cc)

@@ -2,7 +2,7 @@
 # The README's second command: set up (packages incl. test tools), build, run the whole test suite:
 #   1. Release build: all GoogleTest suites + integration tests (OpenFOAM checkMesh, meshio, flow) via CTest
 #   2. AddressSanitizer + UBSan build of the unit tests
-#   3. a short libFuzzer run of the surface readers (EIKO_FUZZ_SECONDS, default 60)
+#   3. short libFuzzer runs of the surface and the mesh readers (EIKO_FUZZ_SECONDS each, default 60)
 # SPDX-License-Identifier: AGPL-3.0-or-later
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,7 +23,7 @@ if [[ "${EIKO_SKIP_ASAN:-0}" != 1 ]]; then
 fi
 
 if [[ "${EIKO_SKIP_FUZZ:-0}" != 1 && -x "$here/tests/fuzz/run.sh" ]]; then
-  echo "== fuzzing the surface readers ==" >&2
+  echo "== fuzzing the surface and mesh readers ==" >&2
   bash "$here/tests/fuzz/run.sh" "${EIKO_FUZZ_SECONDS:-60}"
 fi
 echo "eikomesh: all test stages passed" >&2

@@ -305,9 +305,12 @@ void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<
 /// text and is never held whole (issue #7).
 class ChunkReader {
 public:
-    explicit ChunkReader(const std::string& path) : path_(path), in_(path, std::ios::binary), buf_(std::size_t(1) << 22)
+    explicit ChunkReader(const std::string& path) : path_(path), in_(path, std::ios::binary)
     {
         if (!in_) throw InputError(path, "cannot open");
+        // 4 MiB, or the file and a little when smaller (zero-filling 4 MiB for a small file costs more
+        // than reading it)
+        buf_.resize(static_cast<std::size_t>(std::min<std::uintmax_t>(std::uintmax_t(1) << 22, fileSize() + 128)));
     }
     /// At least n bytes from the current position in the buffer, fewer only at the end of the file.
     std::size_t avail(std::size_t n)
@@ -745,6 +748,9 @@ public:
     explicit Tokens(const std::string& p) : path(p), in_(p, std::ios::binary)
     {
         if (!in_) throw InputError(p, "cannot open the file");
+        std::error_code ec;
+        fileBytes_ = fs::file_size(p, ec);
+        if (ec) fileBytes_ = 0;
     }
     bool eof()
     {
@@ -847,8 +853,13 @@ private:
         consumed_ += pos_;
         pos_ = 0;
         const std::size_t old = buf_.size();
-        buf_.resize(old + kChunk);
-        in_.read(buf_.data() + old, static_cast<std::streamsize>(kChunk));
+        // a chunk, or what is left of the file when less (resize zero-fills what it adds)
+        const std::streamoff at = in_.tellg();
+        const std::size_t chunk = at >= 0 && fileBytes_ > static_cast<std::uintmax_t>(at)
+                                      ? static_cast<std::size_t>(std::min<std::uintmax_t>(kChunk, fileBytes_ - at + 1))
+                                      : kChunk;
+        buf_.resize(old + chunk);
+        in_.read(buf_.data() + old, static_cast<std::streamsize>(chunk));
         const auto got = static_cast<std::size_t>(in_.gcount());
         buf_.resize(old + got);
         if (in_.bad()) throw InputError(path, "read error");
@@ -857,6 +868,7 @@ private:
     std::ifstream in_;
     std::string buf_;
     std::size_t pos_ = 0, consumed_ = 0;
+    std::uintmax_t fileBytes_ = 0;
 };
 
 int gmshNodes(int type, CellType& t, bool& volume)

@@ -1,7 +1,8 @@
 #!/bin/sh
 # SPDX-License-Identifier: AGPL-3.0-or-later
-# Build the libFuzzer target for the surface readers (clang, ASan + UBSan) and run it for SECONDS
-# (default 60) on a seed corpus of tiny valid files. Fails on any crash, leak or sanitizer report.
+# Build the libFuzzer targets for the surface readers and the volume mesh readers (clang, ASan + UBSan)
+# and run each for SECONDS (default 60) on a seed corpus of tiny valid files. Fails on any crash, leak
+# or sanitizer report.
 # Usage: tests/fuzz/run.sh [SECONDS]      (BUILD=dir to choose the build directory)
 set -eu
 SECONDS_TO_RUN=${1:-60}
@@ -13,7 +14,7 @@ command -v clang++ >/dev/null || { echo "run.sh: needs clang++ (apt-get install 
 CXX=clang++ cmake -S "$SRC" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEIKO_BUILD_FUZZERS=ON \
     -DEIKO_SANITIZE=ON -DEIKO_BUILD_TESTS=OFF -DEIKO_BUILD_BENCHMARKS=OFF >"$BUILD/configure.log" 2>&1 ||
     { cat "$BUILD/configure.log" >&2; exit 1; }
-cmake --build "$BUILD" --target fuzz_readers -j2
+cmake --build "$BUILD" --target fuzz_readers fuzz_mesh_readers -j2
 
 CORPUS="$BUILD/fuzz-corpus"
 mkdir -p "$CORPUS"
@@ -29,17 +30,34 @@ with open(sys.argv[1], "wb") as f:
     f.write(struct.pack("<12fH", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0))
 PY
 
-LOG="$BUILD/fuzz.log"
-set +e
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    "$BUILD/fuzz_readers" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
-    -dict="$SRC/tests/fuzz/readers.dict" -artifact_prefix="$BUILD/" "$CORPUS" >"$LOG" 2>&1
-rc=$?
-set -e
-tail -n 5 "$LOG"
-runs=$(grep -Eo 'Done [0-9]+ runs' "$LOG" | grep -Eo '[0-9]+' || true)
-if [ $rc -ne 0 ] || grep -Eq 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$LOG"; then
-    echo "run.sh: FUZZING FOUND A PROBLEM (exit $rc); see $LOG and the crash-* files in $BUILD" >&2
-    exit 1
+# Mesh reader seeds: a tetrahedron's core in each format, made by the Release build's core_fill when
+# there is one (tests/run.sh builds it first); without seeds libFuzzer starts from nothing.
+MCORPUS="$BUILD/fuzz-corpus-mesh"
+mkdir -p "$MCORPUS"
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n' >"$BUILD/seed_tet.off"
+CORE_FILL="${EIKO_BUILD_DIR:-$SRC/build}/core_fill"
+if [ -x "$CORE_FILL" ]; then
+    for fmt in vtu vtu-ascii msh msh2 su2; do
+        ext=$fmt; [ $fmt = vtu-ascii ] && ext=vtu; [ $fmt = msh2 ] && ext=msh
+        "$CORE_FILL" "$BUILD/seed_tet.off" "$MCORPUS/tet_$fmt.$ext" --format $fmt >/dev/null 2>&1 || true
+    done
 fi
-echo "run.sh: clean, ${runs:-?} executions in $SECONDS_TO_RUN s"
+
+fuzz() { # target corpus
+    local LOG="$BUILD/$1.log" rc runs
+    set +e
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        "$BUILD/$1" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+        -dict="$SRC/tests/fuzz/readers.dict" -artifact_prefix="$BUILD/$1-" "$2" >"$LOG" 2>&1
+    rc=$?
+    set -e
+    tail -n 5 "$LOG"
+    runs=$(grep -Eo 'Done [0-9]+ runs' "$LOG" | grep -Eo '[0-9]+' || true)
+    if [ $rc -ne 0 ] || grep -Eq 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$LOG"; then
+        echo "run.sh: FUZZING $1 FOUND A PROBLEM (exit $rc); see $LOG and the $1-crash-* files in $BUILD" >&2
+        exit 1
+    fi
+    echo "run.sh: $1 clean, ${runs:-?} executions in $SECONDS_TO_RUN s"
+}
+fuzz fuzz_readers "$CORPUS"
+fuzz fuzz_mesh_readers "$MCORPUS"
