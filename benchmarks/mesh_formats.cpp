@@ -2,7 +2,7 @@
 // eikomesh — mesh_formats: the writers and readers on one mesh, same run (issue #7, "writing a 100 M-cell
 // mesh does not build the whole file in memory first"). Per format: bytes on disk, write seconds, the
 // write's own peak resident set above what the mesh already holds (VmHWM, reset before each write by
-// writing 5 to /proc/self/clear_refs), read-back seconds and whether the read-back has the same cells.
+// writing 5 to /proc/self/clear_refs, after malloc_trim), read-back seconds and whether the read-back has the same cells.
 // Ratios are against the ascii VTU, the same mesh on the same machine in the same process.
 //
 // usage: mesh_formats MESH [--formats vtu,vtu-ascii,msh,msh2,su2,foam,cgns] [--out DIR]
@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <malloc.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +101,7 @@ int main(int argc, char** argv)
             fs::remove_all(p);
             nlohmann::ordered_json r;
             try {
+                malloc_trim(0); // what the previous format's read-back freed leaves the resident set
                 const std::size_t rss = statusBytes("VmRSS");
                 resetPeak();
                 sw.reset();
