@@ -31,7 +31,6 @@ using Key = FaceKey;
 using KeyHash = FaceKeyHash;
 inline Key keyOf(const std::int32_t* v, int n) { return faceKey(v, n); }
 
-
 void header(std::ostream& o, const char* cls, const char* object, const std::string& note = {})
 {
     o << "/*--------------------------------*- C++ -*----------------------------------*\\\n"
