@@ -10,6 +10,8 @@
 #include "common/Log.h"
 #include "io/MeshIO.h"
 
+#include "ProcStatus.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -26,22 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::size_t statusBytes(const char* key)
-{
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    const std::size_t n = std::strlen(key);
-    while (std::getline(in, line))
-        if (line.compare(0, n, key) == 0 && line.size() > n && line[n] == ':') {
-            std::istringstream s(line.substr(n + 1));
-            std::size_t kb = 0;
-            s >> kb;
-            return kb * 1024;
-        }
-    return 0;
-}
-
-void resetPeak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+using eiko::bench::resetPeak;
+using eiko::bench::statusBytes;
 
 std::uintmax_t bytesOnDisk(const fs::path& p)
 {

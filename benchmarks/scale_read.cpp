@@ -11,6 +11,8 @@
 #include "surface/SurfaceCheck.h"
 #include "surface/Weld.h"
 
+#include "ProcStatus.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstring>
@@ -22,27 +24,8 @@
 
 namespace {
 
-/// One field of /proc/self/status (VmRSS, VmHWM, ...) in bytes.
-std::size_t statusBytes(const char* key)
-{
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    const std::size_t n = std::strlen(key);
-    while (std::getline(in, line))
-        if (line.compare(0, n, key) == 0 && line.size() > n && line[n] == ':') {
-            std::istringstream s(line.substr(n + 1));
-            std::size_t kb = 0;
-            s >> kb;
-            return kb * 1024;
-        }
-    return 0;
-}
-
-/// Resets VmHWM to the current RSS, so the next phase's peak is its own (Linux >= 4.0).
-void resetPeak()
-{
-    std::ofstream("/proc/self/clear_refs") << "5";
-}
+using eiko::bench::resetPeak;
+using eiko::bench::statusBytes;
 
 /// Bytes held by the Surface's arrays (capacity, not size: what the allocator really holds).
 std::size_t surfaceBytes(const eiko::Surface& s)

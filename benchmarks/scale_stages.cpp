@@ -15,6 +15,8 @@
 #include "layers/Layers.h"
 #include "surface/SurfaceCheck.h"
 
+#include "ProcStatus.h"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -27,21 +29,7 @@
 
 namespace {
 
-/// One field of /proc/self/status (VmRSS, VmHWM) in bytes.
-std::size_t statusBytes(const char* key)
-{
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    const std::size_t n = std::strlen(key);
-    while (std::getline(in, line))
-        if (line.compare(0, n, key) == 0 && line.size() > n && line[n] == ':') {
-            std::istringstream s(line.substr(n + 1));
-            std::size_t kb = 0;
-            s >> kb;
-            return kb * 1024;
-        }
-    return 0;
-}
+using eiko::bench::statusBytes;
 
 /// Peak RSS (bytes) of the largest reaped child (TetGen's fork), 0 before any.
 std::size_t childPeakBytes()

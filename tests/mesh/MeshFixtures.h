@@ -4,6 +4,7 @@
 #pragma once
 
 #include "layers/LayerStack.h"
+#include "mesh/HybridMesh.h"
 #include "surface/Surface.h"
 #include "surface/Primitives.h"
 
@@ -85,6 +86,35 @@ inline LayerStack extrude(const Surface& s, const std::vector<double>& d, bool e
     L.thicknessReached = 1;
     L.minThicknessRatio = 1;
     return L;
+}
+
+/// Appends the box [lo, hi] as n^3 cubes, each split into the 6 Kuhn tetrahedra around its diagonal
+/// (conforming, positive volume, region core): point (i, j, k) at lo + (hi - lo) .* (i, j, k) / n, numbered
+/// i + (n + 1) (j + (n + 1) k) after the points already there. A side of the box may run backwards.
+inline void addKuhnBox(HybridMesh& m, int n, const Vec3& lo, const Vec3& hi)
+{
+    const int base = static_cast<int>(m.points.size());
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+                m.points.push_back(lo + (hi - lo).cwiseProduct(Vec3(i, j, k)) / n);
+    auto id = [&](int i, int j, int k) { return static_cast<std::int32_t>(base + i + (n + 1) * (j + (n + 1) * k)); };
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                for (const auto& p : perms) {
+                    int c[3] = {i, j, k};
+                    std::int32_t v[4];
+                    v[0] = id(c[0], c[1], c[2]);
+                    for (int a = 0; a < 3; ++a) {
+                        ++c[p[a]];
+                        v[a + 1] = id(c[0], c[1], c[2]);
+                    }
+                    const Vec3& p0 = m.points[v[0]];
+                    if ((m.points[v[1]] - p0).dot((m.points[v[2]] - p0).cross(m.points[v[3]] - p0)) < 0) std::swap(v[1], v[2]);
+                    m.addCell(CellType::Tet, v, kCoreRegion);
+                }
 }
 
 } // namespace eiko::test

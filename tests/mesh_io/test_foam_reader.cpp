@@ -78,26 +78,7 @@ HybridMesh tetBlock(int n, const Vec3& scale)
 {
     HybridMesh m;
     const int s = n + 1;
-    auto id = [&](int i, int j, int k) { return static_cast<std::int32_t>((k * s + j) * s + i); };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) m.points.push_back(Vec3((i + 1) * scale.x(), (j + 1) * scale.y(), (k + 1) * scale.z()));
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    std::int32_t v[4];
-                    v[0] = id(c[0], c[1], c[2]);
-                    for (int a = 0; a < 3; ++a) {
-                        ++c[p[a]];
-                        v[a + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const Vec3& p0 = m.points[v[0]];
-                    if ((m.points[v[1]] - p0).dot((m.points[v[2]] - p0).cross(m.points[v[3]] - p0)) < 0) std::swap(v[1], v[2]);
-                    m.addCell(CellType::Tet, v, kCoreRegion);
-                }
+    test::addKuhnBox(m, n, scale, scale * s);
     m.patchNames = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
     const auto& T = cellFaces(CellType::Tet);
     for (std::size_t c = 0; c < m.numCells(); ++c)

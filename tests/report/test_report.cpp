@@ -3,6 +3,7 @@
 #include "common/Error.h"
 #include "quality/MeshCut.h"
 #include "quality/Report.h"
+#include "mesh/MeshFixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -22,36 +23,8 @@ using namespace eiko;
 
 namespace {
 
-double signedTetVolume(const HybridMesh& m, const std::int32_t* n)
-{
-    const Vec3 &a = m.points[n[0]], &b = m.points[n[1]], &c = m.points[n[2]], &d = m.points[n[3]];
-    return (b - a).cross(c - a).dot(d - a) / 6.0;
-}
-
 /// The box [0,1]^2 x [z0,z1] as n^3 cubes, each split into the 6 Kuhn tetrahedra (positive volume).
-void addTetBox(HybridMesh& m, int n, double z0, double z1)
-{
-    const int base = int(m.points.size());
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) m.points.emplace_back(double(i) / n, double(j) / n, z0 + (z1 - z0) * k / n);
-    auto id = [&](int i, int j, int k) { return base + i + (n + 1) * (j + (n + 1) * k); };
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    std::int32_t t[4];
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        ++c[p[s]];
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    if (signedTetVolume(m, t) < 0) std::swap(t[1], t[2]);
-                    m.addCell(CellType::Tet, t, kCoreRegion);
-                }
-}
+void addTetBox(HybridMesh& m, int n, double z0, double z1) { test::addKuhnBox(m, n, Vec3(0, 0, z0), Vec3(1, 1, z1)); }
 
 /// Prisms on an n x n grid of the unit square (two triangles per square), `layers` layers of
 /// height h from z = 0; region = layer index.
