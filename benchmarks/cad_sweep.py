@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""Robustness sweep on geometry no sample file has: random CAD solids built by gmsh's OpenCASCADE kernel
+(boxes, cylinders, cones, spheres, tori, wedges; unions, through-holes, pockets, fillets and chamfers), each
+meshed by `eikomesh mesh` with its defaults, internal and external (--side out --farfield box), then
+`eikomesh check --surface` and OpenFOAM's checkMesh. Prints a Markdown table; exit 1 if any shape fails.
+
+usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
+                               [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
+"""
+import argparse, json, os, random, shutil, subprocess, sys, tempfile, time
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(here)
+sys.path.insert(0, here)
+from public_models import checkmesh  # noqa: E402
+
+
+def primitive(rng, tag, centre, scale):
+    """One OCC primitive near `centre`, of about `scale`, as a .geo statement."""
+    x, y, z = (c + rng.uniform(-0.3, 0.3) * scale for c in centre)
+    kind = rng.choice(["box", "cylinder", "cone", "sphere", "torus", "wedge"])
+    s = lambda lo, hi: rng.uniform(lo, hi) * scale  # noqa: E731
+    axis = rng.choice([(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0.3, 0.2, 1)])
+    if kind == "box":
+        a, b, c = s(0.3, 1.2), s(0.3, 1.2), s(0.3, 1.2)
+        return "Box(%d) = {%g,%g,%g, %g,%g,%g};" % (tag, x - a / 2, y - b / 2, z - c / 2, a, b, c)
+    if kind in ("cylinder", "cone"):
+        L = s(0.6, 2.0)
+        n = sum(v * v for v in axis) ** 0.5
+        d = [v / n * L for v in axis]
+        base = (x - d[0] / 2, y - d[1] / 2, z - d[2] / 2)
+        if kind == "cylinder":
+            return "Cylinder(%d) = {%g,%g,%g, %g,%g,%g, %g};" % ((tag,) + base + tuple(d) + (s(0.1, 0.4),))
+        return "Cone(%d) = {%g,%g,%g, %g,%g,%g, %g,%g};" % ((tag,) + base + tuple(d) + (s(0.2, 0.5), s(0.0, 0.2)))
+    if kind == "sphere":
+        return "Sphere(%d) = {%g,%g,%g, %g};" % (tag, x, y, z, s(0.2, 0.6))
+    if kind == "torus":
+        R = s(0.3, 0.6)
+        return "Torus(%d) = {%g,%g,%g, %g,%g};" % (tag, x, y, z, R, R * rng.uniform(0.2, 0.45))
+    a, b, c = s(0.3, 1.0), s(0.3, 1.0), s(0.3, 1.0)
+    return "Wedge(%d) = {%g,%g,%g, %g,%g,%g};" % (tag, x - a / 2, y - b / 2, z - c / 2, a, b, c)
+
+
+def shape(seed, finishing=True, size=None):
+    """A random solid: a base box or cylinder, 2-4 boolean operations, sometimes a fillet or a chamfer."""
+    rng = random.Random(seed)
+    finish = rng.choice(["", "", "fillet", "chamfer"])
+    finish = finish if finishing else ""  # drawn either way: the same solid without its finish
+    lines = ['SetFactory("OpenCASCADE");']
+    if rng.random() < 0.6:
+        lines.append("Box(1) = {-1,-0.6,-0.5, 2,1.2,1};")
+    else:
+        lines.append("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};")
+    lines.append("cur() = {1};")
+    ops = []
+    for k in range(rng.randint(2, 4)):
+        tag = 10 + k
+        lines.append(primitive(rng, tag, (rng.uniform(-0.8, 0.8), rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)),
+                               rng.choice([0.5, 0.8, 1.0])))
+        op = rng.choice(["BooleanUnion", "BooleanDifference", "BooleanDifference"])
+        ops.append(op[7:].lower())
+        lines.append("cur() = %s{ Volume{cur()}; Delete; }{ Volume{%d}; Delete; };" % (op, tag))
+    if finish:
+        r = rng.uniform(0.03, 0.08)
+        lines.append("c() = Curve{:};")
+        lines.append("pick() = {c(0), c(#c() / 2)};")
+        if finish == "fillet":
+            lines.append("cur() = Fillet{cur(0)}{pick()}{%g};" % r)
+        else:
+            lines.append("s() = Abs(Boundary{ Volume{cur(0)}; }); cur() = Chamfer{cur(0)}{pick()}{s()}{%g};" % r)
+    h = rng.choice([0.06, 0.1, 0.15])
+    lines.append("Mesh.CharacteristicLengthMax = %g;" % (size or h))
+    lines.append("Mesh.MeshSizeFromCurvature = 12;")
+    return "\n".join(lines) + "\n", ops + ([finish] if finish else [])
+
+
+def run_case(a, name, stl, side_args):
+    case = os.path.join(a.work, name)
+    shutil.rmtree(case, ignore_errors=True)
+    meshed = case + "_surface.stl"
+    cmd = [a.eikomesh, "mesh", stl, "-o", case, "--json", "-q", "--fix-orientation", "--write-surface", meshed]
+    t0 = time.time()
+    try:
+        p = subprocess.run(cmd + side_args + a.extra.split(), capture_output=True, text=True, timeout=a.timeout)
+    except subprocess.TimeoutExpired:
+        return None, "timed out", time.time() - t0
+    if p.returncode:
+        err = [l for l in p.stderr.strip().splitlines() if "error" in l] or p.stderr.strip().splitlines() or [""]
+        return None, "exit %d: %s" % (p.returncode, err[-1][:150]), time.time() - t0
+    j = json.loads(p.stdout)
+    chk = subprocess.run([a.eikomesh, "check", case, "--surface", meshed, "-q"], capture_output=True, text=True)
+    verdict = "ok" if chk.returncode == 0 else "FAIL " + " ".join(
+        l.strip() for l in chk.stdout.splitlines() if "FAIL" in l)[:100]
+    return j, verdict, time.time() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--count", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--eikomesh", default=os.path.join(root, "build", "eikomesh"))
+    ap.add_argument("--gmsh", default=shutil.which("gmsh") or "gmsh")
+    ap.add_argument("--work", default=None)
+    ap.add_argument("--timeout", type=float, default=600)
+    ap.add_argument("--sides", default="in,out")
+    ap.add_argument("--extra", default="")
+    ap.add_argument("--only", default="")
+    ap.add_argument("--size", type=float, default=None, help="gmsh element size for every shape (coarse: slivers)")
+    a = ap.parse_args()
+    a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
+    os.makedirs(a.work, exist_ok=True)
+    only = {int(s) for s in a.only.split(",") if s}
+    print("| shape | operations | side | triangles | cells | prisms / tets / pyramids | wall at full thickness "
+          "| time s | eikomesh check | checkMesh |")
+    print("|---|---|---|---:|---:|---|---:|---:|---|---|")
+    bad = 0
+    for i in range(a.count):
+        seed = a.seed * 1000 + i
+        if only and i not in only:
+            continue
+        g = os.path.join(a.work, "s%02d.geo" % i)
+        stl = os.path.join(a.work, "s%02d.stl" % i)
+        for finishing in (True, False):  # a fillet OCC cannot make: the solid without it
+            if os.path.exists(stl):
+                os.remove(stl)
+            geo, ops = shape(seed, finishing, a.size)
+            with open(g, "w") as o:
+                o.write(geo)
+            p = subprocess.run([a.gmsh, "-2", g, "-format", "stl", "-o", stl], capture_output=True, text=True)
+            if p.returncode == 0 and os.path.exists(stl) and "Error" not in p.stdout + p.stderr:
+                break
+        else:
+            print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
+            continue
+        tris = sum(1 for l in open(stl) if l.lstrip().startswith("facet"))
+        for side in a.sides.split(","):
+            side_args = ["--side", "out", "--farfield", "box"] if side == "out" else []
+            name = "s%02d_%s" % (i, side)
+            j, verdict, dt = run_case(a, name, stl, side_args)
+            if j is None:
+                bad += 1
+                print("| s%02d | %s | %s | %d | %s | | | %.1f | | |" % (i, " ".join(ops), side, tris, verdict, dt),
+                      flush=True)
+                continue
+            cm = checkmesh(os.path.join(a.work, name))
+            bad += verdict != "ok" or cm != "Mesh OK"
+            c = j["cells"]
+            print("| s%02d | %s | %s | %d | %d | %d / %d / %d | %.1f %% | %.1f | %s | %s |" % (
+                i, " ".join(ops), side, tris, c["total"], c["prism"], c["tet"], c["pyramid"],
+                100 * j["layers"]["wall_faces_full_thickness"], dt, verdict, cm), flush=True)
+    print("\n(work directory: %s)" % a.work, file=sys.stderr)
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
