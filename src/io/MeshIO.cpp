@@ -124,9 +124,13 @@ std::string lower(std::string s)
 
 std::vector<Region> regionsOf(const HybridMesh& m)
 {
-    std::vector<Region> r(m.cellRegion.begin(), m.cellRegion.end());
-    std::sort(r.begin(), r.end());
-    r.erase(std::unique(r.begin(), r.end()), r.end());
+    // A table of the 2^16 tags, not a sorted copy of every cell's (issue #7: 100 M cells)
+    constexpr int kLow = std::numeric_limits<Region>::min();
+    std::vector<char> seen(std::size_t(1) << (8 * sizeof(Region)), 0);
+    for (const Region c : m.cellRegion) seen[static_cast<std::size_t>(c - kLow)] = 1;
+    std::vector<Region> r;
+    for (std::size_t i = 0; i < seen.size(); ++i)
+        if (seen[i]) r.push_back(static_cast<Region>(static_cast<int>(i) + kLow));
     if (r.empty()) r.push_back(kCoreRegion);
     return r;
 }
@@ -678,28 +682,42 @@ void writeMsh4(const HybridMesh& m, std::ostream& o)
     for (const auto& p : m.points) L.num(p.x()).num(p.y()).num(p.z()).flush(o);
     o << "$EndNodes\n";
 
-    // Element blocks: (volume entity, cell type), then (surface entity, tri/quad).
-    std::map<std::pair<int, int>, std::vector<std::size_t>> cellBlocks, faceBlocks;
+    // Element blocks: (volume entity, cell type), then (surface entity, tri/quad). Counted first, then each
+    // block written in one more pass over the cells: no per-block index lists (8 B a cell; issue #7).
     std::map<Region, int> regionIndex;
     for (std::size_t r = 0; r < regions.size(); ++r) regionIndex[regions[r]] = static_cast<int>(r + 1);
-    for (std::size_t c = 0; c < m.numCells(); ++c)
-        cellBlocks[{regionIndex[regionOfCell(m, c)], gmshType(m.cellType[c])}].push_back(c);
-    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f)
-        faceBlocks[{m.boundaryPatch[f] + 1, Surface::isQuad(m.boundaryFaces[f]) ? 3 : 2}].push_back(f);
+    std::vector<int> entityOfRegion; // regions are small integers: a table, not a map lookup per cell
+    for (const auto& [reg, e] : regionIndex) {
+        const auto i = static_cast<std::size_t>(reg - regions.front());
+        if (entityOfRegion.size() <= i) entityOfRegion.resize(i + 1, 0);
+        entityOfRegion[i] = e;
+    }
+    auto cellKey = [&](std::size_t c) {
+        return std::pair<int, int>{entityOfRegion[static_cast<std::size_t>(regionOfCell(m, c) - regions.front())],
+                                   gmshType(m.cellType[c])};
+    };
+    auto faceKey = [&](std::size_t f) {
+        return std::pair<int, int>{m.boundaryPatch[f] + 1, Surface::isQuad(m.boundaryFaces[f]) ? 3 : 2};
+    };
+    std::map<std::pair<int, int>, std::size_t> cellBlocks, faceBlocks;
+    for (std::size_t c = 0; c < m.numCells(); ++c) ++cellBlocks[cellKey(c)];
+    for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f) ++faceBlocks[faceKey(f)];
     const std::size_t ne = m.numCells() + m.boundaryFaces.size();
     o << "$Elements\n" << cellBlocks.size() + faceBlocks.size() << " " << ne << " 1 " << ne << "\n";
     long long tag = 1;
-    for (const auto& [key, cells] : cellBlocks) {
-        o << "3 " << key.first << " " << key.second << " " << cells.size() << "\n";
-        for (auto c : cells) {
+    for (const auto& [key, count] : cellBlocks) {
+        o << "3 " << key.first << " " << key.second << " " << count << "\n";
+        for (std::size_t c = 0; c < m.numCells(); ++c) {
+            if (cellKey(c) != key) continue;
             L.num(tag++);
             for (int k = 0; k < cellNodeCount(m.cellType[c]); ++k) L.num(m.cell(c)[k] + 1);
             L.flush(o);
         }
     }
-    for (const auto& [key, fs] : faceBlocks) {
-        o << "2 " << key.first << " " << key.second << " " << fs.size() << "\n";
-        for (auto f : fs) {
+    for (const auto& [key, count] : faceBlocks) {
+        o << "2 " << key.first << " " << key.second << " " << count << "\n";
+        for (std::size_t f = 0; f < m.boundaryFaces.size(); ++f) {
+            if (faceKey(f) != key) continue;
             L.num(tag++);
             for (int k = 0; k < Surface::arity(m.boundaryFaces[f]); ++k) L.num(m.boundaryFaces[f][k] + 1);
             L.flush(o);

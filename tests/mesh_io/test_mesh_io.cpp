@@ -129,16 +129,24 @@ TEST_P(RoundTrip, KeepsEverything)
 
 INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values("vtu", "vtu-ascii", "msh", "msh2", "su2"));
 
-TEST(MeshIO, FilesLargerThanTheReadersWindowRoundTrip)
+/// A mesh whose files are several reader windows long, with more cells of a kind than the CGNS writer's
+/// partial-write chunk (65,536).
+const HybridMesh& bigMesh()
 {
-    // The MSH and SU2 readers hold a 4 MiB window of the file (issue #7): numbers, words and skipped
-    // sections that cross a refill must read as they would from the whole file.
-    const HybridMesh m = [] {
+    static const HybridMesh m = [] {
         const Surface s = test::icosphere(4);
         CoreOptions o;
         o.maxSize = 0.06;
         return buildHybridMesh(s, test::extrude(s, {0.02}, false), o);
     }();
+    return m;
+}
+
+TEST(MeshIO, FilesLargerThanTheReadersWindowRoundTrip)
+{
+    // The MSH and SU2 readers hold a 4 MiB window of the file (issue #7): numbers, words and skipped
+    // sections that cross a refill must read as they would from the whole file.
+    const HybridMesh& m = bigMesh();
     std::map<std::string, std::uintmax_t> bytes;
     std::vector<double> nes(m.numCells()); // full-precision values, as real cell data has
     for (std::size_t c = 0; c < nes.size(); ++c) nes[c] = std::fmod(0.1 * std::sqrt(static_cast<double>(c)), 1.0);
@@ -527,7 +535,8 @@ void tinyCgns(const fs::path& p, const std::string& how)
 // patches, and passes the check with the same volume.
 TEST(MeshIO, CgnsReadBackIsTheSameMesh)
 {
-    for (const HybridMesh* m : {&hybrid(), &external()}) {
+    ASSERT_GT(bigMesh().count(CellType::Tet), std::size_t(1) << 16) << "a section written in several chunks";
+    for (const HybridMesh* m : {&hybrid(), &external(), &bigMesh()}) {
         const fs::path p = tmpDir() / "rt.cgns";
         writeMesh(*m, p.string());
         const HybridMesh r = readMesh(p.string());
