@@ -3,13 +3,14 @@
 // a face's normal points out of its owner; faces past nInternalFaces are boundary faces, grouped by patch.
 // Cells are rebuilt from their faces as tetrahedra, pyramids, prisms or hexahedra in HybridMesh node
 // order (mesh/MeshCheck.h cellFaces()); any other polyhedron is reported, not guessed.
-// Each file streams through a 4 MiB window (comments and the FoamFile header are skipped as they come);
-// faces are held as one offsets and one node array, each cell's faces as a counting-sorted index, so
-// a 100 M-cell case costs its arrays and no per-face or per-cell allocation.
+// Each file streams through a 4 MiB window (io/FileWindow.h; comments and the FoamFile header are
+// skipped as they come); faces are held as one offsets and one node array, each cell's faces as a
+// counting-sorted index, so a 100 M-cell case costs its arrays and no per-face or per-cell allocation.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/MeshIO.h"
 
 #include "common/Error.h"
+#include "io/FileWindow.h"
 #include "mesh/MeshCheck.h"
 
 #include <algorithm>
@@ -18,11 +19,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <memory>
 #include <string>
-#include <system_error>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -30,9 +28,6 @@ namespace fs = std::filesystem;
 namespace eiko {
 namespace {
 
-/// Bytes of a file held at once. tests/mesh_io/test_foam_reader.cpp puts numbers and comments across
-/// this edge (the first refill happens at exactly this file offset).
-constexpr std::size_t kWindowBytes = std::size_t(1) << 22;
 /// A number's text is read from a window of this many bytes: refills keep at least that much ahead.
 constexpr std::size_t kNumberBytes = 64;
 constexpr std::size_t kWordBytes = std::size_t(1) << 16;
@@ -40,56 +35,48 @@ constexpr std::size_t kWordBytes = std::size_t(1) << 16;
 inline bool isBlank(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 /// The tokens of an ascii OpenFOAM file (numbers, words, parentheses, braces, strings), read through a
-/// bounded window: `//` and `/* */` comments are skipped as whitespace, the FoamFile header dictionary
+/// FileWindow: `//` and `/* */` comments are skipped as whitespace, the FoamFile header dictionary
 /// is read on construction (binary files are refused; eikomesh writes ascii and
 /// `foamFormatConvert -ascii` converts others). Errors are InputErrors naming the file and the line.
 class FoamStream {
 public:
-    explicit FoamStream(const fs::path& file)
-        : file_(file.string()), in_(file, std::ios::binary), buf_(new char[kWindowBytes]) // untouched until read: small files stay small
-    {
-        if (!in_) throw InputError(file_, "cannot open");
-        std::error_code ec;
-        const auto n = fs::file_size(file, ec);
-        size_ = ec ? std::numeric_limits<std::uintmax_t>::max() : n;
-        header();
-    }
+    explicit FoamStream(const fs::path& file) : w_(file.string()) { header(); }
 
     [[noreturn]] void fail(const std::string& what) const
     {
-        throw InputError(file_, what + " (line " + std::to_string(line_) + ", byte " + std::to_string(consumed_ + pos_) + ")");
+        throw InputError(w_.path(), what + " (line " + std::to_string(line_) + ", byte " + std::to_string(w_.offset()) + ")");
     }
 
     /// The next significant character, not consumed; '\0' at the end of the file.
     char peek()
     {
         for (;;) {
-            while (pos_ < len_) {
-                const char c = buf_[pos_];
+            while (w_.left()) {
+                const char c = *w_.cur();
                 if (isBlank(c)) {
                     line_ += c == '\n';
-                    ++pos_;
+                    w_.consume(1);
                 } else if (c != '/' || !comment()) {
                     return c;
                 }
             }
-            if (!avail(1)) return '\0';
+            if (!w_.avail(1)) return '\0';
         }
     }
     /// Consumes the character peek() returned.
-    void skip() { ++pos_; }
+    void skip() { w_.consume(1); }
 
     void expect(char c)
     {
         if (peek() != c) fail(std::string("expected '") + c + "', found " + found());
-        ++pos_;
+        w_.consume(1);
     }
 
     long long integer()
     {
         const char c = peek();
-        const std::size_t n = avail(kNumberBytes);
-        const char* b = buf_.get() + pos_;
+        const std::size_t n = w_.avail(kNumberBytes);
+        const char* b = w_.cur();
         const char* e = b + std::min(n, kNumberBytes);
         const char* s = c == '+' && n > 1 && b[1] != '-' ? b + 1 : b; // strtoll's leading '+'
         long long v = 0;
@@ -97,15 +84,15 @@ public:
         if (r.ec == std::errc::invalid_argument) fail("expected an integer, found " + found());
         if (r.ec == std::errc::result_out_of_range) fail("an integer out of range");
         if (r.ptr == e && n > kNumberBytes) fail("a number longer than " + std::to_string(kNumberBytes - 1) + " characters");
-        pos_ += static_cast<std::size_t>(r.ptr - b);
+        w_.consume(static_cast<std::size_t>(r.ptr - b));
         return v;
     }
 
     double real()
     {
         const char c = peek();
-        const std::size_t n = avail(kNumberBytes);
-        const char* b = buf_.get() + pos_;
+        const std::size_t n = w_.avail(kNumberBytes);
+        const char* b = w_.cur();
         const char* e = b + std::min(n, kNumberBytes);
         const char* s = c == '+' && n > 1 && b[1] != '-' ? b + 1 : b;
         double v = 0;
@@ -116,7 +103,7 @@ public:
             v = std::strtod(text.c_str(), nullptr);
         }
         if (r.ptr == e && n > kNumberBytes) fail("a number longer than " + std::to_string(kNumberBytes - 1) + " characters");
-        pos_ += static_cast<std::size_t>(r.ptr - b);
+        w_.consume(static_cast<std::size_t>(r.ptr - b));
         return v;
     }
 
@@ -135,12 +122,12 @@ public:
         peek();
         std::string w;
         for (;;) {
-            if (pos_ == len_ && !avail(1)) return w;
-            const char c = buf_[pos_];
+            if (!w_.avail(1)) return w;
+            const char c = *w_.cur();
             if (isBlank(c) || c == ';' || c == '{' || c == '}' || c == '(' || c == ')') return w;
-            if (c == '/' && avail(2) >= 2 && (buf_[pos_ + 1] == '/' || buf_[pos_ + 1] == '*')) return w;
+            if (c == '/' && w_.avail(2) >= 2 && (w_.cur()[1] == '/' || w_.cur()[1] == '*')) return w;
             w.push_back(c);
-            ++pos_;
+            w_.consume(1);
             if (w.size() > kWordBytes) fail("a word longer than " + std::to_string(kWordBytes) + " bytes");
         }
     }
@@ -149,13 +136,17 @@ public:
     void skipString()
     {
         const std::size_t line = line_;
-        ++pos_;
+        w_.consume(1);
         for (;;) {
-            if (pos_ == len_ && !avail(1)) fail("a string opened on line " + std::to_string(line) + " is not closed");
-            const char c = buf_[pos_++];
+            if (!w_.avail(1)) fail("a string opened on line " + std::to_string(line) + " is not closed");
+            const char c = *w_.cur();
+            w_.consume(1);
             if (c == '"') return;
             if (c == '\n') ++line_;
-            if (c == '\\' && (pos_ < len_ || avail(1))) line_ += buf_[pos_++] == '\n';
+            if (c == '\\' && w_.avail(1)) {
+                line_ += *w_.cur() == '\n';
+                w_.consume(1);
+            }
         }
     }
 
@@ -163,60 +154,43 @@ public:
     /// a list of n is reserved for, so that a corrupt size is an error at its end, not an allocation.
     std::size_t plausible(std::size_t n, std::size_t minBytes) const
     {
-        const std::uintmax_t at = consumed_ + pos_;
-        if (size_ == std::numeric_limits<std::uintmax_t>::max() || size_ < at) return std::min<std::size_t>(n, 1 << 20);
-        return static_cast<std::size_t>(std::min<std::uintmax_t>(n, (size_ - at) / minBytes + 1));
+        const std::uintmax_t at = w_.offset(), size = w_.fileSize();
+        if (!w_.sizeKnown() || size < at) return std::min<std::size_t>(n, 1 << 20);
+        return static_cast<std::size_t>(std::min<std::uintmax_t>(n, (size - at) / minBytes + 1));
     }
 
 private:
-    /// At least n (<= kNumberBytes) bytes from pos_ in the window, fewer only at the end of the file.
-    std::size_t avail(std::size_t n)
-    {
-        if (len_ - pos_ >= n || eof_) return len_ - pos_;
-        consumed_ += pos_;
-        std::memmove(buf_.get(), buf_.get() + pos_, len_ - pos_);
-        len_ -= pos_;
-        pos_ = 0;
-        while (len_ < kWindowBytes && !eof_) {
-            in_.read(buf_.get() + len_, static_cast<std::streamsize>(kWindowBytes - len_));
-            len_ += static_cast<std::size_t>(in_.gcount());
-            if (in_.bad()) throw InputError(file_, "read error at byte " + std::to_string(consumed_ + len_));
-            if (!in_) eof_ = true;
-        }
-        return len_ - pos_;
-    }
-
     /// At a '/': skips a comment and returns true, or returns false if it starts none.
     bool comment()
     {
-        if (avail(2) < 2) return false;
-        const char c = buf_[pos_ + 1];
+        if (w_.avail(2) < 2) return false;
+        const char c = w_.cur()[1];
         if (c == '/') { // to the end of the line (the newline is left for peek to count)
-            pos_ += 2;
+            w_.consume(2);
             for (;;) {
-                const void* nl = std::memchr(buf_.get() + pos_, '\n', len_ - pos_);
+                const void* nl = std::memchr(w_.cur(), '\n', w_.left());
                 if (nl) {
-                    pos_ = static_cast<std::size_t>(static_cast<const char*>(nl) - buf_.get());
+                    w_.consume(static_cast<std::size_t>(static_cast<const char*>(nl) - w_.cur()));
                     return true;
                 }
-                pos_ = len_;
-                if (!avail(1)) return true;
+                w_.consume(w_.left());
+                if (!w_.avail(1)) return true;
             }
         }
         if (c != '*') return false;
         const std::size_t line = line_;
-        pos_ += 2;
+        w_.consume(2);
         for (;;) {
-            if (pos_ == len_ && !avail(1)) fail("a /* comment opened on line " + std::to_string(line) + " is not closed");
-            const char* b = buf_.get() + pos_;
-            const void* star = std::memchr(b, '*', len_ - pos_);
-            const std::size_t n = star ? static_cast<std::size_t>(static_cast<const char*>(star) - b) : len_ - pos_;
+            if (!w_.avail(1)) fail("a /* comment opened on line " + std::to_string(line) + " is not closed");
+            const char* b = w_.cur();
+            const void* star = std::memchr(b, '*', w_.left());
+            const std::size_t n = star ? static_cast<std::size_t>(static_cast<const char*>(star) - b) : w_.left();
             line_ += static_cast<std::size_t>(std::count(b, b + n, '\n'));
-            pos_ += n;
+            w_.consume(n);
             if (!star) continue;
-            ++pos_; // past the '*'
-            if ((pos_ < len_ || avail(1)) && buf_[pos_] == '/') {
-                ++pos_;
+            w_.consume(1); // past the '*'
+            if (w_.avail(1) && *w_.cur() == '/') {
+                w_.consume(1);
                 return true;
             }
         }
@@ -224,8 +198,8 @@ private:
 
     std::string found()
     {
-        if (pos_ == len_ && !avail(1)) return "the end of the file";
-        const char c = buf_[pos_];
+        if (!w_.avail(1)) return "the end of the file";
+        const char c = *w_.cur();
         if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126)
             return "byte " + std::to_string(static_cast<unsigned char>(c));
         return std::string("'") + c + "'";
@@ -242,7 +216,7 @@ private:
         for (;;) {
             const char c = peek();
             if (c == '}') {
-                ++pos_;
+                w_.consume(1);
                 return;
             }
             if (c == '\0') fail("the FoamFile header is not closed, found " + found());
@@ -252,13 +226,13 @@ private:
             }
             const std::string key = word();
             if (key.empty()) { // a stray ';', '(', ')' or '{'
-                ++pos_;
+                w_.consume(1);
                 continue;
             }
             for (bool first = true;; first = false) {
                 const char v = peek();
                 if (v == ';') {
-                    ++pos_;
+                    w_.consume(1);
                     break;
                 }
                 if (v == '}' || v == '\0') break;
@@ -268,7 +242,7 @@ private:
                 }
                 const std::string value = word();
                 if (value.empty()) {
-                    ++pos_;
+                    w_.consume(1);
                     continue;
                 }
                 if (first && key == "format" && value == "binary")
@@ -277,13 +251,8 @@ private:
         }
     }
 
-    std::string file_;
-    std::ifstream in_;
-    std::unique_ptr<char[]> buf_;
-    std::size_t pos_ = 0, len_ = 0;
-    std::uintmax_t consumed_ = 0, size_ = 0;
+    FileWindow w_;
     std::size_t line_ = 1;
-    bool eof_ = false;
 };
 
 /// owner or neighbour: cell indices; negative ones are kept (as -1) for the caller to report.

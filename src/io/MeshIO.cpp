@@ -8,6 +8,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/FileWindow.h"
 
 #include <algorithm>
 #include <cctype>
@@ -20,6 +21,7 @@
 #include <map>
 #include <type_traits>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 namespace fs = std::filesystem;
@@ -301,45 +303,21 @@ void writeVtu(const HybridMesh& m, std::ostream& o, const std::vector<std::pair<
     o << "</VTKFile>\n";
 }
 
-/// Forward reader over a file through a bounded buffer (4 MiB): a VTU of a 100 M-cell mesh is ~12 GB of
-/// text and is never held whole (issue #7).
+/// The VTU reader's scanner over a FileWindow: tags, their text, ascii numbers and raw bytes.
 class ChunkReader {
 public:
-    explicit ChunkReader(const std::string& path) : path_(path), in_(path, std::ios::binary)
-    {
-        if (!in_) throw InputError(path, "cannot open");
-        // 4 MiB, or the file and a little when smaller (zero-filling 4 MiB for a small file costs more
-        // than reading it)
-        buf_.resize(static_cast<std::size_t>(std::min<std::uintmax_t>(std::uintmax_t(1) << 22, fileSize() + 128)));
-    }
-    /// At least n bytes from the current position in the buffer, fewer only at the end of the file.
-    std::size_t avail(std::size_t n)
-    {
-        if (len_ - pos_ >= n || eof_) return len_ - pos_;
-        std::memmove(buf_.data(), buf_.data() + pos_, len_ - pos_);
-        len_ -= pos_;
-        pos_ = 0;
-        if (buf_.size() < n) buf_.resize(n);
-        while (len_ < buf_.size() && !eof_) {
-            in_.read(buf_.data() + len_, static_cast<std::streamsize>(buf_.size() - len_));
-            const auto got = static_cast<std::size_t>(in_.gcount());
-            if (in_.bad()) throw InputError(path_, "read error");
-            len_ += got;
-            if (got == 0) eof_ = true;
-        }
-        return len_ - pos_;
-    }
+    explicit ChunkReader(const std::string& path) : w_(path) {}
     /// Skips to just after the next '<'; false at the end of the file.
     bool nextTag()
     {
         for (;;) {
-            if (!avail(1)) return false;
-            const void* hit = std::memchr(buf_.data() + pos_, '<', len_ - pos_);
+            if (!w_.avail(1)) return false;
+            const void* hit = std::memchr(w_.cur(), '<', w_.left());
             if (hit) {
-                pos_ = static_cast<const char*>(hit) - buf_.data() + 1;
+                w_.consume(static_cast<std::size_t>(static_cast<const char*>(hit) - w_.cur()) + 1);
                 return true;
             }
-            pos_ = len_;
+            w_.consume(w_.left());
         }
     }
     /// The text up to the next '>' (consumed), at most `max` bytes.
@@ -347,75 +325,66 @@ public:
     {
         std::string t;
         for (;;) {
-            if (!avail(1)) throw InputError(path_, "truncated: a tag is not closed");
-            const char* b = buf_.data() + pos_;
-            const void* hit = std::memchr(b, '>', len_ - pos_);
-            const std::size_t n = hit ? static_cast<const char*>(hit) - b : len_ - pos_;
+            if (!w_.avail(1)) throw InputError(w_.path(), "truncated: a tag is not closed");
+            const char* b = w_.cur();
+            const void* hit = std::memchr(b, '>', w_.left());
+            const std::size_t n = hit ? static_cast<std::size_t>(static_cast<const char*>(hit) - b) : w_.left();
             t.append(b, n);
-            pos_ += n + (hit ? 1 : 0);
-            if (t.size() > max) throw InputError(path_, "a tag longer than " + std::to_string(max) + " bytes");
+            w_.consume(n + (hit ? 1 : 0));
+            if (t.size() > max) throw InputError(w_.path(), "a tag longer than " + std::to_string(max) + " bytes");
             if (hit) return t;
         }
     }
     /// The next number of a DataArray's text; false when the text ends (at the '<' of its end tag).
     bool number(double& x, const std::string& array)
     {
-        for (;;) {
-            if (!avail(1)) throw InputError(path_, "truncated in DataArray '" + array + "'");
-            while (pos_ < len_ && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
-            if (pos_ < len_) break;
-        }
-        if (buf_[pos_] == '<') return false;
-        const std::size_t n = avail(64); // a number's text is shorter
-        const char* b = buf_.data() + pos_;
+        if (!skipSpace()) throw InputError(w_.path(), "truncated in DataArray '" + array + "'");
+        if (*w_.cur() == '<') return false;
+        const std::size_t n = w_.avail(64); // a number's text is shorter
+        const char* b = w_.cur();
         const auto r = std::from_chars(b, b + std::min<std::size_t>(n, 64), x);
         if (r.ec != std::errc() || (r.ptr < b + n && !std::isspace(static_cast<unsigned char>(*r.ptr)) && *r.ptr != '<'))
-            throw InputError(path_, "bad number in DataArray '" + array + "'");
-        pos_ += static_cast<std::size_t>(r.ptr - b);
+            throw InputError(w_.path(), "bad number in DataArray '" + array + "'");
+        w_.consume(static_cast<std::size_t>(r.ptr - b));
         return true;
     }
     /// Copies the next n bytes (n <= 64); false when the file ends first.
     bool bytes(void* out, std::size_t n)
     {
-        if (avail(n) < n) return false;
-        std::memcpy(out, buf_.data() + pos_, n);
-        pos_ += n;
+        if (w_.avail(n) < n) return false;
+        std::memcpy(out, w_.cur(), n);
+        w_.consume(n);
         return true;
     }
     /// Skips n bytes; false when the file ends first.
     bool skipBytes(std::uint64_t n)
     {
         while (n > 0) {
-            const std::size_t have = avail(1);
+            const std::size_t have = w_.avail(1);
             if (have == 0) return false;
             const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(n, have));
-            pos_ += k, n -= k;
+            w_.consume(k), n -= k;
         }
         return true;
     }
     /// Skips whitespace; the next character, or '\0' at the end of the file.
-    char peekNonSpace()
-    {
-        for (;;) {
-            if (!avail(1)) return '\0';
-            while (pos_ < len_ && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
-            if (pos_ < len_) return buf_[pos_];
-        }
-    }
-    void advance() { ++pos_; }
-    std::uintmax_t fileSize() const
-    {
-        std::error_code ec;
-        const auto n = fs::file_size(path_, ec);
-        return ec ? 0 : n;
-    }
+    char peekNonSpace() { return skipSpace() ? *w_.cur() : '\0'; }
+    void advance() { w_.consume(1); }
+    std::uintmax_t fileSize() const { return w_.fileSize(); }
 
 private:
-    std::string path_;
-    std::ifstream in_;
-    std::vector<char> buf_;
-    std::size_t pos_ = 0, len_ = 0;
-    bool eof_ = false;
+    /// Skips whitespace; false at the end of the file.
+    bool skipSpace()
+    {
+        for (;;) {
+            if (!w_.avail(1)) return false;
+            const char *p = w_.cur(), *e = p + w_.left();
+            while (p < e && std::isspace(static_cast<unsigned char>(*p))) ++p;
+            w_.consume(static_cast<std::size_t>(p - w_.cur()));
+            if (p < e) return true;
+        }
+    }
+    FileWindow w_;
 };
 
 /// The value of attribute `name` in a tag's text, empty when absent.
@@ -739,76 +708,57 @@ void writeMsh2(const HybridMesh& m, std::ostream& o)
     o << "$EndElements\n";
 }
 
-/// Token reader for the Gmsh and SU2 readers through a 4 MiB window of the file (issue #7: a reader holds a
-/// bounded buffer, not the file). Every number is parsed with at least kAhead bytes (or the file's end) in
-/// the window, so none is cut by a refill.
+/// Token reader for the Gmsh and SU2 readers over a FileWindow. Every number is parsed with at least
+/// kAhead bytes (or the file's end) in the window, so none is cut by a refill.
 class Tokens {
 public:
-    std::string path;
-    explicit Tokens(const std::string& p) : path(p), in_(p, std::ios::binary)
-    {
-        if (!in_) throw InputError(p, "cannot open the file");
-        std::error_code ec;
-        fileBytes_ = fs::file_size(p, ec);
-        if (ec) fileBytes_ = 0;
-    }
+    explicit Tokens(const std::string& p) : w_(p) {}
+    const std::string& path() const { return w_.path(); }
     bool eof()
     {
         skip();
-        return pos_ >= buf_.size();
+        return w_.left() == 0;
     }
     /// The next non-space character, '\0' at the end.
     char peek()
     {
         skip();
-        return pos_ < buf_.size() ? buf_[pos_] : '\0';
+        return w_.left() ? *w_.cur() : '\0';
     }
     void skip()
     {
         for (;;) {
-            while (pos_ < buf_.size() && std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
-            if (pos_ < buf_.size() || !refill()) return;
+            const char *p = w_.cur(), *e = p + w_.left();
+            while (p < e && std::isspace(static_cast<unsigned char>(*p))) ++p;
+            w_.consume(static_cast<std::size_t>(p - w_.cur()));
+            if (p < e || !w_.avail(1)) return;
         }
     }
     std::string word()
     {
         skip();
-        if (pos_ >= buf_.size()) throw InputError(path, "unexpected end of file");
-        if (buf_[pos_] == '"') {
-            for (;;) {
-                const std::size_t b = buf_.find('"', pos_ + 1);
-                if (b != std::string::npos) {
-                    std::string w = buf_.substr(pos_ + 1, b - pos_ - 1);
-                    pos_ = b + 1;
-                    return w;
-                }
-                if (!refill()) throw InputError(path, "unterminated string");
+        if (!w_.left()) throw InputError(path(), "unexpected end of file");
+        if (*w_.cur() == '"') {
+            for (std::size_t from = 1;; from = w_.left()) { // offsets from cur(), which a refill moves
+                const void* q = std::memchr(w_.cur() + from, '"', w_.left() - from);
+                if (q) return take(static_cast<std::size_t>(static_cast<const char*>(q) - w_.cur()), 1, 1);
+                if (!more()) throw InputError(path(), "unterminated string");
             }
         }
-        std::size_t k = 0; // relative to pos_, which a refill moves
+        std::size_t k = 0;
         for (;;) {
-            while (pos_ + k < buf_.size() && !std::isspace(static_cast<unsigned char>(buf_[pos_ + k]))) ++k;
-            if (pos_ + k < buf_.size() || !refill()) break;
+            while (k < w_.left() && !std::isspace(static_cast<unsigned char>(w_.cur()[k]))) ++k;
+            if (k < w_.left() || !more()) break;
         }
-        std::string w = buf_.substr(pos_, k);
-        pos_ += k;
-        return w;
+        return take(k, 0, 0);
     }
     /// The rest of the current line (without its newline).
     std::string line()
     {
-        for (;;) {
-            const std::size_t b = buf_.find('\n', pos_);
-            if (b != std::string::npos) {
-                std::string l = buf_.substr(pos_, b - pos_);
-                pos_ = b + 1;
-                return l;
-            }
-            if (!refill()) {
-                std::string l = buf_.substr(pos_);
-                pos_ = buf_.size();
-                return l;
-            }
+        for (std::size_t from = 0;; from = w_.left()) {
+            const void* nl = std::memchr(w_.cur() + from, '\n', w_.left() - from);
+            if (nl) return take(static_cast<std::size_t>(static_cast<const char*>(nl) - w_.cur()), 0, 1);
+            if (!more()) return take(w_.left(), 0, 0);
         }
     }
     long long integer() { return number<long long>("an integer"); }
@@ -816,59 +766,50 @@ public:
     void expect(const std::string& w)
     {
         const std::string got = word();
-        if (got != w) throw InputError(path, "expected '" + w + "', found '" + got + "'");
+        if (got != w) throw InputError(path(), "expected '" + w + "', found '" + got + "'");
     }
     /// Moves past the next occurrence of `s`; false if there is none.
     bool skipPast(const std::string& s)
     {
         for (;;) {
-            const std::size_t e = buf_.find(s, pos_);
-            if (e != std::string::npos) {
-                pos_ = e + s.size();
+            const std::string_view v(w_.cur(), w_.left());
+            const std::size_t e = v.find(s);
+            if (e != std::string_view::npos) {
+                w_.consume(e + s.size());
                 return true;
             }
-            pos_ = std::max(pos_, buf_.size() - std::min(buf_.size(), s.size())); // a match may straddle the refill
-            if (!refill()) return false;
+            w_.consume(v.size() - std::min(v.size(), s.size())); // a match may straddle the refill
+            if (!more()) return false;
         }
     }
 
 private:
-    static constexpr std::size_t kChunk = std::size_t(1) << 22, kAhead = 4096;
+    static constexpr std::size_t kAhead = 4096;
     template <class T> T number(const char* what)
     {
         skip();
-        if (buf_.size() - pos_ < kAhead) refill();
+        const std::size_t n = w_.avail(kAhead);
         T x{};
-        auto r = std::from_chars(buf_.data() + pos_, buf_.data() + buf_.size(), x);
+        const auto r = std::from_chars(w_.cur(), w_.cur() + n, x);
         if (r.ec != std::errc())
-            throw InputError(path, std::string("expected ") + what + " near byte " + std::to_string(consumed_ + pos_));
-        pos_ = static_cast<std::size_t>(r.ptr - buf_.data());
+            throw InputError(path(), std::string("expected ") + what + " near byte " + std::to_string(w_.offset()));
+        w_.consume(static_cast<std::size_t>(r.ptr - w_.cur()));
         return x;
     }
-    /// Drops the consumed bytes and appends the next chunk; false at the end of the file.
-    bool refill()
+    /// Reads on, keeping the unread bytes; false at the end of the file.
+    bool more()
     {
-        if (!in_) return false;
-        buf_.erase(0, pos_);
-        consumed_ += pos_;
-        pos_ = 0;
-        const std::size_t old = buf_.size();
-        // a chunk, or what is left of the file when less (resize zero-fills what it adds)
-        const std::streamoff at = in_.tellg();
-        const std::size_t chunk = at >= 0 && fileBytes_ > static_cast<std::uintmax_t>(at)
-                                      ? static_cast<std::size_t>(std::min<std::uintmax_t>(kChunk, fileBytes_ - at + 1))
-                                      : kChunk;
-        buf_.resize(old + chunk);
-        in_.read(buf_.data() + old, static_cast<std::streamsize>(chunk));
-        const auto got = static_cast<std::size_t>(in_.gcount());
-        buf_.resize(old + got);
-        if (in_.bad()) throw InputError(path, "read error");
-        return got > 0;
+        const std::size_t n = w_.left();
+        return w_.avail(n + 1) > n;
     }
-    std::ifstream in_;
-    std::string buf_;
-    std::size_t pos_ = 0, consumed_ = 0;
-    std::uintmax_t fileBytes_ = 0;
+    /// The text [cur() + skip, cur() + end), then moves past end + after bytes.
+    std::string take(std::size_t end, std::size_t skip, std::size_t after)
+    {
+        std::string t(w_.cur() + skip, end - skip);
+        w_.consume(end + after);
+        return t;
+    }
+    FileWindow w_;
 };
 
 int gmshNodes(int type, CellType& t, bool& volume)
@@ -922,7 +863,7 @@ HybridMesh readMsh(const std::string& path)
     };
     auto node = [&](long long tag) {
         auto it = nodeIndex.find(tag);
-        if (it == nodeIndex.end()) throw InputError(T.path, "element refers to unknown node " + std::to_string(tag));
+        if (it == nodeIndex.end()) throw InputError(T.path(), "element refers to unknown node " + std::to_string(tag));
         return it->second;
     };
     auto addElement = [&](int type, long long phys, const std::vector<long long>& tags) {

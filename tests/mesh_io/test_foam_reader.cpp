@@ -5,9 +5,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Error.h"
 #include "core/Core.h"
+#include "io/FileWindow.h"
 #include "io/MeshIO.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
+#include "mesh_io/ReadFile.h"
 
 #include <gtest/gtest.h>
 
@@ -24,8 +26,8 @@ namespace fs = std::filesystem;
 namespace eiko {
 namespace {
 
-/// The reader's window (kWindowBytes in FoamReader.cpp): its first refill is at this file offset.
-constexpr std::size_t kWindow = std::size_t(1) << 22;
+/// The reader's window (io/FileWindow.h): its first refill is at this file offset.
+constexpr std::size_t kWindow = FileWindow::kMaxBytes;
 
 fs::path tmpDir()
 {
@@ -42,14 +44,6 @@ struct CleanUp : ::testing::Environment {
     }
 };
 const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
-
-std::string readText(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 void writeText(const fs::path& p, const std::string& s)
 {
@@ -190,7 +184,7 @@ std::string decoratedHeader(const std::string& header)
     return h;
 }
 
-void rewrite(const fs::path& file, const std::function<std::string(const std::string&)>& f) { writeText(file, f(readText(file))); }
+void rewrite(const fs::path& file, const std::function<std::string(const std::string&)>& f) { writeText(file, f(test::readFile(file))); }
 
 void expectInputError(const std::function<void()>& read, const fs::path& file, const std::string& what)
 {
@@ -218,8 +212,8 @@ TEST(FoamReader, CommentsAnywhereAndOpenFoamLayoutsReadAsWritten)
             const std::size_t b = bodyStart(s);
             return decoratedHeader(s.substr(0, b)) + decorate(s.substr(b));
         });
-    ASSERT_NE(readText(polyMesh(d) / "faces").find("3 /* c */ ("), std::string::npos);
-    ASSERT_NE(readText(polyMesh(d) / "faces").find("3\n// to the end of the line"), std::string::npos);
+    ASSERT_NE(test::readFile(polyMesh(d) / "faces").find("3 /* c */ ("), std::string::npos);
+    ASSERT_NE(test::readFile(polyMesh(d) / "faces").find("3\n// to the end of the line"), std::string::npos);
     expectIdentical(plain, readFoamCase(d.string()));
 
     // lists on one line ("N(...)", as OpenFOAM writes short lists), CRLF line ends, no header at all
@@ -241,7 +235,7 @@ TEST(FoamReader, CommentsAnywhereAndOpenFoamLayoutsReadAsWritten)
             return s.substr(0, bodyStart(s)) + body;
         });
     }
-    const std::string owner = readText(polyMesh(e) / "owner");
+    const std::string owner = test::readFile(polyMesh(e) / "owner");
     ASSERT_EQ(owner.find('\n', bodyStart(owner)), std::string::npos) << "the owner list is on one line";
     expectIdentical(plain, readFoamCase(e.string()));
 }
@@ -270,7 +264,7 @@ TEST(FoamReader, CommentsLongerThanTheWindow)
 
     // lines are counted through the long comments: an error after them is reported on its own line
     const fs::path faces = polyMesh(d) / "faces";
-    std::string s = readText(faces);
+    std::string s = test::readFile(faces);
     const std::size_t at = s.find("\n3(", s.find("*/")) + 1;
     s.replace(at, 1, "x");
     writeText(faces, s);
@@ -289,7 +283,7 @@ TEST(FoamReader, NumbersAndCommentsAcrossTheWindowEdge)
     expectWritten(m, plain);
     for (const char* f : {"points", "faces"}) {
         const fs::path file = polyMesh(d) / f;
-        const std::string s = readText(file);
+        const std::string s = test::readFile(file);
         const std::size_t b = bodyStart(s), first = s.find("(\n", b) + 2; // the first entry's line
         const std::size_t span = s.find('\n', s.find('\n', first) + 1) + 1 - first; // two entries
         // header, a "//" line, then a "/* */" comment of dashes up to the body; only the tail past
@@ -309,7 +303,9 @@ TEST(FoamReader, NumbersAndCommentsAcrossTheWindowEdge)
                 ASSERT_TRUE(io.good());
             }
             fs::resize_file(file, fixed + tail.size());
-            if (r == -lead) ASSERT_EQ(readText(file).substr(kWindow - r, 8), s.substr(first, 8));
+            if (r == -lead) {
+                ASSERT_EQ(test::readFile(file).substr(kWindow - r, 8), s.substr(first, 8));
+            }
             const HybridMesh rd = readFoamCase(d.string());
             SCOPED_TRACE(std::string(f) + ": the window's edge " + std::to_string(r) + " bytes into the first entry");
             ASSERT_NO_FATAL_FAILURE(expectIdentical(plain, rd));
@@ -336,7 +332,7 @@ TEST(FoamReader, BinaryHeaderIsRefused)
     const fs::path d = writeCase(hybrid(), "binary");
     for (const char* f : {"points", "boundary"}) {
         const fs::path file = polyMesh(d) / f;
-        const std::string full = readText(file);
+        const std::string full = test::readFile(file);
         std::string binary = full;
         binary.replace(binary.find("ascii"), 5, "binary");
         writeText(file, binary);
@@ -355,7 +351,7 @@ TEST(FoamReader, TruncatedFilesAreInputErrorsNamingTheFile)
     const fs::path d = writeCase(hybrid(), "truncated");
     for (const char* f : kFiles) {
         const fs::path file = polyMesh(d) / f;
-        const std::string full = readText(file);
+        const std::string full = test::readFile(file);
         const std::size_t b = bodyStart(full), open = full.find('(', b);
         std::vector<std::size_t> cuts = {0, 10, full.find("format") + 3, b - 1, b, open - 1, open, open + 1,
                                          full.size() / 3, full.size() / 2, 2 * full.size() / 3, full.size() - 3, full.size() - 2};
@@ -379,7 +375,7 @@ TEST(FoamReader, InvalidMeshesAreInputErrors)
     const fs::path dir = polyMesh(d);
     auto withEdit = [&](const char* f, const std::function<std::string(std::string)>& edit, const fs::path& named, const std::string& what) {
         const fs::path file = dir / f;
-        const std::string full = readText(file);
+        const std::string full = test::readFile(file);
         writeText(file, edit(full));
         SCOPED_TRACE(what);
         expectInputError([&] { readFoamCase(d.string()); }, named, what);
@@ -409,7 +405,7 @@ TEST(FoamReader, InvalidMeshesAreInputErrors)
     }, dir / "owner", "owners for");
     withEdit("neighbour", [&](std::string s) { // more neighbours than faces
         const std::size_t faces = [&] {
-            const std::string t = readText(dir / "faces");
+            const std::string t = test::readFile(dir / "faces");
             const std::size_t b = bodyStart(t);
             return std::stoull(t.substr(b, t.find('(', b) - b));
         }();

@@ -6,6 +6,7 @@
 #include "io/MeshIO.h"
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
+#include "mesh_io/ReadFile.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,6 @@
 #include <iostream>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,13 +23,6 @@ using namespace eiko;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A whole (small) test file as a string.
-std::string readWholeFile(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 fs::path tmpDir()
 {
@@ -88,7 +81,7 @@ void expectSameMesh(const HybridMesh& a, const HybridMesh& b, bool regions)
 
 std::vector<std::string> foamTokens(const fs::path& file)
 {
-    std::string s = readWholeFile(file.string());
+    std::string s = test::readFile(file);
     const auto body = s.find("}\n", s.find("FoamFile"));
     s = s.substr(body + 2);
     for (auto& c : s)
@@ -189,7 +182,7 @@ TEST(MeshIO, FoamPolyMeshOrderingRules)
         prevO = o, prevN = n;
     }
     // boundary file: patches contiguous, covering [ni, nf)
-    const std::string text = readWholeFile((pm / "boundary").string());
+    const std::string text = test::readFile(pm / "boundary");
     EXPECT_NE(text.find("farfield"), std::string::npos);
     EXPECT_NE(text.find("type            patch;"), std::string::npos);
     EXPECT_NE(text.find("type            wall;"), std::string::npos);
@@ -232,7 +225,7 @@ TEST(MeshIO, ReadErrorsAreInputErrors)
     for (const char* ext : {"msh", "vtu", "su2"}) {
         const fs::path src = d / (std::string("src.") + ext);
         writeMesh(hybrid(), src.string());
-        const std::string full = readWholeFile(src.string());
+        const std::string full = test::readFile(src);
         for (double cut : {0.1, 0.5, 0.93}) {
             const fs::path t = d / (std::string("trunc.") + ext);
             std::ofstream(t) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
@@ -248,7 +241,7 @@ TEST(MeshIO, MalformedVtuIsAnInputError)
     const fs::path d = tmpDir();
     const fs::path src = d / "good.vtu";
     writeMesh(hybrid(), src.string(), "vtu-ascii");
-    const std::string good = readWholeFile(src.string());
+    const std::string good = test::readFile(src);
     auto replaced = [&](const std::string& what, const std::string& with) {
         std::string t = good;
         const std::size_t at = t.find(what);
@@ -292,7 +285,7 @@ TEST(MeshIO, MalformedRawVtuIsAnInputError)
     const fs::path d = tmpDir();
     const fs::path src = d / "raw.vtu";
     writeMesh(hybrid(), src.string());
-    const std::string good = readWholeFile(src.string());
+    const std::string good = test::readFile(src);
     ASSERT_NE(good.find("<AppendedData encoding=\"raw\">"), std::string::npos);
     auto replaced = [&](const std::string& what, const std::string& with) {
         std::string t = good;
@@ -393,7 +386,7 @@ TEST(MeshIO, FoamReadBackIsTheSameMesh)
     fs::remove_all(d);
     writeMesh(hybrid(), d.string());
     const fs::path faces = d / "constant" / "polyMesh" / "faces";
-    const std::string full = readWholeFile(faces.string());
+    const std::string full = test::readFile(faces);
     std::ofstream(faces) << full.substr(0, full.size() / 2);
     EXPECT_THROW(readMesh(d.string()), InputError);
     std::string binary = full;
@@ -637,7 +630,7 @@ TEST(MeshIO, CgnsReadErrorsAreInputErrors)
     // truncated copies of a real file
     const fs::path src = d / "src.cgns";
     writeMesh(hybrid(), src.string());
-    const std::string full = readWholeFile(src.string());
+    const std::string full = test::readFile(src);
     for (double cut : {0.02, 0.1, 0.5, 0.93}) {
         const fs::path t = d / "trunc.cgns";
         std::ofstream(t, std::ios::binary) << full.substr(0, static_cast<std::size_t>(cut * full.size()));
