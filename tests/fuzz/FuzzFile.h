@@ -16,6 +16,27 @@
 
 namespace eiko::fuzz {
 
+/// Runs f(); eiko::InputError is expected for malformed input, any other exception aborts naming `what`.
+template <class F>
+void onlyInputErrors(const std::string& what, F&& f)
+{
+    try {
+        f();
+    } catch (const eiko::InputError&) {
+        // expected for malformed input
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "unexpected exception for %s: %s\n", what.c_str(), e.what());
+        std::abort();
+    }
+}
+
+/// Writes the bytes to `path` (replacing it).
+inline void writeBytes(const std::string& path, const std::uint8_t* data, std::size_t size)
+{
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+}
+
 template <class Read>
 void readUnderEachExtension(const std::uint8_t* data, std::size_t size, const char* name,
                             std::initializer_list<const char*> extensions, Read&& read)
@@ -23,18 +44,8 @@ void readUnderEachExtension(const std::uint8_t* data, std::size_t size, const ch
     const std::string base = std::string("/tmp/") + name + "_" + std::to_string(::getpid());
     for (const char* ext : extensions) {
         const std::string path = base + ext;
-        {
-            std::ofstream out(path, std::ios::binary | std::ios::trunc);
-            out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-        }
-        try {
-            read(path);
-        } catch (const eiko::InputError&) {
-            // expected for malformed input
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "unexpected exception for %s: %s\n", ext, e.what());
-            std::abort();
-        }
+        writeBytes(path, data, size);
+        onlyInputErrors(ext, [&] { read(path); });
         std::remove(path.c_str());
     }
 }

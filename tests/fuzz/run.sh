@@ -1,6 +1,6 @@
 #!/bin/sh
 # SPDX-License-Identifier: AGPL-3.0-or-later
-# Build the libFuzzer targets for the surface readers and the volume mesh readers (clang, ASan + UBSan)
+# Build the libFuzzer targets for the surface readers and the volume mesh readers (VTU, MSH, SU2, OpenFOAM) (clang, ASan + UBSan)
 # and run each for SECONDS (default 60) on a seed corpus of tiny valid files. Fails on any crash, leak
 # or sanitizer report.
 # Usage: tests/fuzz/run.sh [SECONDS]      (BUILD=dir to choose the build directory)
@@ -41,6 +41,10 @@ if [ -x "$CORE_FILL" ]; then
         ext=$fmt; [ $fmt = vtu-ascii ] && ext=vtu; [ $fmt = msh2 ] && ext=msh
         "$CORE_FILL" "$BUILD/seed_tet.off" "$MCORPUS/tet_$fmt.$ext" --format $fmt >/dev/null 2>&1 || true
     done
+    # the OpenFOAM reader's five files, each a seed (the target puts the bytes in place of one of them)
+    if "$CORE_FILL" "$BUILD/seed_tet.off" "$BUILD/seed_case" --format foam >/dev/null 2>&1; then
+        for f in points faces owner neighbour boundary; do cp "$BUILD/seed_case/constant/polyMesh/$f" "$MCORPUS/foam_$f"; done
+    fi
 fi
 
 fuzz() { # target corpus
