@@ -3,11 +3,14 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "field/NarrowBand.h"
 #include "field/SparseFastSweeping.h"
+#include "surface/SurfaceCheck.h"
 
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/Prune.h>
+#include <openvdb/tools/SignedFloodFill.h>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -40,6 +43,27 @@ void exactBandWidths(const FieldOptions& o, float& exterior, float& interior)
     interior = o.side == Side::Out ? 3.0f : w;
 }
 
+namespace {
+
+/// meshToVolume on the faces with depth[f] == level (all faces when depth is empty).
+openvdb::FloatGrid::Ptr bandOfFaces(const std::vector<openvdb::Vec3s>& pts, const Surface& surface,
+                                    const std::vector<int>& depth, int level, float exteriorWidth, float interiorWidth)
+{
+    std::vector<openvdb::Vec4I> polys;
+    polys.reserve(depth.empty() ? surface.faces.size() : std::size_t(std::count(depth.begin(), depth.end(), level)));
+    for (std::size_t f = 0; f < surface.faces.size(); ++f) {
+        if (!depth.empty() && depth[f] != level) continue;
+        const auto& F = surface.faces[f];
+        polys.emplace_back(openvdb::Index32(F[0]), openvdb::Index32(F[1]), openvdb::Index32(F[2]),
+                           Surface::isQuad(F) ? openvdb::Index32(F[3]) : openvdb::util::INVALID_IDX);
+    }
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> mesh(pts, polys);
+    auto xform = openvdb::math::Transform::createLinearTransform(1.0);
+    return openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *xform, exteriorWidth, interiorWidth);
+}
+
+} // namespace
+
 openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float exteriorWidth,
                                     float interiorWidth)
 {
@@ -57,15 +81,43 @@ openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float 
                                         " voxels from the origin: voxel size too small for this model");
         pts[i] = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
     }
-    std::vector<openvdb::Vec4I> polys(surface.faces.size());
-    for (std::size_t f = 0; f < polys.size(); ++f) {
-        const auto& F = surface.faces[f];
-        polys[f] = openvdb::Vec4I(openvdb::Index32(F[0]), openvdb::Index32(F[1]), openvdb::Index32(F[2]),
-                                  Surface::isQuad(F) ? openvdb::Index32(F[3]) : openvdb::util::INVALID_IDX);
+    const std::vector<int> depth = faceNestingDepth(surface);
+    const int levels = 1 + (depth.empty() ? 0 : *std::max_element(depth.begin(), depth.end()));
+    if (levels == 1) {
+        auto grid = bandOfFaces(pts, surface, {}, 0, exteriorWidth, interiorWidth);
+        grid->setGridClass(openvdb::GRID_LEVEL_SET);
+        return grid;
     }
-    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> mesh(pts, polys);
-    auto xform = openvdb::math::Transform::createLinearTransform(1.0);
-    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *xform, exteriorWidth, interiorWidth);
+    // Nested shells (a cavity in a body, a body in a cavity): meshToVolume's sign is topological (flood
+    // fill from outside the mesh), so it takes a shell inside another for a self-intersection and removes
+    // its band: the field would not see a cavity at all. One band per nesting depth instead (the shells of
+    // one depth are disjoint and not nested), combined voxel by voxel: |φ| the least of the depths', φ < 0
+    // where an odd number of shells enclose the voxel (inside the body, outside its cavities, ...).
+    const float w = std::max(exteriorWidth, interiorWidth); // a depth's inside is the domain's outside at odd depths
+    std::vector<openvdb::FloatGrid::Ptr> band(static_cast<std::size_t>(levels));
+    for (int l = 0; l < levels; ++l) band[l] = bandOfFaces(pts, surface, depth, l, w, w);
+    openvdb::FloatGrid::Ptr grid = band[0]->deepCopy();
+    for (int l = 1; l < levels; ++l) grid->tree().topologyUnion(band[l]->tree());
+    std::vector<FloatLeaf*> leaves;
+    grid->tree().getNodes(leaves);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<openvdb::FloatGrid::ConstAccessor> acc;
+        for (const auto& b : band) acc.push_back(b->getConstAccessor());
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+            for (auto it = leaves[i]->beginValueOn(); it; ++it) {
+                const openvdb::Coord c = it.getCoord();
+                int enclosing = 0;
+                float d = std::numeric_limits<float>::max();
+                for (auto& a : acc) { // off the band a depth's value is ± its width, with its flood-filled sign
+                    const float v = a.getValue(c);
+                    enclosing += v < 0.0f;
+                    d = std::min(d, std::fabs(v));
+                }
+                it.setValue(enclosing % 2 ? -d : d);
+            }
+    });
+    grid->tree().root().setBackground(w, /*updateChildNodes=*/false);
+    openvdb::tools::signedFloodFillWithValues(grid->tree(), w, -w);
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     return grid;
 }

@@ -547,6 +547,8 @@ std::vector<int> marchAll(Work& W, const std::vector<int>& which, bool detect)
                 const double lim = (bandExit ? 0.95 : W.opt.gapFraction) * sStop / W.T;
                 W.alpha[w] = std::max(std::min(W.alpha[w], lim), W.opt.minThicknessRatio);
                 if (bandExit) ++exits;
+                if (bandExit && std::getenv("EIKO_LAYERS_DEBUG"))
+                    logInfo("band exit at s " + std::to_string(sStop) + " from " + formatPoint(W.guide[w].x0));
             }
             failed[i] = 1;
             return;

@@ -22,6 +22,7 @@ namespace eiko {
 namespace {
 
 constexpr std::size_t kMaxWhere = 5; // locations quoted per problem
+constexpr std::size_t kMaxNestedShells = 64; // more shells: all taken as separate bodies (nesting is O(shells²))
 constexpr double kPi = 3.14159265358979323846;
 
 /// One directed edge of a face: from -> to, with its undirected key (lo, hi).
@@ -102,7 +103,7 @@ std::vector<double> shellVolumes(const Surface& s, const Topology& t)
 }
 
 /// Generalised winding number of point x with respect to the faces of shell `shell`.
-double windingNumber(const Surface& s, const Topology& t, std::int32_t shell, const Vec3& x)
+double windingNumber(const Surface& s, const std::vector<std::int32_t>& shellOf, std::int32_t shell, const Vec3& x)
 {
     double omega = 0;
     auto tri = [&](const Vec3& pa, const Vec3& pb, const Vec3& pc) {
@@ -113,7 +114,7 @@ double windingNumber(const Surface& s, const Topology& t, std::int32_t shell, co
         omega += 2.0 * std::atan2(num, den);
     };
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
-        if (t.shellOf[f] != shell) continue;
+        if (shellOf[f] != shell) continue;
         const auto& q = s.faces[f];
         tri(s.points[q[0]], s.points[q[1]], s.points[q[2]]);
         if (Surface::isQuad(q)) tri(s.points[q[0]], s.points[q[2]], s.points[q[3]]);
@@ -123,15 +124,15 @@ double windingNumber(const Surface& s, const Topology& t, std::int32_t shell, co
 
 /// For each shell, how many other shells enclose it (0 = outermost). Outward orientation means a
 /// positive volume at even depth (a body) and negative at odd depth (a cavity inside a body).
-std::vector<int> nestingDepth(const Surface& s, const Topology& t)
+std::vector<int> nestingDepth(const Surface& s, const std::vector<std::int32_t>& shellOf, std::size_t shells)
 {
-    std::vector<int> depth(t.shells, 0);
-    if (t.shells < 2 || t.shells > 64) return depth; // beyond that: treat all shells as separate bodies
-    std::vector<Vec3> lo(t.shells, Vec3::Constant(1e300)), hi(t.shells, Vec3::Constant(-1e300));
-    std::vector<Vec3> sample(t.shells);
-    std::vector<char> haveSample(t.shells, 0);
+    std::vector<int> depth(shells, 0);
+    if (shells < 2 || shells > kMaxNestedShells) return depth; // beyond that: treat all shells as separate bodies
+    std::vector<Vec3> lo(shells, Vec3::Constant(1e300)), hi(shells, Vec3::Constant(-1e300));
+    std::vector<Vec3> sample(shells);
+    std::vector<char> haveSample(shells, 0);
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
-        const std::int32_t sh = t.shellOf[f];
+        const std::int32_t sh = shellOf[f];
         const auto& q = s.faces[f];
         for (int k = 0; k < Surface::arity(q); ++k) {
             lo[sh] = lo[sh].cwiseMin(s.points[q[k]]);
@@ -142,12 +143,12 @@ std::vector<int> nestingDepth(const Surface& s, const Topology& t)
             haveSample[sh] = 1;
         }
     }
-    for (std::size_t i = 0; i < t.shells; ++i)
-        for (std::size_t j = 0; j < t.shells; ++j) {
+    for (std::size_t i = 0; i < shells; ++i)
+        for (std::size_t j = 0; j < shells; ++j) {
             if (i == j) continue;
             const Vec3& x = sample[i];
             if ((x.array() < lo[j].array()).any() || (x.array() > hi[j].array()).any()) continue;
-            if (std::fabs(windingNumber(s, t, static_cast<std::int32_t>(j), x)) > 0.5) ++depth[i];
+            if (std::fabs(windingNumber(s, shellOf, static_cast<std::int32_t>(j), x)) > 0.5) ++depth[i];
         }
     return depth;
 }
@@ -478,7 +479,7 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
     // Outward: each closed shell's volume sign must match its nesting (body or cavity).
     if (r.oriented) {
         const std::vector<double> vol = shellVolumes(s, t);
-        const std::vector<int> depth = nestingDepth(s, t);
+        const std::vector<int> depth = nestingDepth(s, t.shellOf, t.shells);
         // Only closed shells enclose a volume whose sign means anything.
         std::vector<char> shellOpen(t.shells, 0);
         for (std::size_t g = 0; g + 1 < t.groups.size(); ++g)
@@ -613,7 +614,7 @@ std::size_t fixOrientation(Surface& s)
     // Then each shell outward: positive volume for bodies, negative for cavities.
     const Topology t2 = buildTopology(s);
     const std::vector<double> vol = shellVolumes(s, t2);
-    const std::vector<int> depth = nestingDepth(s, t2);
+    const std::vector<int> depth = nestingDepth(s, t2.shellOf, t2.shells);
     std::vector<char> shellOpen(t2.shells, 0); // open shells have no inside: left as they are
     for (std::size_t g = 0; g + 1 < t2.groups.size(); ++g)
         if (t2.groups[g + 1] - t2.groups[g] == 1) shellOpen[t2.shellOf[t2.half[t2.groups[g]].face]] = 1;
@@ -626,6 +627,25 @@ std::size_t fixOrientation(Surface& s)
         }
     }
     return static_cast<std::size_t>(std::count(flip.begin(), flip.end(), 1));
+}
+
+std::vector<int> faceNestingDepth(const Surface& s)
+{
+    // Shells by shared points (a closed manifold shell is one by edges and by points alike; no edge table)
+    UnionFind uf(s.points.size());
+    for (const auto& q : s.faces)
+        for (int k = 1; k < Surface::arity(q); ++k) uf.unite(q[0], q[k]);
+    std::vector<std::int32_t> id(s.points.size(), -1), shellOf(s.faces.size());
+    std::size_t shells = 0;
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        const std::int32_t r = uf.find(s.faces[f][0]);
+        if (id[r] < 0) id[r] = static_cast<std::int32_t>(shells++);
+        shellOf[f] = id[r];
+    }
+    const std::vector<int> depth = nestingDepth(s, shellOf, shells);
+    std::vector<int> out(s.faces.size());
+    for (std::size_t f = 0; f < s.faces.size(); ++f) out[f] = depth[shellOf[f]];
+    return out;
 }
 
 std::size_t splitPatchesByFeatureAngle(Surface& s, double degrees)

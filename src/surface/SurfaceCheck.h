@@ -56,6 +56,11 @@ SurfaceReport checkSurface(const Surface& surface, const CheckOptions& options =
 /// number of faces flipped. Throws InputError if the surface is not an orientable manifold.
 std::size_t fixOrientation(Surface& surface);
 
+/// Per face, how many other shells enclose its shell: 0 outermost, 1 a cavity in a body, 2 a body in a
+/// cavity, ... (shells by shared points, nesting by the generalised winding number of one point per shell;
+/// with more than 64 shells every shell counts as outermost, as for the orientation check).
+std::vector<int> faceNestingDepth(const Surface& surface);
+
 /// Split patches along feature edges (dihedral angle > degrees) into connected sub-patches, names
 /// "<patch>_<k>" (or "patch_<k>" when the file had none). Returns the new number of patches.
 std::size_t splitPatchesByFeatureAngle(Surface& surface, double degrees);

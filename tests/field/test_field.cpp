@@ -167,6 +167,47 @@ TEST(FieldAccuracy, Torus)
     }
 }
 
+// Nested shells, as a CAD solid with a cavity gives them: a ball R = 1 with a spherical cavity r = 0.5
+// (inward) holding a ball r = 0.2 (outward). meshToVolume alone takes a shell inside another for a
+// self-intersection and drops it (the field then saw no cavity: |φ − exact| ~ 10 voxels at it). Exact:
+// the distance to the nearest sphere, negative where an odd number of spheres enclose the point.
+TEST(FieldAccuracy, NestedShellsCavityAndBodyInIt)
+{
+    Surface s = icosphere(1.0, 5);
+    for (const auto& [r, inward] : {std::pair{0.5, true}, std::pair{0.2, false}}) {
+        Surface t = icosphere(r, 4);
+        const auto base = static_cast<std::int32_t>(s.points.size());
+        s.points.insert(s.points.end(), t.points.begin(), t.points.end());
+        for (auto F : t.faces) {
+            for (int k = 0; k < 3; ++k) F[k] += base;
+            if (inward) std::swap(F[1], F[2]);
+            s.faces.push_back(F);
+            s.facePatch.push_back(0);
+        }
+    }
+    const Exact exact = [](const Vec3& p) {
+        const double r = p.norm();
+        const double d = std::min({std::fabs(r - 1.0), std::fabs(r - 0.5), std::fabs(r - 0.2)});
+        return ((r < 1.0) + (r < 0.5) + (r < 0.2)) % 2 ? -d : d;
+    };
+    const double h = 0.025;
+    const DistanceField f = computeDistanceField(s, opts(h, 0.1, Side::Both));
+    const Errors e = voxelErrors(f, exact);
+    std::printf("nested spheres h=%.3f: voxels %zu, |phi-exact| max %.4f (out %.4f, in %.4f) mean %.4f voxels\n", h,
+                e.voxels, e.maxVox, e.maxOut, e.maxIn, e.meanVox);
+    EXPECT_LT(e.maxVox, 0.8);
+    EXPECT_LT(e.meanVox, 0.1);
+    for (const double r : {1.0, 0.5, 0.2}) { // each sphere is in the field: φ ≈ 0 on it, ∇φ radial, out of the domain
+        double phi;
+        Vec3 g;
+        const Vec3 p = Vec3(0.48, 0.6, 0.64).normalized() * r;
+        ASSERT_TRUE(f.trySample(p, phi, g)) << "r=" << r;
+        EXPECT_LT(std::fabs(phi), 0.5 * h) << "r=" << r;
+        const double sign = r == 0.5 ? -1.0 : 1.0; // outside the domain is +
+        EXPECT_GT(sign * g.normalized().dot(p.normalized()), 0.99) << "r=" << r;
+    }
+}
+
 // Box 2 × 1 × 0.5 with sharp convex edges and corners, outside band 0.4: the exact distance is
 // cylindrical/spherical around edges and corners, where first-order sweeping errs most.
 TEST(FieldAccuracy, BoxEdgesAndCorners)
