@@ -12,6 +12,7 @@
 #include "common/Error.h"
 #include "common/Log.h"
 #include "quality/CellGeometry.h"
+#include "surface/ClosestPoints.h"
 #include "surface/SelfIntersection.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -36,28 +37,8 @@ namespace {
 
 using Face = Surface::Face;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, §5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
-{
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double den = 1.0 / (va + vb + vc);
-    return a + ab * (vb * den) + ac * (vc * den);
-}
+/// Least distance between facing parts of the core surface, × their longest edge (aspect ratio ≲ 50).
+constexpr double kCoreClearance = 0.02;
 
 /// The surface's adjacency as the layers need it.
 struct Topology {
@@ -288,7 +269,7 @@ struct Work {
     int nLive = 0;
     int bandExits = 0, straightNodes = 0;
     // diagnostics of the last check (EIKO_LAYERS_DEBUG=1 logs them per round)
-    mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, midHits{0}, skewFaces{0};
+    mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, coreNear{0}, midHits{0}, skewFaces{0};
     mutable double worstSkew = 0;
     mutable Vec3 firstBadCell = Vec3::Zero();
 
@@ -822,7 +803,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
 {
     const Surface& s = W.s;
     bad.assign(W.nW, 0);
-    W.badCells = 0, W.badNoLayer = 0, W.coreHits = 0, W.midHits = 0;
+    W.badCells = 0, W.badNoLayer = 0, W.coreHits = 0, W.coreNear = 0, W.midHits = 0;
     std::atomic<std::size_t> nBad{0};
     std::atomic<long long> firstFace{-1};
     const double kq = W.opt.minCornerQuality;
@@ -915,7 +896,38 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
     };
     if (W.N > 0) {
         const CoreBuild cb = buildCore(W);
-        checkSurface(cb.core, cb.src, W.coreHits);
+        // Facing parts of the core surface closer than kCoreClearance x their longest edge (layer tops
+        // about to meet across a thin gap) leave only needles for the core between them (TetGen adds no
+        // point on them: aspect ratio ~ edge / gap): shrink the layers there too, down to where they end.
+        std::vector<double> clearance(cb.core.numFaces());
+        for (std::size_t f = 0; f < clearance.size(); ++f) {
+            const auto& q = cb.core.faces[f];
+            double longest = 0;
+            for (int k = 0; k < Surface::arity(q); ++k)
+                longest = std::max(longest, (cb.core.points[q[k]] - cb.core.points[q[(k + 1) % Surface::arity(q)]]).norm());
+            clearance[f] = kCoreClearance * longest;
+        }
+        const SelfIntersections si = findSelfIntersections(cb.core, {}, clearance);
+        W.coreHits += si.pairs.size();
+        for (const auto& [a, b] : si.pairs) {
+            markFace(std::size_t(cb.src[a]));
+            markFace(std::size_t(cb.src[b]));
+        }
+        for (const auto& [a, b] : si.near) {
+            bool marked = false; // only nodes that still have layers to give: a gap of the input itself is not ours
+            for (const std::int32_t g : {cb.src[a], cb.src[b]}) {
+                const Face& q = s.faces[std::size_t(g)];
+                for (int i = 0; i < Surface::arity(q); ++i) {
+                    const int w = W.topo.wallId[q[i]];
+                    if (w >= 0 && !W.collapsed[w] && W.alpha[w] > W.opt.minThicknessRatio * (1 + 1e-9)) bad[w] = 1, marked = true;
+                }
+            }
+            if (!marked) continue;
+            ++W.coreNear;
+            long long expected = -1;
+            firstFace.compare_exchange_strong(expected, (long long)cb.src[a]);
+            ++nBad;
+        }
     }
     if (midLayers && nBad == 0) {
         for (int k = 1; k < W.N; ++k) {
@@ -1217,7 +1229,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             for (double a : W.alpha) amin = std::min(amin, a), lim += a < 1;
             logInfo("layers round " + std::to_string(it) + ": bad cells " + std::to_string(W.badCells) +
                     " (first " + formatPoint(W.firstBadCell) + "), no-layer faces " + std::to_string(W.badNoLayer) +
-                    ", core intersections " + std::to_string(W.coreHits) + ", mid-layer intersections " +
+                    ", core intersections " + std::to_string(W.coreHits) + ", core near contacts " +
+                    std::to_string(W.coreNear) + ", mid-layer intersections " +
                     std::to_string(W.midHits) + ", skew faces " + std::to_string(W.skewFaces) + " (worst " +
                     std::to_string(W.worstSkew) + "); limited " + std::to_string(lim) + ", min ratio " +
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +

@@ -7,6 +7,7 @@
 #include "surface/SelfIntersection.h"
 
 #include "surface/AabbTree.h"
+#include "surface/ClosestPoints.h"
 #include "surface/Predicates.h"
 
 #include <tbb/combinable.h>
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 
 namespace eiko {
 namespace {
@@ -165,7 +167,7 @@ bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
     return trianglesIntersect({&p[t[0]], &p[t[1]], &p[t[2]]}, {&p[u[0]], &p[u[1]], &p[u[2]]}, t, u);
 }
 
-SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char>& skip)
+SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char>& skip, const std::vector<double>& clearance)
 {
     // Triangles: quads split along their 0-2 diagonal; each remembers its face.
     std::vector<Tri> tris;
@@ -187,8 +189,15 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
     std::vector<Box> boxes(tris.size());
     for (std::size_t i = 0; i < tris.size(); ++i) {
         const Vec3 &a = s.points[tris[i][0]], &b = s.points[tris[i][1]], &c = s.points[tris[i][2]];
-        boxes[i].lo = a.cwiseMin(b).cwiseMin(c);
-        boxes[i].hi = a.cwiseMax(b).cwiseMax(c);
+        const double grow = clearance.empty() ? 0.0 : clearance[triFace[i]]; // the boxes of a near pair overlap
+        boxes[i].lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(grow);
+        boxes[i].hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(grow);
+    }
+    std::vector<Vec3> unitNormal;
+    if (!clearance.empty()) {
+        unitNormal.resize(tris.size());
+        for (std::size_t i = 0; i < tris.size(); ++i)
+            unitNormal[i] = (s.points[tris[i][1]] - s.points[tris[i][0]]).cross(s.points[tris[i][2]] - s.points[tris[i][0]]).normalized();
     }
     const Tree tree(std::move(boxes));
 
@@ -196,9 +205,10 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
     leafPairs(tree, 0, 0, leaves);
 
     using PairList = std::vector<std::pair<std::int32_t, std::int32_t>>;
-    tbb::combinable<PairList> found;
+    tbb::combinable<PairList> found, nearFound;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
         PairList& local = found.local();
+        PairList& nearLocal = nearFound.local();
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
             const Node& na = tree.nodes[leaves[k].first];
             const Node& nb = tree.nodes[leaves[k].second];
@@ -209,15 +219,34 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
                     const std::int32_t tj = tree.order[j];
                     const std::int32_t fi = triFace[ti], fj = triFace[tj];
                     if (fi == fj || !tree.box(ti).overlaps(tree.box(tj))) continue;
-                    if (trianglesIntersect(s.points, tris[ti], tris[tj]))
+                    if (trianglesIntersect(s.points, tris[ti], tris[tj])) {
                         local.emplace_back(std::min(fi, fj), std::max(fi, fj));
+                        continue;
+                    }
+                    if (clearance.empty() || unitNormal[ti].dot(unitNormal[tj]) > -0.5) continue;
+                    const Tri &t = tris[ti], &u = tris[tj];
+                    bool sharesPoint = false;
+                    for (int a = 0; a < 3; ++a)
+                        for (int b = 0; b < 3; ++b) sharesPoint = sharesPoint || t[a] == u[b];
+                    if (sharesPoint) continue;
+                    const Vec3 tp[3] = {s.points[t[0]], s.points[t[1]], s.points[t[2]]};
+                    const Vec3 up[3] = {s.points[u[0]], s.points[u[1]], s.points[u[2]]};
+                    if (triangleDistance(tp, up) < std::max(clearance[fi], clearance[fj]))
+                        nearLocal.emplace_back(std::min(fi, fj), std::max(fi, fj));
                 }
             }
         }
     });
     found.combine_each([&](const PairList& l) { result.pairs.insert(result.pairs.end(), l.begin(), l.end()); });
-    std::sort(result.pairs.begin(), result.pairs.end());
-    result.pairs.erase(std::unique(result.pairs.begin(), result.pairs.end()), result.pairs.end());
+    nearFound.combine_each([&](const PairList& l) { result.near.insert(result.near.end(), l.begin(), l.end()); });
+    for (auto* v : {&result.pairs, &result.near}) {
+        std::sort(v->begin(), v->end());
+        v->erase(std::unique(v->begin(), v->end()), v->end());
+    }
+    // a face pair that intersects somewhere is not also "near"
+    PairList near;
+    std::set_difference(result.near.begin(), result.near.end(), result.pairs.begin(), result.pairs.end(), std::back_inserter(near));
+    result.near.swap(near);
     return result;
 }
 

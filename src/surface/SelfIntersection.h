@@ -17,11 +17,16 @@ struct SelfIntersections {
     /// Face pairs (f < g) whose closed faces intersect other than in their shared vertices/edge,
     /// sorted. Quads are tested as their two triangles (0,1,2) and (0,2,3).
     std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    /// With clearances: face pairs (f < g, sorted) that do not intersect and share no point, face each other
+    /// (triangle normals more than 120° apart) and are closer than max(clearance[f], clearance[g]).
+    std::vector<std::pair<std::int32_t, std::int32_t>> near;
 };
 
-/// Finds all intersecting face pairs. Faces flagged in `skip` (e.g. degenerate ones, which are
+/// Finds all intersecting face pairs, and with `clearance` (one distance per face) the facing pairs closer
+/// than it (two walls' layer tops about to meet across a thin gap: the core between them would be needles). Faces flagged in `skip` (e.g. degenerate ones, which are
 /// reported separately) are ignored; `skip` may be empty. Runs the pair tests in parallel (TBB).
-SelfIntersections findSelfIntersections(const Surface& surface, const std::vector<char>& skip = {});
+SelfIntersections findSelfIntersections(const Surface& surface, const std::vector<char>& skip = {},
+                                        const std::vector<double>& clearance = {});
 
 /// Exact test: do closed triangles (a,b,c) and (d,e,f) of point indices into `p` intersect other
 /// than in the vertices they share by index? Both triangles must be non-degenerate.

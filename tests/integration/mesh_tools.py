@@ -405,6 +405,12 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
                 "BooleanDifference{ Volume{1}; Delete; }{ Volume{2}; Delete; }\n", 0.12, []),  # a cavity
     "spheres": ("Sphere(1) = {0,0,0, 0.5};\nSphere(2) = {1.02,0,0, 0.5};\n", 0.08,
                 ["--farfield", "box"]),  # two bodies across a gap of 2 % of their radius
+    # a cylindrical cavity 0.0095 under the top face (under a voxel, about the layers' total thickness):
+    # the layer tops across the gap must keep room for the core (benchmarks/cad_sweep.py, seed 1, s09)
+    "roof": ("Box(1) = {-1,-0.6,-0.5, 2,1.2,1};\nCylinder(10) = {0.383503,0.0775777,0.128883, 0,0,0.361641, 0.0804946};\n"
+             "BooleanDifference{ Volume{1}; Delete; }{ Volume{10}; Delete; }\n"
+             "Cylinder(11) = {-0.731354,-0.0685957,-0.248019, 0.154545,0.10303,0.515151, 0.144295};\n"
+             "BooleanUnion{ Volume{1}; Delete; }{ Volume{11}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n", 0.15, []),
 }
 
 

@@ -208,6 +208,43 @@ TEST(SurfaceCheck, OverlappingBoxesSelfIntersect)
     EXPECT_EQ(checkSurface(s, CheckOptions{false, 30}).selfIntersections, 0u);
 }
 
+// Near contacts (the layers' core clearance): a slab g thick has its top and bottom facing each other g
+// apart; they are "near" under a clearance above g, not below it; faces sharing a point never are.
+TEST(SurfaceCheck, NearContactsAreFacingPairsCloserThanTheClearance)
+{
+    const double g = 0.01;
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, g));
+    auto facing = [&](const std::pair<std::int32_t, std::int32_t>& p) {
+        const Vec3 a = s.faceAreaVector(std::size_t(p.first)).normalized(), b = s.faceAreaVector(std::size_t(p.second)).normalized();
+        return a.dot(b) < -0.99 && std::fabs(a.z()) > 0.99;
+    };
+    const SelfIntersections wide = findSelfIntersections(s, {}, std::vector<double>(s.numFaces(), 2 * g));
+    EXPECT_TRUE(wide.pairs.empty());
+    EXPECT_FALSE(wide.near.empty());
+    for (const auto& p : wide.near) EXPECT_TRUE(facing(p)) << p.first << " " << p.second;
+    EXPECT_TRUE(findSelfIntersections(s, {}, std::vector<double>(s.numFaces(), 0.5 * g)).near.empty());
+    EXPECT_TRUE(findSelfIntersections(s).near.empty()); // no clearance, no near pairs
+}
+
+// Nesting depth per face: a body (0), a cavity in it (1), a body in the cavity (2), a body beside (0).
+TEST(SurfaceCheck, FaceNestingDepth)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(4, 4, 4));
+    const std::size_t cavity = s.numFaces();
+    addBox(s, Vec3(1, 1, 1), Vec3(3, 3, 3));
+    for (std::size_t f = cavity; f < s.numFaces(); ++f) std::swap(s.faces[f][1], s.faces[f][2]);
+    const std::size_t inner = s.numFaces();
+    addBox(s, Vec3(1.5, 1.5, 1.5), Vec3(2.5, 2.5, 2.5));
+    const std::size_t beside = s.numFaces();
+    addBox(s, Vec3(5, 0, 0), Vec3(6, 1, 1));
+    const std::vector<int> d = faceNestingDepth(s);
+    ASSERT_EQ(d.size(), s.numFaces());
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        EXPECT_EQ(d[f], f < cavity ? 0 : f < inner ? 1 : f < beside ? 2 : 0) << f;
+}
+
 TEST(SurfaceCheck, CornerPushedThroughTheOppositeFaceSelfIntersects)
 {
     Surface s = box();
