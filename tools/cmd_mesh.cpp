@@ -115,6 +115,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
+    if (repair) repair->remeshed = srep.remeshed; // known before a later stage can fail
     if (!a.writeSurfaceTo.empty()) {
         writeSurface(surface, a.writeSurfaceTo);
         logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
@@ -155,16 +156,31 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     lo.thickness = a.thickness;
     lo.firstHeight = a.firstHeight;
     if (lo.firstHeight <= 0 && lo.thickness <= 0) {
-        // Without a first height from y+, take 5e-4 of the diagonal, but no thinner than 1/500 of the
-        // longest surface edge: OpenFOAM's checkMesh fails cells whose aspect ratio (~ edge / 2 h) > 1000.
+        // Without a first height from y+, take 5e-4 of the walls' diagonal, but no thinner than 1/500 of
+        // their longest edge: OpenFOAM's checkMesh fails cells whose aspect ratio (~ edge / 2 h) > 1000. The
+        // walls are the faces that get layers (a wing's, not the wind tunnel's around it, if that has none).
+        std::vector<char> layered(surface.patchNames.size() + 1, 1);
+        for (std::size_t p = 0; p < surface.patchNames.size(); ++p)
+            layered[p] = std::find(a.noLayers.begin(), a.noLayers.end(), surface.patchNames[p]) == a.noLayers.end();
+        auto onWall = [&](std::size_t f) {
+            const std::size_t p = f < surface.facePatch.size() ? static_cast<std::size_t>(surface.facePatch[f]) : 0;
+            return p >= layered.size() || layered[p];
+        };
+        bool anyWall = false;
+        for (std::size_t f = 0; f < surface.numFaces() && !anyWall; ++f) anyWall = onWall(f);
         double longest = 0;
+        Vec3 lo3 = Vec3::Constant(std::numeric_limits<double>::infinity()), hi3 = -lo3;
         for (std::size_t f = 0; f < surface.numFaces(); ++f) {
+            if (anyWall && !onWall(f)) continue;
             const Surface::Face& q = surface.faces[f];
             const int n = Surface::arity(q);
-            for (int i = 0; i < n; ++i)
+            for (int i = 0; i < n; ++i) {
                 longest = std::max(longest, (surface.points[q[i]] - surface.points[q[(i + 1) % n]]).norm());
+                lo3 = lo3.cwiseMin(surface.points[q[i]]), hi3 = hi3.cwiseMax(surface.points[q[i]]);
+            }
         }
-        lo.firstHeight = std::max(5e-4 * diag, longest / 500);
+        const double wallDiag = surface.numFaces() ? (hi3 - lo3).norm() : diag;
+        lo.firstHeight = std::max(5e-4 * wallDiag, longest / 500);
     }
     lo.side = side;
     lo.noLayers = a.noLayers;
@@ -387,7 +403,23 @@ int runMesh(const MeshArgs& a)
     const Stopwatch total;
     if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total);
     RepairHint hint;
-    int rc = runMeshOnce(a, &hint, total);
+    int rc = 0;
+    try {
+        rc = runMeshOnce(a, &hint, total);
+    } catch (const MeshingError& e) {
+        // The layers or the core failed on the surface as it is (TetGen rejecting a PLC of needle-thin
+        // triangles, say): the remeshed surface is one more chance before the error stands.
+        if (hint.remeshed) throw;
+        logWarning(std::string(e.what()) + ": meshing again from the surface remeshed (--remesh auto; --remesh off "
+                   "keeps the surface as it is)");
+        MeshArgs b = a;
+        b.remesh = "auto";
+        try {
+            return runMeshOnce(b, nullptr, total);
+        } catch (const std::runtime_error& again) {
+            throw MeshingError(std::string(e.what()) + "; and from the surface remeshed: " + again.what());
+        }
+    }
     if (rc != kRepairAndRetry) return rc;
     // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
     // then the surface as it was is meshed again and written, needles and all.
@@ -434,7 +466,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--first-height", a->firstHeight,
-                    "first layer height h1 (default: 5e-4 x bounding-box diagonal, at least 1/500 of the longest surface edge)")
+                    "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, at least 1/500 of their longest edge)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
         ->check(CLI::Range(0.5, 10.0))

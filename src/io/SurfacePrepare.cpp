@@ -66,7 +66,8 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
             logWarning(m.str());
         } else {
             remeshed = true;
-            m << path << ": --remesh " << r.targetLength << ": " << r.facesBefore << " -> " << r.facesAfter
+            m << path << ": --remesh " << (r.perShell ? "auto per shell, shortest " : "") << r.targetLength << ": "
+              << r.facesBefore << " -> " << r.facesAfter
               << " faces (" << r.featureEdges << " feature edges and " << r.corners
               << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
               << ", the two surfaces' points within " << r.maxDistance << " of the other (farthest at "

@@ -914,7 +914,11 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             markFace(std::size_t(cb.src[b]));
         }
         for (const auto& [a, b] : si.near) {
-            bool marked = false; // only nodes that still have layers to give: a gap of the input itself is not ours
+            // Only where the layers closed the gap: the walls under the two faces at least twice as far apart
+            // as the tops (not a narrow place of the surface itself, a bevel strip, a step).
+            const double top = faceDistance(cb.core, std::size_t(a), std::size_t(b));
+            if (!(faceDistance(s, std::size_t(cb.src[a]), std::size_t(cb.src[b])) > 2 * top)) continue;
+            bool marked = false; // only nodes that still have layers to give
             for (const std::int32_t g : {cb.src[a], cb.src[b]}) {
                 const Face& q = s.faces[std::size_t(g)];
                 for (int i = 0; i < Surface::arity(q); ++i) {

@@ -71,4 +71,23 @@ inline double triangleDistance(const Vec3* t, const Vec3* u)
     return std::sqrt(d2);
 }
 
+/// Distance between faces f and g of a surface (quads as their triangles (0,1,2) and (0,2,3)); for faces
+/// that intersect, an upper bound.
+inline double faceDistance(const Surface& s, std::size_t f, std::size_t g)
+{
+    auto halves = [&](std::size_t h, Vec3 (&t)[2][3]) {
+        const Surface::Face& q = s.faces[h];
+        t[0][0] = s.points[q[0]], t[0][1] = s.points[q[1]], t[0][2] = s.points[q[2]];
+        if (!Surface::isQuad(q)) return 1;
+        t[1][0] = s.points[q[0]], t[1][1] = s.points[q[2]], t[1][2] = s.points[q[3]];
+        return 2;
+    };
+    Vec3 a[2][3], b[2][3];
+    const int na = halves(f, a), nb = halves(g, b);
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < na; ++i)
+        for (int j = 0; j < nb; ++j) d = std::min(d, triangleDistance(a[i], b[j]));
+    return d;
+}
+
 } // namespace eiko

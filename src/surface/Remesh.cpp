@@ -1,6 +1,7 @@
 // eikomesh — isotropic remeshing through CGAL (see Remesh.h).
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Remesh.h"
+#include "surface/SurfaceCheck.h"
 
 #include "surface/SelfIntersection.h"
 
@@ -193,6 +194,54 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
     return rep;
 }
 
+/// With the automatic length, each shell at its own (about as many faces per shell): one length for a small
+/// body in a large wind tunnel would leave the body a few hundred faces. `scale` multiplies the lengths.
+RemeshReport remeshShells(Surface& s, const std::vector<std::int32_t>& shellOf, std::size_t shells,
+                          const RemeshOptions& options, double scale)
+{
+    std::vector<Surface> part(shells);
+    std::vector<std::int32_t> local(s.numPoints(), -1);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        Surface& p = part[static_cast<std::size_t>(shellOf[f])];
+        Surface::Face F = s.faces[f];
+        for (int k = 0; k < Surface::arity(F); ++k) {
+            std::int32_t& id = local[static_cast<std::size_t>(F[k])];
+            if (id < 0) id = static_cast<std::int32_t>(p.points.size()), p.points.push_back(s.points[F[k]]);
+            F[k] = id;
+        }
+        p.faces.push_back(F);
+        if (s.facePatch.size() == s.numFaces()) p.facePatch.push_back(s.facePatch[f]);
+    }
+    RemeshReport rep;
+    rep.targetLength = std::numeric_limits<double>::infinity();
+    Surface out;
+    out.source = s.source;
+    out.patchNames = s.patchNames;
+    for (Surface& p : part) {
+        p.source = s.source;
+        p.patchNames = s.patchNames;
+        RemeshOptions o = options;
+        o.targetLength = scale * autoRemeshLength(p);
+        const RemeshReport r = remeshOnce(p, o);
+        rep.facesBefore += r.facesBefore, rep.facesAfter += r.facesAfter;
+        rep.featureEdges += r.featureEdges, rep.corners += r.corners;
+        rep.targetLength = std::min(rep.targetLength, r.targetLength);
+        rep.worstAspectBefore = std::max(rep.worstAspectBefore, r.worstAspectBefore);
+        rep.worstAspectAfter = std::max(rep.worstAspectAfter, r.worstAspectAfter);
+        if (r.maxDistance > rep.maxDistance) rep.maxDistance = r.maxDistance, rep.maxDistanceAt = r.maxDistanceAt;
+        const auto base = static_cast<std::int32_t>(out.points.size());
+        out.points.insert(out.points.end(), p.points.begin(), p.points.end());
+        for (Surface::Face F : p.faces) {
+            for (int k = 0; k < Surface::arity(F); ++k) F[k] += base;
+            out.faces.push_back(F);
+        }
+        out.facePatch.insert(out.facePatch.end(), p.facePatch.begin(), p.facePatch.end());
+    }
+    rep.perShell = true;
+    s = std::move(out);
+    return rep;
+}
+
 } // namespace
 
 RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
@@ -201,11 +250,14 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     // walls a coarse target can fold the surface through itself: then finer, and else the input as it was.
     const bool cleanBefore = findSelfIntersections(s).pairs.empty();
     RemeshOptions o = options;
+    std::size_t shells = 1;
+    const std::vector<std::int32_t> shellOf = o.targetLength > 0 ? std::vector<std::int32_t>() : faceShells(s, &shells);
     if (!(o.targetLength > 0)) o.targetLength = autoRemeshLength(s);
     RemeshReport rep;
-    for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5) {
+    double scale = 1;
+    for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5, scale *= 0.5) {
         Surface trial = s;
-        rep = remeshOnce(trial, o);
+        rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o);
         rep.attempts = attempt + 1;
         if (!cleanBefore || findSelfIntersections(trial).pairs.empty()) {
             s = std::move(trial);

@@ -32,7 +32,8 @@ struct RemeshOptions {
 struct RemeshReport {
     std::size_t facesBefore = 0, facesAfter = 0;
     std::size_t featureEdges = 0, corners = 0; ///< constrained edges and fixed points of the input
-    double targetLength = 0;   ///< the length used (halved after an attempt that self-intersected)
+    double targetLength = 0;   ///< the length used (halved after an attempt that self-intersected); per shell: the least
+    bool perShell = false;     ///< automatic length on a surface of several shells: each shell at its own
     int attempts = 0;
     bool kept = false;         ///< every attempt made a clean surface cut itself: the input is left as it was
     double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face
@@ -44,7 +45,8 @@ struct RemeshReport {
 /// about the same; at least diagonal / 1000.
 double autoRemeshLength(const Surface& surface);
 
-/// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first).
+/// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first); with
+/// the automatic length (targetLength 0) each shell at its own autoRemeshLength.
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
 /// never comes back cutting itself: such an attempt is redone at half the length, twice, and then the
 /// surface is left unchanged (`kept`). Throws InputError(surface.source)

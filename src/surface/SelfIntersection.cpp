@@ -176,6 +176,9 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
         if (!skip.empty() && skip[f]) continue;
         const Surface::Face& q = s.faces[f];
+        // a face with a repeated point (degenerate by index, reported by the checks) is no triangle to test
+        if (q[0] == q[1] || q[1] == q[2] || q[0] == q[2] || (Surface::isQuad(q) && (q[3] == q[0] || q[3] == q[1] || q[3] == q[2])))
+            continue;
         tris.push_back({q[0], q[1], q[2]});
         triFace.push_back(static_cast<std::int32_t>(f));
         if (Surface::isQuad(q)) {

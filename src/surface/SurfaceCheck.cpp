@@ -629,9 +629,9 @@ std::size_t fixOrientation(Surface& s)
     return static_cast<std::size_t>(std::count(flip.begin(), flip.end(), 1));
 }
 
-std::vector<int> faceNestingDepth(const Surface& s)
+std::vector<std::int32_t> faceShells(const Surface& s, std::size_t* count)
 {
-    // Shells by shared points (a closed manifold shell is one by edges and by points alike; no edge table)
+    // By shared points (a closed manifold shell is one by edges and by points alike; no edge table)
     UnionFind uf(s.points.size());
     for (const auto& q : s.faces)
         for (int k = 1; k < Surface::arity(q); ++k) uf.unite(q[0], q[k]);
@@ -642,6 +642,14 @@ std::vector<int> faceNestingDepth(const Surface& s)
         if (id[r] < 0) id[r] = static_cast<std::int32_t>(shells++);
         shellOf[f] = id[r];
     }
+    if (count) *count = shells;
+    return shellOf;
+}
+
+std::vector<int> faceNestingDepth(const Surface& s)
+{
+    std::size_t shells = 0;
+    const std::vector<std::int32_t> shellOf = faceShells(s, &shells);
     const std::vector<int> depth = nestingDepth(s, shellOf, shells);
     std::vector<int> out(s.faces.size());
     for (std::size_t f = 0; f < s.faces.size(); ++f) out[f] = depth[shellOf[f]];

@@ -56,6 +56,10 @@ SurfaceReport checkSurface(const Surface& surface, const CheckOptions& options =
 /// number of faces flipped. Throws InputError if the surface is not an orientable manifold.
 std::size_t fixOrientation(Surface& surface);
 
+/// Per face, its shell (0, 1, ... in order of first face): faces joined through shared points. `count`
+/// receives the number of shells.
+std::vector<std::int32_t> faceShells(const Surface& surface, std::size_t* count = nullptr);
+
 /// Per face, how many other shells enclose its shell: 0 outermost, 1 a cavity in a body, 2 a body in a
 /// cavity, ... (shells by shared points, nesting by the generalised winding number of one point per shell;
 /// with more than 64 shells every shell counts as outermost, as for the orientation check).

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <tuple>
 #include <vector>
 
 namespace eiko {
@@ -89,6 +90,36 @@ std::size_t weldPoints(Surface& s, double tol)
                         }
             }
             b = m;
+        }
+    }
+    if (tol > 0) {
+        // A cluster holding two corners of one face that are not the same point would collapse that face
+        // (a wing's trailing edge 3e-6 thick, welded at 1e-7 of a wind tunnel's diagonal): such clusters
+        // merge identical points only.
+        std::vector<char> bad(n, 0);
+        bool any = false;
+        for (const auto& f : s.faces) {
+            const int m = Surface::arity(f);
+            for (int k = 0; k < m; ++k)
+                for (int l = k + 1; l < m; ++l)
+                    if (f[k] != f[l] && uf.find(f[k]) == uf.find(f[l]) && s.points[f[k]] != s.points[f[l]])
+                        bad[static_cast<std::size_t>(uf.find(f[k]))] = 1, any = true;
+        }
+        if (any) {
+            UnionFind kept(n);
+            std::vector<std::int32_t> exact;
+            for (std::size_t i = 0; i < n; ++i) {
+                const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
+                if (!bad[static_cast<std::size_t>(r)]) kept.unite(static_cast<std::int32_t>(i), r);
+                else exact.push_back(static_cast<std::int32_t>(i));
+            }
+            std::sort(exact.begin(), exact.end(), [&](std::int32_t a, std::int32_t b) {
+                const Vec3 &p = s.points[a], &q = s.points[b];
+                return std::tie(p.x(), p.y(), p.z(), a) < std::tie(q.x(), q.y(), q.z(), b);
+            });
+            for (std::size_t i = 1; i < exact.size(); ++i)
+                if (s.points[exact[i]] == s.points[exact[i - 1]]) kept.unite(exact[i], exact[i - 1]);
+            uf = std::move(kept);
         }
     }
     // Remap faces to cluster roots, then keep only referenced points (in order of first index).

@@ -345,13 +345,20 @@ TEST(SurfaceWeld, AgreesWithBruteForceAcrossCellSides)
     std::uniform_real_distribution<double> centre(0, 1), jitter(-0.4e-3, 0.4e-3);
     const double tol = 1e-3;
     Surface s;
+    std::vector<Vec3> centres;
     for (int c = 0; c < 5000; ++c) {
         const Vec3 x(centre(rng), centre(rng), centre(rng));
+        centres.push_back(x);
         for (int k = 0; k < 6; ++k) s.points.push_back(x + Vec3(jitter(rng), jitter(rng), jitter(rng)));
     }
     const std::size_t n = s.points.size();
-    for (std::size_t i = 0; i + 2 < n; i += 3)
-        s.faces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(i + 1), static_cast<std::int32_t>(i + 2), -1});
+    // faces across clusters far apart (copy k of clusters c, c+1, c+2): welding collapses none of them
+    for (std::size_t c = 0; c + 2 < 5000; c += 3)
+        for (std::size_t k = 0; k < 6; ++k)
+            if ((centres[c] - centres[c + 1]).norm() > 10 * tol && (centres[c + 1] - centres[c + 2]).norm() > 10 * tol &&
+                (centres[c] - centres[c + 2]).norm() > 10 * tol)
+            s.faces.push_back({static_cast<std::int32_t>(6 * c + k), static_cast<std::int32_t>(6 * (c + 1) + k),
+                               static_cast<std::int32_t>(6 * (c + 2) + k), -1});
     s.facePatch.assign(s.faces.size(), 0);
     std::vector<int> parent(n);
     std::iota(parent.begin(), parent.end(), 0);
@@ -362,10 +369,30 @@ TEST(SurfaceWeld, AgreesWithBruteForceAcrossCellSides)
     for (std::size_t i = 0; i < n; ++i) // all pairs within tol (a sweep along x skips the far ones)
         for (std::size_t j = i + 1; j < n && s.points[byX[j]].x() - s.points[byX[i]].x() <= tol; ++j)
             if ((s.points[byX[i]] - s.points[byX[j]]).norm() <= tol) parent[root(byX[i])] = root(byX[j]);
+    std::vector<char> referenced(n, 0); // the weld keeps only points some face uses
+    for (const auto& f : s.faces)
+        for (int k = 0; k < 3; ++k) referenced[static_cast<std::size_t>(root(f[k]))] = 1;
     std::size_t clusters = 0;
-    for (std::size_t i = 0; i < n; ++i) clusters += root(static_cast<int>(i)) == static_cast<int>(i);
+    for (std::size_t i = 0; i < n; ++i) clusters += root(static_cast<int>(i)) == static_cast<int>(i) && referenced[i];
     weldPoints(s, tol);
     EXPECT_EQ(s.points.size(), clusters);
+}
+
+// Welding never collapses a face: where two corners of one triangle lie within the tolerance (a wing's
+// trailing edge, 3e-6 thick, welded at 1e-7 of a large tunnel's diagonal), only identical points merge.
+TEST(SurfaceWeld, NeverCollapsesAFace)
+{
+    Surface s;
+    s.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1e-6, 0), // a sliver: corners 1 and 2 within tol
+                Vec3(1, 1e-6, 0), Vec3(1, 0, 0), Vec3(1, 0, 1),  // its neighbour, sharing 1 and 2 by position
+                Vec3(5, 5, 5), Vec3(5, 5, 5 + 1e-7), Vec3(6, 5, 5)}; // a face elsewhere, within tol of nothing
+    s.faces = {{0, 1, 2, -1}, {3, 4, 5, -1}, {6, 8, 7, -1}};
+    s.facePatch = {0, 0, 0};
+    weldPoints(s, 1e-5);
+    for (const auto& f : s.faces) EXPECT_TRUE(f[0] != f[1] && f[1] != f[2] && f[0] != f[2]);
+    EXPECT_EQ(s.faces[0][1], s.faces[1][1]); // identical points still merge
+    EXPECT_EQ(s.faces[0][2], s.faces[1][0]);
+    EXPECT_EQ(s.points.size(), 7u);
 }
 
 TEST(SurfaceCheck, ASliverTriangleIsReportedButMeshable)
