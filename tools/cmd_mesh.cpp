@@ -156,31 +156,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     lo.thickness = a.thickness;
     lo.firstHeight = a.firstHeight;
     if (lo.firstHeight <= 0 && lo.thickness <= 0) {
-        // Without a first height from y+, take 5e-4 of the walls' diagonal, but no thinner than 1/500 of
-        // their longest edge: OpenFOAM's checkMesh fails cells whose aspect ratio (~ edge / 2 h) > 1000. The
-        // walls are the faces that get layers (a wing's, not the wind tunnel's around it, if that has none).
-        std::vector<char> layered(surface.patchNames.size() + 1, 1);
-        for (std::size_t p = 0; p < surface.patchNames.size(); ++p)
-            layered[p] = std::find(a.noLayers.begin(), a.noLayers.end(), surface.patchNames[p]) == a.noLayers.end();
-        auto onWall = [&](std::size_t f) {
-            const std::size_t p = f < surface.facePatch.size() ? static_cast<std::size_t>(surface.facePatch[f]) : 0;
-            return p >= layered.size() || layered[p];
-        };
-        bool anyWall = false;
-        for (std::size_t f = 0; f < surface.numFaces() && !anyWall; ++f) anyWall = onWall(f);
-        double longest = 0;
-        Vec3 lo3 = Vec3::Constant(std::numeric_limits<double>::infinity()), hi3 = -lo3;
-        for (std::size_t f = 0; f < surface.numFaces(); ++f) {
-            if (anyWall && !onWall(f)) continue;
-            const Surface::Face& q = surface.faces[f];
-            const int n = Surface::arity(q);
-            for (int i = 0; i < n; ++i) {
-                longest = std::max(longest, (surface.points[q[i]] - surface.points[q[(i + 1) % n]]).norm());
-                lo3 = lo3.cwiseMin(surface.points[q[i]]), hi3 = hi3.cwiseMax(surface.points[q[i]]);
-            }
-        }
-        const double wallDiag = surface.numFaces() ? (hi3 - lo3).norm() : diag;
-        lo.firstHeight = std::max(5e-4 * wallDiag, longest / 500);
+        lo.firstHeight = defaultFirstHeight(surface, a.noLayers);
     }
     lo.side = side;
     lo.noLayers = a.noLayers;

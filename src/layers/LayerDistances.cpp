@@ -5,7 +5,9 @@
 // "offset distances" of §3 step 3. With a total thickness T = d_N the third of (N, h1, r) follows.
 #include "layers/Layers.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -81,6 +83,31 @@ std::vector<double> layerDistances(const LayerOptions& o)
     for (int k = 0; k < n; ++k)
         if (!(d[k] > (k ? d[k - 1] : 0.0)) || !std::isfinite(d[k])) bad("layer distances are not increasing");
     return d;
+}
+
+double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers)
+{
+    std::vector<char> layered(surface.patchNames.size(), 1);
+    for (std::size_t p = 0; p < surface.patchNames.size(); ++p)
+        layered[p] = std::find(noLayers.begin(), noLayers.end(), surface.patchNames[p]) == noLayers.end();
+    auto onWall = [&](std::size_t f) {
+        const std::size_t p = f < surface.facePatch.size() ? static_cast<std::size_t>(surface.facePatch[f]) : 0;
+        return p >= layered.size() || layered[p];
+    };
+    bool anyWall = false;
+    for (std::size_t f = 0; f < surface.numFaces() && !anyWall; ++f) anyWall = onWall(f);
+    double longest = 0;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t f = 0; f < surface.numFaces(); ++f) {
+        if (anyWall && !onWall(f)) continue;
+        const Surface::Face& q = surface.faces[f];
+        const int n = Surface::arity(q);
+        for (int i = 0; i < n; ++i) {
+            longest = std::max(longest, (surface.points[q[i]] - surface.points[q[(i + 1) % n]]).norm());
+            lo = lo.cwiseMin(surface.points[q[i]]), hi = hi.cwiseMax(surface.points[q[i]]);
+        }
+    }
+    return surface.numFaces() ? std::max(5e-4 * (hi - lo).norm(), longest / 500) : 0.0;
 }
 
 } // namespace eiko

@@ -37,8 +37,9 @@ namespace {
 
 using Face = Surface::Face;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Least distance between facing parts of the core surface, × their longest edge (aspect ratio ≲ 50).
-constexpr double kCoreClearance = 0.02;
+/// Least distance between facing parts of the core surface, × their longest edge (aspect ratio ≲ 200; also
+/// at most a quarter of the walls' distance there).
+constexpr double kCoreClearance = 0.005;
 
 /// The surface's adjacency as the layers need it.
 struct Topology {
@@ -898,7 +899,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
         const CoreBuild cb = buildCore(W);
         // Facing parts of the core surface closer than kCoreClearance x their longest edge (layer tops
         // about to meet across a thin gap) leave only needles for the core between them (TetGen adds no
-        // point on them: aspect ratio ~ edge / gap): shrink the layers there too, down to where they end.
+        // point on them: aspect ratio ~ edge / gap): shrink the layers there too.
         std::vector<double> clearance(cb.core.numFaces());
         for (std::size_t f = 0; f < clearance.size(); ++f) {
             const auto& q = cb.core.faces[f];
@@ -914,10 +915,16 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             markFace(std::size_t(cb.src[b]));
         }
         for (const auto& [a, b] : si.near) {
-            // Only where the layers closed the gap: the walls under the two faces at least twice as far apart
-            // as the tops (not a narrow place of the surface itself, a bevel strip, a step).
             const double top = faceDistance(cb.core, std::size_t(a), std::size_t(b));
-            if (!(faceDistance(s, std::size_t(cb.src[a]), std::size_t(cb.src[b])) > 2 * top)) continue;
+            const double base = faceDistance(s, std::size_t(cb.src[a]), std::size_t(cb.src[b]));
+            if (std::getenv("EIKO_LAYERS_DEBUG"))
+                logInfo("near contact: core faces " + std::to_string(a) + ", " + std::to_string(b) + " at " +
+                        formatPoint(cb.core.faceCentroid(std::size_t(a))) + ": tops " + std::to_string(top) + " apart, walls " +
+                        std::to_string(base) + ", clearance " + std::to_string(std::max(clearance[a], clearance[b])));
+            // The clearance is at most a quarter of the gap between the walls: the layers keep at least 3/8
+            // of it on each side, and a narrow place of the surface itself (a bevel strip, a step) is not theirs
+            // to open.
+            if (!(top < std::min(std::max(clearance[a], clearance[b]), 0.25 * base))) continue;
             bool marked = false; // only nodes that still have layers to give
             for (const std::int32_t g : {cb.src[a], cb.src[b]}) {
                 const Face& q = s.faces[std::size_t(g)];

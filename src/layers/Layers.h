@@ -98,6 +98,12 @@ struct LayerOptions {
 /// Requested layer distances d_1..d_N from the options; throws std::invalid_argument when inconsistent.
 std::vector<double> layerDistances(const LayerOptions& options);
 
+/// First layer height for a surface without one from y+: 5e-4 of the layered walls' bounding-box diagonal,
+/// but no thinner than 1/500 of their longest edge (OpenFOAM's checkMesh fails cells whose aspect ratio,
+/// ~ edge / 2 h, exceeds 1000). The walls are the faces not on a `noLayers` patch (a wing's, not those of a
+/// wind tunnel around it without layers); all faces when every patch is listed.
+double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers);
+
 /// Samples φ and ∇φ at a point; false when outside the solved band. Must be thread-safe.
 using FieldSampler = std::function<bool(const Vec3& p, double& phi, Vec3& grad)>;
 

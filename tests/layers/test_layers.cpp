@@ -127,6 +127,27 @@ TEST(LayerDistances, GeometricLawAndDerivedThirdParameter)
 
 // Sphere: paths are radial, layer k at R ∓ d_k. The tolerance covers the trilinear gradient's
 // direction error (grid h = 0.04 R) integrated over the path: 2e-3 d_k + 1e-9.
+// The default first height follows the layered walls: a unit sphere inside a 100-wide tunnel without layers
+// gets 5e-4 of the sphere's diagonal (the tunnel's long edges would make it 40 times thicker).
+TEST(LayerDistances, DefaultFirstHeightFromTheLayeredWallsOnly)
+{
+    Surface s = eiko::icosphere(3, 1.0);
+    s.patchNames = {"sphere", "tunnel"};
+    s.facePatch.assign(s.numFaces(), 0);
+    const Surface box = eiko::cubeSurface(1, 100.0, false);
+    const auto base = static_cast<std::int32_t>(s.points.size());
+    for (const Vec3& p : box.points) s.points.push_back(p - Vec3::Constant(50.0));
+    for (auto F : box.faces) {
+        for (int k = 0; k < Surface::arity(F); ++k) F[k] += base;
+        s.faces.push_back(F);
+        s.facePatch.push_back(1);
+    }
+    const double sphereOnly = defaultFirstHeight(s, {"tunnel"});
+    EXPECT_NEAR(sphereOnly, 5e-4 * 2 * std::sqrt(3.0), 1e-3 * sphereOnly); // the sphere's box diagonal
+    EXPECT_NEAR(defaultFirstHeight(s, {}), 100.0 / 500, 1e-9); // the tunnel's 100-long quad edges rule
+    EXPECT_NEAR(defaultFirstHeight(s, {"sphere", "tunnel"}), defaultFirstHeight(s, {}), 1e-12); // nothing layered: all
+}
+
 TEST(Layers, SphereInwardAndOutwardHitAnalyticRadii)
 {
     const double R = 1.0;
