@@ -6,6 +6,7 @@
 #include "common/Error.h"
 #include "io/FileWindow.h"
 #include "mesh_io/ReadFile.h"
+#include "mesh_io/ScratchDir.h"
 
 #include <gtest/gtest.h>
 
@@ -23,21 +24,7 @@ namespace {
 
 constexpr std::size_t kWindow = FileWindow::kMaxBytes;
 
-fs::path tmpDir()
-{
-    fs::path d = fs::temp_directory_path() / ("eiko_file_window_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
-
-struct CleanUp : ::testing::Environment {
-    void TearDown() override
-    {
-        std::error_code ec;
-        fs::remove_all(tmpDir(), ec);
-    }
-};
-const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+fs::path tmpDir() { return test::scratchDir("file_window"); }
 
 /// A file of n pseudo-random bytes (every byte value, '\0' and '\n' included); its path.
 fs::path randomFile(const std::string& name, std::size_t n)

@@ -10,6 +10,7 @@
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
 #include "mesh_io/ReadFile.h"
+#include "mesh_io/ScratchDir.h"
 
 #include <gtest/gtest.h>
 
@@ -29,21 +30,7 @@ namespace {
 /// The reader's window (io/FileWindow.h): its first refill is at this file offset.
 constexpr std::size_t kWindow = FileWindow::kMaxBytes;
 
-fs::path tmpDir()
-{
-    fs::path d = fs::temp_directory_path() / ("eiko_foam_reader_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
-
-struct CleanUp : ::testing::Environment {
-    void TearDown() override
-    {
-        std::error_code ec;
-        fs::remove_all(tmpDir(), ec);
-    }
-};
-const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+fs::path tmpDir() { return test::scratchDir("foam_reader"); }
 
 void writeText(const fs::path& p, const std::string& s)
 {

@@ -7,6 +7,7 @@
 #include "mesh/MeshCheck.h"
 #include "mesh/MeshFixtures.h"
 #include "mesh_io/ReadFile.h"
+#include "mesh_io/ScratchDir.h"
 
 #include <gtest/gtest.h>
 
@@ -24,12 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path tmpDir()
-{
-    fs::path d = fs::temp_directory_path() / ("eiko_mesh_io_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path tmpDir() { return test::scratchDir("mesh_io"); }
 
 /// Prisms + hexes + pyramids + tets, internal, several patches.
 const HybridMesh& hybrid()
@@ -91,15 +87,6 @@ std::vector<std::string> foamTokens(const fs::path& file)
     for (std::string w; is >> w;) t.push_back(w);
     return t;
 }
-
-struct CleanUp : ::testing::Environment {
-    void TearDown() override
-    {
-        std::error_code ec;
-        fs::remove_all(tmpDir(), ec);
-    }
-};
-const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
 
 } // namespace
 
