@@ -88,6 +88,8 @@ void applyConfig(CLI::App* cmd, const std::string& path)
 
 /// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
 constexpr int kRepairAndRetry = -1;
+/// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
+constexpr double kStripAspect = 10;
 
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
@@ -254,10 +256,20 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
                                   fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
         // The surface's own features make core needles (a cell on a 100 : 1 bevel strip is one whatever
         // the core does): the caller remeshes, then collapses the edges about as short as the needle's
-        // shortest one. Not layer cells, whose thinness is the first height's.
-        if (repair && mesh.cellRegion[worstNeedle] == kCoreRegion) {
+        // shortest one. A layer cell's thinness is the first height's, unless its base triangle is a
+        // strip itself (a step 0.002 high on a face 0.1 wide): then the strip's width is what to collapse.
+        double width = shortest;
+        bool surfaceMade = mesh.cellRegion[worstNeedle] == kCoreRegion;
+        if (!surfaceMade && mesh.cellType[worstNeedle] == CellType::Wedge) {
+            const Vec3 &p0 = mesh.points[v[0]], &p1 = mesh.points[v[1]], &p2 = mesh.points[v[2]];
+            const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+            const double altitude = (p1 - p0).cross(p2 - p0).norm() / longest;
+            surfaceMade = longest > kStripAspect * altitude;
+            width = altitude;
+        }
+        if (repair && surfaceMade) {
             repair->remeshed = srep.remeshed;
-            repair->defeatureLength = std::min(2 * shortest, 0.005 * diag);
+            repair->defeatureLength = std::min(2 * width, 0.005 * diag);
             repair->where = where;
             return kRepairAndRetry;
         }

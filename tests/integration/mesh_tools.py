@@ -411,6 +411,10 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
              "BooleanDifference{ Volume{1}; Delete; }{ Volume{10}; Delete; }\n"
              "Cylinder(11) = {-0.731354,-0.0685957,-0.248019, 0.154545,0.10303,0.515151, 0.144295};\n"
              "BooleanUnion{ Volume{1}; Delete; }{ Volume{11}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n", 0.15, []),
+    # a box poking 0.002 out of a cylinder: a strip of 50 : 1 triangles under first-layer prisms of
+    # checkMesh aspect ratio 1172; the automatic repair must remesh (benchmarks/cad_sweep.py, seed 3, s02)
+    "step": ("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};\nBox(12) = {-0.647048,-0.355897,0.108948, 0.197377,0.347208,0.493055};\n"
+             "BooleanUnion{ Volume{1}; Delete; }{ Volume{12}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n", 0.1, []),
 }
 
 
