@@ -127,8 +127,9 @@ int main(int argc, char** argv)
         sw.reset();
         const bool external = co.farfield.kind != FarfieldOptions::Kind::None;
         const LayerStack layers = extrusion.empty() ? noLayers(s, external) : extrude(s, extrusion, external);
-        double tTetgen = 0;
-        const HybridMesh m = buildHybridMesh(s, layers, co, &tTetgen);
+        CoreReport cr;
+        const HybridMesh m = buildHybridMesh(s, layers, co, &cr);
+        const double tTetgen = cr.tetgenSeconds;
         const double tCore = sw.seconds();
         sw.reset();
         MeshCheckOptions mo;

@@ -88,6 +88,8 @@ void applyConfig(CLI::App* cmd, const std::string& path)
 
 /// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
 constexpr int kRepairAndRetry = -1;
+/// checkMesh's bound on face skewness ("highly skew faces" past it fail the mesh).
+constexpr double kFoamSkewness = 4;
 /// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
 constexpr double kStripAspect = 10;
 
@@ -216,8 +218,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     co.subdomainFaces = a.subdomainFaces;
     co.verbose = a.verboseCore;
     logInfo("core: TetGen");
-    double tetgenSeconds = 0;
-    HybridMesh mesh = buildHybridMesh(surface, std::move(stack), co, &tetgenSeconds);
+    CoreReport coreReport;
+    HybridMesh mesh = buildHybridMesh(surface, std::move(stack), co, &coreReport);
+    const double tetgenSeconds = coreReport.tetgenSeconds;
     timings.emplace_back("core", sw.seconds());
     timings.emplace_back("core (TetGen alone)", tetgenSeconds);
     logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
@@ -276,6 +279,21 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         logWarning(where + ", next to surface features far thinner than their neighbours (bevels, steps): "
                    "--remesh auto and --defeature LENGTH change the surface there");
     }
+    // checkMesh also fails a mesh on one face past skewness 4. The layers end theirs below that; what
+    // the core's sliver removal cannot bring down stands on the surface as it is (a core tet on a small
+    // wall triangle where the layers end, leaning on the layer tops around it): repaired the same way.
+    const SliverReport& sl = coreReport.slivers;
+    if (sl.worstSkewness > kFoamSkewness) {
+        const std::string where = "a core face of checkMesh skewness " + fmt(sl.worstSkewness, 4) + " (past " +
+                                  fmt(kFoamSkewness) + ") at " + formatPoint(sl.worstSkewnessAt);
+        if (repair) {
+            repair->remeshed = srep.remeshed;
+            repair->defeatureLength = std::min(2 * sl.worstSkewnessEdge, 0.005 * diag);
+            repair->where = where;
+            return kRepairAndRetry;
+        }
+        logWarning(where + ": --remesh auto and --defeature LENGTH change the surface there");
+    }
 
     // 7. Write.
     sw.reset();
@@ -312,6 +330,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         {"voxel", fmt(voxel)},
         {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},
         {"cells past checkMesh's aspect ratio 1000", std::to_string(needles)},
+        {"worst core face skewness (checkMesh's; exact past 2)", fmt(sl.worstSkewness, 4)},
     };
 
     if (!a.report.empty()) {

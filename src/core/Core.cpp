@@ -18,6 +18,7 @@
 #include "core/Slivers.h"
 #include "core/Subdomains.h"
 #include "core/TetgenRun.h"
+#include "quality/CellGeometry.h"
 #include "surface/Primitives.h"
 
 #include <tetgen.h>
@@ -114,6 +115,57 @@ FarfieldOptions::Kind parseFarfieldKind(const std::string& s)
     throw std::invalid_argument("unknown far field '" + s + "' (expected box, sphere or none)");
 }
 
+namespace {
+
+/// The core's faces the sliver removal saw with no tet behind and a boundary skewness past checkMesh's
+/// bound (`faces`: three mesh points, then the tet's fourth): a prism top or a pyramid's base where
+/// layers stand behind, whose real skewness takes that cell's centre (found in one pass over the
+/// cells before `firstTet`), or a wall or far-field face, whose value stands. The worst of them
+/// joins r's worst skewness between tets.
+void resolveBoundarySkewness(const HybridMesh& mesh, std::size_t firstTet,
+                             const std::vector<std::array<std::int32_t, 4>>& faces, SliverReport& r)
+{
+    if (faces.empty()) return;
+    std::unordered_map<TriKey, std::size_t, TriKeyHash> which;
+    std::vector<char> mark(mesh.points.size(), 0);
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+        which.emplace(triKey(faces[k][0], faces[k][1], faces[k][2]), k);
+        for (int i = 0; i < 3; ++i) mark[faces[k][i]] = 1;
+    }
+    std::vector<std::int64_t> behind(faces.size(), -1);
+    for (std::size_t c = 0; c < firstTet; ++c) {
+        const std::int32_t* v = mesh.cell(c);
+        const CellType t = mesh.cellType[c];
+        const int n = cellNodeCount(t);
+        if (std::none_of(v, v + n, [&](std::int32_t p) { return mark[p] != 0; })) continue;
+        std::array<std::int8_t, 4> fs[6];
+        const int nf = cellFaces(t, fs);
+        for (int f = 0; f < nf; ++f) {
+            if (fs[f][3] >= 0) continue;
+            const auto it = which.find(triKey(v[fs[f][0]], v[fs[f][1]], v[fs[f][2]]));
+            if (it != which.end()) behind[it->second] = static_cast<std::int64_t>(c);
+        }
+    }
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+        const auto& f = faces[k];
+        auto pt = [&](int i) { return mesh.points[f[i]]; };
+        const Vec3 own = 0.25 * (pt(0) + pt(1) + pt(2) + pt(3));
+        double s;
+        if (behind[k] < 0) {
+            s = foamBoundaryFaceSkewness(3, pt, own);
+        } else {
+            const std::int32_t* v = mesh.cell(behind[k]);
+            s = foamFaceSkewness(3, pt, own, foamCellCentre(mesh.cellType[behind[k]], [&](int i) { return mesh.points[v[i]]; }));
+        }
+        if (s <= r.worstSkewness) continue;
+        r.worstSkewness = s;
+        r.worstSkewnessAt = (pt(0) + pt(1) + pt(2)) / 3.0;
+        r.worstSkewnessEdge = std::min({(pt(1) - pt(0)).norm(), (pt(2) - pt(1)).norm(), (pt(0) - pt(2)).norm()});
+    }
+}
+
+} // namespace
+
 LayerStack noLayers(const Surface& surface, bool external)
 {
     LayerStack ls;
@@ -133,15 +185,18 @@ LayerStack noLayers(const Surface& surface, bool external)
 }
 
 HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
-                           double* tetgenSeconds)
+                           CoreReport* report)
 {
     LayerStack copy = layers;
-    return buildHybridMesh(surface, std::move(copy), options, tetgenSeconds);
+    return buildHybridMesh(surface, std::move(copy), options, report);
 }
 
 HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const CoreOptions& options,
-                           double* tetgenSeconds)
+                           CoreReport* report)
 {
+    CoreReport local;
+    if (!report) report = &local;
+    double* tetgenSeconds = &report->tetgenSeconds;
     const Surface& core = layers.core;
     const bool external = options.farfield.kind != FarfieldOptions::Kind::None;
     const std::string where = core.source.empty() ? surface.source : core.source;
@@ -642,10 +697,16 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     mesh.cellNodes.reserve(mesh.cellNodes.size() + 4 * kept.size());
     mesh.cellRegion.reserve(mesh.cellRegion.size() + kept.size());
     mesh.cellPatch.reserve(mesh.cellPatch.size() + kept.size());
+    const std::size_t firstTet = mesh.numCells();
     for (const auto& t : kept) {
         const std::int32_t m[4] = {meshId(t[0]), meshId(t[1]), meshId(t[2]), meshId(t[3])};
         mesh.addCell(CellType::Tet, m, kCoreRegion, -1);
     }
+    std::vector<std::array<std::int32_t, 4>> skewFaces;
+    for (const auto& f : sliverReport.skewBoundaryFaces)
+        skewFaces.push_back({meshId(f[0]), meshId(f[1]), meshId(f[2]), meshId(f[3])});
+    resolveBoundarySkewness(mesh, firstTet, skewFaces, sliverReport);
+    report->slivers = sliverReport;
 
     if (external) {
         for (std::size_t f = numBodyTris; f < tris.size(); ++f) {

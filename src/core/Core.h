@@ -7,6 +7,7 @@
 // every prism top triangle is one tetrahedron face and the mesh is conforming.
 #pragma once
 
+#include "core/Slivers.h"
 #include "layers/LayerStack.h"
 #include "mesh/HybridMesh.h"
 #include "surface/Surface.h"
@@ -65,6 +66,12 @@ struct CoreOptions {
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
 };
 
+/// What the core fill measured, for the caller's summary and repairs.
+struct CoreReport {
+    double tetgenSeconds = 0; ///< wall time inside tetrahedralize()
+    SliverReport slivers;     ///< the sliver removal kept (worst badness, worst face skewness and where)
+};
+
 /// A LayerStack with no layers: the core is `surface` itself (reversed for external flow, so that
 /// its faces point out of the fluid), every core face is a domain boundary. For meshing with
 /// --layers 0 and for tests.
@@ -81,12 +88,12 @@ LayerStack noLayers(const Surface& surface, bool external);
 /// is built in TetGen's child process too. External flow: the far field is added and
 /// only tets in the fluid region (TetGen -A region point next to the far field) are kept.
 /// TetGen failures are caught and rethrown as MeshingError with where (exit 3).
-/// `tetgenSeconds` (optional) receives the wall time spent inside tetrahedralize().
+/// `report` (optional) receives the time inside TetGen and the sliver removal's outcome.
 HybridMesh buildHybridMesh(const Surface& surface, const LayerStack& layers, const CoreOptions& options,
-                           double* tetgenSeconds = nullptr);
+                           CoreReport* report = nullptr);
 /// The same, taking the layer stack's cells and points instead of copying them (at 10 M surface
 /// triangles they are GBs): `layers` is left without them.
 HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const CoreOptions& options,
-                           double* tetgenSeconds = nullptr);
+                           CoreReport* report = nullptr);
 
 } // namespace eiko

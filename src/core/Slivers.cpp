@@ -15,6 +15,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 namespace eiko {
 
@@ -91,10 +92,7 @@ double triSkewness(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, c
 {
     const Vec3 x[3] = {a, b, c};
     auto pt = [&](int i) { return x[i]; };
-    if (q) return foamFaceSkewness(3, pt, p, *q);
-    const Vec3 n = (b - a).cross(c - a).normalized();
-    const Vec3 fc = (a + b + c) / 3.0;
-    return foamFaceSkewness(3, pt, p, Vec3(p + 2.0 * n * n.dot(fc - p)));
+    return q ? foamFaceSkewness(3, pt, p, *q) : foamBoundaryFaceSkewness(3, pt, p);
 }
 
 /// How far a tet is from checkMesh's limits, 1 at the targets (aspect ratio 100, face skewness 2):
@@ -168,6 +166,58 @@ double meshBadness(const TetMesh& m, const std::vector<std::int32_t>& ts, const 
         }
     }
     return bad;
+}
+
+/// The worst skewness over the faces between live tets into r.worstSkewness, where it is and that
+/// face's shortest edge (the caller's repair collapses edges about that short); the faces with no tet
+/// behind past `bound` into r.skewBoundaryFaces.
+void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
+{
+    struct Worst {
+        double skew = 0;
+        std::int32_t tet = -1;
+        int face = 0;
+        std::vector<std::array<std::int32_t, 4>> boundary;
+    };
+    auto face = [&](std::int32_t t, int i) {
+        const Tet& v = m.tets[t];
+        return std::array<std::int32_t, 4>{v[(i + 1) % 4], v[(i + 2) % 4], v[(i + 3) % 4], v[i]};
+    };
+    const Worst w = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m.tets.size(), 4096), Worst{},
+        [&](const tbb::blocked_range<std::size_t>& rg, Worst acc) {
+            for (std::size_t t = rg.begin(); t != rg.end(); ++t) {
+                if (!m.alive[t]) continue;
+                const auto ti = static_cast<std::int32_t>(t);
+                const Vec3 c = m.centre(ti);
+                for (int i = 0; i < 4; ++i) {
+                    const std::int32_t u = m.nb[t][i];
+                    if (u >= 0 && u < ti) continue; // each interior face once
+                    const auto f = face(ti, i);
+                    const Vec3 cu = u >= 0 ? m.centre(u) : Vec3::Zero();
+                    const double s = triSkewness(m.pts[f[0]], m.pts[f[1]], m.pts[f[2]], c, u >= 0 ? &cu : nullptr);
+                    if (u < 0) {
+                        if (s > bound) acc.boundary.push_back(f);
+                    } else if (s > acc.skew) {
+                        acc.skew = s, acc.tet = ti, acc.face = i;
+                    }
+                }
+            }
+            return acc;
+        },
+        [](Worst x, Worst y) {
+            Worst& best = y.skew > x.skew ? y : x;
+            Worst& other = y.skew > x.skew ? x : y;
+            best.boundary.insert(best.boundary.end(), other.boundary.begin(), other.boundary.end());
+            return std::move(best);
+        });
+    r.worstSkewness = w.skew;
+    r.skewBoundaryFaces = w.boundary;
+    if (w.tet < 0) return;
+    const auto f = face(w.tet, w.face);
+    const Vec3 &a = m.pts[f[0]], &b = m.pts[f[1]], &d = m.pts[f[2]];
+    r.worstSkewnessAt = (a + b + d) / 3.0;
+    r.worstSkewnessEdge = std::min({(b - a).norm(), (d - b).norm(), (a - d).norm()});
 }
 
 /// `seed` and its neighbours `rings` times across interior faces.
@@ -436,6 +486,7 @@ SliverReport removeSlivers(std::vector<Vec3>& points, std::vector<Tet>& tets, co
     }
     count(r.worstAfter, r.badAfter);
     r.addedPoints = r.improved;
+    worstFaceSkewness(m, options.skewnessTarget, r);
     std::vector<Tet> kept;
     kept.reserve(m.tets.size());
     for (std::size_t t = 0; t < m.tets.size(); ++t)

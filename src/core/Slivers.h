@@ -43,6 +43,16 @@ struct SliverReport {
     /// bad tets not tried: on a boundary triangle whose longest edge exceeds 100 × aspectTarget × its
     /// altitude (kept face for face, so no star can make the tet better)
     std::size_t hopeless = 0;
+    /// After removal: the worst checkMesh face skewness (it fails a mesh past 4) over the faces between
+    /// two tets, the centre of that face and its shortest edge.
+    double worstSkewness = 0;
+    Vec3 worstSkewnessAt = Vec3::Zero();
+    double worstSkewnessEdge = 0;
+    /// Faces with no tet behind them whose skewness, taken as checkMesh takes a boundary face's (the
+    /// offset of the tet centre's projection), passes skewnessTarget: the face's three points, then
+    /// the tet's fourth. What stands behind (a wall, a prism top) is the caller's to know; with them
+    /// resolved, the worst skewness is exact wherever it passes the target.
+    std::vector<std::array<std::int32_t, 4>> skewBoundaryFaces;
 };
 
 /// Improves `tets` (positively oriented, indices into `points`) in place by vertex insertion into

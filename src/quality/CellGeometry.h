@@ -217,4 +217,15 @@ double foamFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre, const V
     return ls / fd;
 }
 
+/// OpenFOAM's skewness of a boundary face (primitiveMeshTools::boundaryFaceSkewness): that of an
+/// internal face whose neighbour's centre is the owner's mirror image in the face plane.
+template <class PointOf>
+double foamBoundaryFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre)
+{
+    Vec3 fc, fa;
+    foamFaceCentre(m, pt, fc, fa);
+    const Vec3 n = fa.normalized();
+    return foamFaceSkewness(m, pt, ownCentre, Vec3(ownCentre + 2.0 * n * n.dot(fc - ownCentre)));
+}
+
 } // namespace eiko

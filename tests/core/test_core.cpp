@@ -2,7 +2,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Error.h"
 #include "core/Core.h"
+#include "mesh/FaceNeighbours.h"
 #include "mesh/MeshCheck.h"
+#include "quality/CellGeometry.h"
 #include "mesh/MeshFixtures.h"
 #include "io/SurfaceIO.h"
 #include "SharedData.h"
@@ -248,4 +250,40 @@ TEST(Core, ThinPlateInAFarfieldBox)
     o.farfield.padding = 0.5;
     const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
     expectValid(m, &s);
+}
+
+TEST(Core, ReportedSkewnessIsCheckMeshsOverTheCoreFaces)
+{
+    // checkMesh's skewness of every face of a core tet, from the assembled mesh (the cell behind a
+    // face found independently of the core stage; OpenFOAM's cell centres): the core's report must
+    // not exceed it, and must equal it wherever it passes the sliver target (2), which is where the
+    // report resolves what stands behind a face (prism tops, walls).
+    for (const double top : {0.05, 0.4}) {
+        const Surface s = test::icosphere(1);
+        const LayerStack L = test::extrude(s, {0.02, top}, false);
+        CoreOptions o;
+        o.maxSize = 0.3;
+        CoreReport report;
+        const HybridMesh m = buildHybridMesh(s, L, o, &report);
+        const std::vector<std::int32_t> nb = faceNeighbours(m);
+        auto centre = [&](std::size_t c) {
+            const std::int32_t* v = m.cell(c);
+            return foamCellCentre(m.cellType[c], [&](int i) { return m.points[v[i]]; });
+        };
+        double exact = 0;
+        for (std::size_t c = 0; c < m.numCells(); ++c) {
+            if (m.cellRegion[c] != kCoreRegion) continue;
+            const std::int32_t* v = m.cell(c);
+            std::array<std::int8_t, 4> fs[6];
+            const int nf = cellFaces(m.cellType[c], fs);
+            for (int f = 0; f < nf; ++f) {
+                auto pt = [&](int i) { return m.points[v[fs[f][i]]]; };
+                const std::int32_t u = nb[m.cellOffset[c] + f];
+                exact = std::max(exact, u < 0 ? foamBoundaryFaceSkewness(3, pt, centre(c))
+                                              : foamFaceSkewness(3, pt, centre(c), centre(u)));
+            }
+        }
+        EXPECT_LE(report.slivers.worstSkewness, exact + 1e-9) << "top layer " << top;
+        if (exact > SliverOptions{}.skewnessTarget) EXPECT_NEAR(report.slivers.worstSkewness, exact, 1e-9) << "top layer " << top;
+    }
 }

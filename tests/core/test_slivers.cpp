@@ -123,3 +123,37 @@ TEST(Slivers, EmptyKernelLeavesTheMeshUnchanged)
     EXPECT_EQ(boundary(tets), boundary(before));
     for (const Tet& t : tets) EXPECT_GT(volume6(p, t), 0);
 }
+
+TEST(Slivers, ReportsTheWorstSkewnessAndTheSkewBoundaryFaces)
+{
+    // Between two tets sharing a face: that face's skewness is checkMesh's (exact, both centres
+    // known). A lone tet leaning far over a small face: no face between tets, and its faces past the
+    // target are reported for the caller (who knows what stands behind them) rather than guessed.
+    std::vector<Vec3> p = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {3, 3, 0.01}};
+    std::vector<Tet> tets = {{0, 1, 2, 3}};
+    if (volume6(p, tets[0]) < 0) std::swap(tets[0][2], tets[0][3]);
+    SliverReport r = removeSlivers(p, tets);
+    EXPECT_EQ(r.worstSkewness, 0);
+    ASSERT_FALSE(r.skewBoundaryFaces.empty());
+    for (const auto& f : r.skewBoundaryFaces) {
+        const double s = foamBoundaryFaceSkewness(3, [&](int i) { return p[f[i]]; },
+                                                  0.25 * (p[f[0]] + p[f[1]] + p[f[2]] + p[f[3]]));
+        EXPECT_GT(s, SliverOptions{}.skewnessTarget);
+    }
+
+    // Two tets leaning over their shared face (1, 2, 3): apexes 0 and 4 far to one side of it.
+    p = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 1, 1}, {0.05, 10, 0.5}};
+    p[0] = {-0.05, 10, 0.5};
+    tets = {{0, 1, 2, 3}, {4, 1, 3, 2}};
+    for (Tet& t : tets)
+        if (volume6(p, t) < 0) std::swap(t[2], t[3]);
+    SliverOptions o;
+    o.passes = 0; // report on the mesh as it is
+    r = removeSlivers(p, tets, o);
+    auto centre = [&](const Tet& t) { return Vec3(0.25 * (p[t[0]] + p[t[1]] + p[t[2]] + p[t[3]])); };
+    const double expected = foamFaceSkewness(3, [&](int i) { return p[1 + i]; }, centre(tets[0]), centre(tets[1]));
+    EXPECT_GT(expected, 2);
+    EXPECT_NEAR(r.worstSkewness, expected, 1e-12);
+    EXPECT_NEAR((r.worstSkewnessAt - (p[1] + p[2] + p[3]) / 3.0).norm(), 0, 1e-12);
+    EXPECT_NEAR(r.worstSkewnessEdge, 1.0, 1e-12);
+}

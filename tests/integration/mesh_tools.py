@@ -415,6 +415,15 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
     # checkMesh aspect ratio 1172; the automatic repair must remesh (benchmarks/cad_sweep.py, seed 3, s02)
     "step": ("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};\nBox(12) = {-0.647048,-0.355897,0.108948, 0.197377,0.347208,0.493055};\n"
              "BooleanUnion{ Volume{1}; Delete; }{ Volume{12}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n", 0.1, []),
+    # coarse triangles, 10 layers: a core tet on a small wall triangle where the layers end leans on the
+    # layer tops around it, checkMesh skewness 4.68; the automatic repair must remesh (cad_sweep.py
+    # --seed 5 --size 0.3, s02)
+    "lean": ("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};\nCylinder(10) = {-0.982431,-0.0682845,-0.897338, 0,0,1.31399, 0.103849};\n"
+             "BooleanDifference{ Volume{1}; Delete; }{ Volume{10}; Delete; }\n"
+             "Box(11) = {0.274778,0.190112,-0.0815768, 0.276595,0.282331,0.594302};\n"
+             "BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }\n"
+             "c() = Curve{:};\npick() = {c(0), c(#c() / 2)};\nFillet{1}{pick()}{0.0377309}\nMesh.MeshSizeFromCurvature = 12;\n",
+             0.3, ["--layers", "10", "--growth", "1.2"]),
 }
 
 
