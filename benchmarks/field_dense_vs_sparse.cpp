@@ -309,6 +309,8 @@ int main(int argc, char** argv)
         Vec3 lo, hi;
         c.surface.bounds(lo, hi);
         const double h = (hi - lo).maxCoeff() / N;
+        // Index space as the field stage has it: (world − lattice origin) / h (field/NarrowBand.h).
+        const Vec3 org = field::latticeOrigin(c.surface, h);
         FieldOptions o;
         o.voxel = h;
         o.band = W * h;
@@ -332,7 +334,10 @@ int main(int argc, char** argv)
         auto runExact = [&]() {
             Row r = base("meshToLevelSet", 2);
             std::vector<openvdb::Vec3s> pts;
-            for (const auto& p : c.surface.points) pts.emplace_back(float(p.x() / h), float(p.y() / h), float(p.z() / h));
+            for (const auto& p : c.surface.points) {
+                const Vec3 q = (p - org) / h;
+                pts.emplace_back(float(q.x()), float(q.y()), float(q.z()));
+            }
             std::vector<openvdb::Vec4I> polys;
             for (const auto& f : c.surface.faces)
                 polys.emplace_back(f[0], f[1], f[2], f[3] >= 0 ? openvdb::Index32(f[3]) : openvdb::util::INVALID_IDX);
@@ -362,13 +367,13 @@ int main(int argc, char** argv)
                 return acc.probeValue(ijk, v) ? double(v) : NAN;
             };
         } else {
-            exactVox = [&c, h](const openvdb::Coord& ijk) { return c.exact(Vec3(ijk.x(), ijk.y(), ijk.z()) * h) / h; };
+            exactVox = [&c, h, org](const openvdb::Coord& ijk) { return c.exact(org + Vec3(ijk.x(), ijk.y(), ijk.z()) * h) / h; };
         }
         // Samples for coverage: points at distance (0, W] outside.
         {
             std::mt19937 rng(11);
             std::uniform_real_distribution<double> U(0, 1);
-            const Vec3 blo = lo / h - Vec3::Constant(W + 2), bhi = hi / h + Vec3::Constant(W + 2);
+            const Vec3 blo = (lo - org) / h - Vec3::Constant(W + 2), bhi = (hi - org) / h + Vec3::Constant(W + 2);
             int tries = 0;
             while (samples.size() < 20000 && tries < 4000000) {
                 ++tries;
@@ -381,7 +386,7 @@ int main(int argc, char** argv)
                         // Exact distance at the point by trilinear of the reference.
                         samples.push_back(p);
                     } else {
-                        const double e = c.exact(Vec3(p.x(), p.y(), p.z()) * h) / h;
+                        const double e = c.exact(org + Vec3(p.x(), p.y(), p.z()) * h) / h;
                         if (e > 0 && e <= W) samples.push_back(p);
                     }
                 }
@@ -441,7 +446,7 @@ int main(int argc, char** argv)
         {
             float exW, inW;
             field::exactBandWidths(o, exW, inW);
-            Grid::Ptr init = field::initialBand(c.surface, h, exW, inW);
+            Grid::Ptr init = field::initialBand(c.surface, h, exW, inW, org);
             Row r = base("dilateSdf", 2);
             const std::size_t b0 = resetPeak();
             Stopwatch sw;

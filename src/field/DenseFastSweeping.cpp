@@ -20,6 +20,8 @@ Box denseBox(const Surface& s, const FieldOptions& o)
 {
     Vec3 lo, hi;
     s.bounds(lo, hi);
+    const Vec3 lattice = field::latticeOrigin(s, o.voxel);
+    lo -= lattice, hi -= lattice;
     const int pad = int(std::ceil(o.band / o.voxel + kBandMarginVoxels)) + 2;
     Box b;
     for (int a = 0; a < 3; ++a) {
@@ -48,7 +50,8 @@ DenseField computeDenseDistanceField(const Surface& surface, const FieldOptions&
     Stopwatch sw;
     float exW, inW;
     field::exactBandWidths(o, exW, inW);
-    auto grid = field::initialBand(surface, o.voxel, exW, inW);
+    out.lattice = field::latticeOrigin(surface, o.voxel);
+    auto grid = field::initialBand(surface, o.voxel, exW, inW, out.lattice);
     const Box b = denseBox(surface, o);
     out.origin = b.lo;
     out.dims = b.dims;

@@ -13,9 +13,11 @@
 namespace eiko {
 
 /// A dense φ array in voxel units. Voxel (i, j, k) of the array sits at index coordinates
-/// origin + (i, j, k), i.e. at world (origin + (i, j, k))·voxel.
+/// origin + (i, j, k), i.e. at world lattice + (origin + (i, j, k))·voxel: the sparse field's
+/// index coordinates (the same lattice origin, DistanceField::latticeOrigin()).
 struct DenseField {
     std::array<int, 3> origin{0, 0, 0};
+    Vec3 lattice = Vec3::Zero();
     std::array<int, 3> dims{0, 0, 0};
     std::vector<float> phi;        ///< φ/h, x-major: ((i·ny) + j)·nz + k; ±far where not reached
     double voxel = 0;

@@ -41,8 +41,9 @@ const char* sideName(Side s)
 }
 
 struct DistanceField::Impl {
-    openvdb::FloatGrid::Ptr grid; ///< φ/h, identity transform (index = world / h)
+    openvdb::FloatGrid::Ptr grid; ///< φ/h, identity transform (index = (world − origin) / h)
     double h = 0, band = 0;
+    Vec3 origin = Vec3::Zero();
     Side side = Side::Both;
     FieldStats stats;
 };
@@ -53,6 +54,7 @@ DistanceField::~DistanceField() = default;
 double DistanceField::voxelSize() const { return impl ? impl->h : 0.0; }
 double DistanceField::band() const { return impl ? impl->band : 0.0; }
 Side DistanceField::side() const { return impl ? impl->side : Side::Both; }
+Vec3 DistanceField::latticeOrigin() const { return impl ? impl->origin : Vec3::Zero(); }
 const FieldStats& DistanceField::stats() const
 {
     static const FieldStats none;
@@ -67,7 +69,7 @@ using ConstAcc = openvdb::tree::ValueAccessor<const openvdb::FloatTree, false>;
 /// gradient at world point p. False when a stencil voxel is inactive or p is off the index range.
 bool sample(const DistanceField::Impl& I, const Vec3& p, double& phi, Vec3* grad)
 {
-    const Vec3 x = p / I.h;
+    const Vec3 x = (p - I.origin) / I.h;
     if (!x.allFinite() || x.cwiseAbs().maxCoeff() > double(1 << 29)) return false;
     const int i0 = int(std::floor(x.x())), j0 = int(std::floor(x.y())), k0 = int(std::floor(x.z()));
     const double fx = x.x() - i0, fy = x.y() - j0, fz = x.z() - k0;
@@ -167,7 +169,9 @@ void DistanceField::writeVdb(const std::string& path) const
         it.setValue(*it * h);
     });
     out->tree().root().setBackground(float(impl->stats.cutoff) * h, /*updateChildNodes=*/false);
-    out->setTransform(openvdb::math::Transform::createLinearTransform(impl->h));
+    openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(impl->h);
+    xform->postTranslate(openvdb::Vec3d(impl->origin.x(), impl->origin.y(), impl->origin.z()));
+    out->setTransform(xform);
     out->setGridClass(openvdb::GRID_LEVEL_SET);
     out->setName("phi");
     out->insertMeta("eikomesh_band", openvdb::DoubleMetadata(impl->band));
@@ -204,6 +208,7 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
 
     auto impl = std::make_shared<DistanceField::Impl>();
     impl->h = o.voxel;
+    impl->origin = field::latticeOrigin(surface, o.voxel);
     impl->band = o.band;
     impl->side = o.side;
     FieldStats& st = impl->stats;
@@ -215,7 +220,7 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
         Stopwatch sw;
         float exW, inW;
         field::exactBandWidths(o, exW, inW);
-        impl->grid = field::initialBand(surface, o.voxel, exW, inW);
+        impl->grid = field::initialBand(surface, o.voxel, exW, inW, impl->origin);
         st.initSeconds = sw.seconds();
         sw.reset();
         field::BandLayout layout = field::extendBand(*impl->grid, cut, o.side);

@@ -84,8 +84,12 @@ public:
     /// Write as a .vdb file (grid name "phi", class level set) atomically.
     void writeVdb(const std::string& path) const;
 
+    /// World position of the voxel with index coordinates (0, 0, 0): a multiple of voxelSize() next
+    /// to the surface's centre (field/NarrowBand.h latticeOrigin(): float index coordinates stay small).
+    Vec3 latticeOrigin() const;
+
     /// Calls f(index coordinates i,j,k; φ in world units) for every active voxel, serially; the
-    /// voxel's world position is (i, j, k)·voxelSize(). For tests and diagnostics.
+    /// voxel's world position is latticeOrigin() + (i, j, k)·voxelSize(). For tests and diagnostics.
     void forEachActiveVoxel(const std::function<void(int, int, int, double)>& f) const;
 
     struct Impl;

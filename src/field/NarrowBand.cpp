@@ -64,8 +64,18 @@ openvdb::FloatGrid::Ptr bandOfFaces(const std::vector<openvdb::Vec3s>& pts, cons
 
 } // namespace
 
+Vec3 latticeOrigin(const Surface& surface, double voxel)
+{
+    if (surface.points.empty() || !(voxel > 0.0)) return Vec3::Zero();
+    Vec3 lo, hi;
+    surface.bounds(lo, hi);
+    const Vec3 c = 0.5 * (lo + hi) / voxel;
+    if (!c.allFinite()) return Vec3::Zero();
+    return voxel * Vec3(std::round(c.x()), std::round(c.y()), std::round(c.z()));
+}
+
 openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float exteriorWidth,
-                                    float interiorWidth)
+                                    float interiorWidth, const Vec3& origin)
 {
     if (surface.points.empty() || surface.faces.empty())
         throw std::invalid_argument("the surface has no faces");
@@ -74,11 +84,11 @@ openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float 
     // Index coordinates must stay far from the int32 limit (leaf and dilation arithmetic).
     const double limit = double(1 << 28);
     for (std::size_t i = 0; i < pts.size(); ++i) {
-        const Vec3 q = surface.points[i] / voxel;
+        const Vec3 q = (surface.points[i] - origin) / voxel;
         if (!q.allFinite() || q.cwiseAbs().maxCoeff() > limit)
             throw std::invalid_argument("point " + std::to_string(i) + " is " +
                                         std::to_string(q.cwiseAbs().maxCoeff()) +
-                                        " voxels from the origin: voxel size too small for this model");
+                                        " voxels from the grid's origin: voxel size too small for this model");
         pts[i] = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
     }
     const std::vector<int> depth = faceNestingDepth(surface);

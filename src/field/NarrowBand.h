@@ -21,13 +21,19 @@ using LeafMask = FloatLeaf::NodeMaskType;
 /// Initialises OpenVDB once (grid type registry for file I/O); thread-safe.
 void initOpenVdb();
 
+/// The world point of index (0, 0, 0) for a surface: a lattice point (voxel × integers) next to the
+/// centre of its bounding box. meshToVolume takes its points in float index coordinates, whose
+/// resolution at 10⁸ voxels from the origin is 8 voxels: a model far from the world origin (a part
+/// in plant coordinates) keeps the precision of one at the origin, on the very same lattice.
+Vec3 latticeOrigin(const Surface& surface, double voxel);
+
 /// Exact signed distance in a thin band: openvdb::tools::meshToVolume on the surface mapped to
-/// index space (points / voxel), quads passed as quads. Values in voxels (φ/h), negative inside;
-/// active voxels have −interiorWidth ≤ φ ≤ exteriorWidth, inactive values carry the flood-filled
-/// sign. The grid's transform is the identity (index = world / voxel).
+/// index space ((points − origin) / voxel), quads passed as quads. Values in voxels (φ/h), negative
+/// inside; active voxels have −interiorWidth ≤ φ ≤ exteriorWidth, inactive values carry the
+/// flood-filled sign. The grid's transform is the identity (index = (world − origin) / voxel).
 /// Throws std::invalid_argument if the surface is empty or the grid would overflow int coordinates.
 openvdb::FloatGrid::Ptr initialBand(const Surface& surface, double voxel, float exteriorWidth,
-                                    float interiorWidth);
+                                    float interiorWidth, const Vec3& origin = Vec3::Zero());
 
 /// Exterior and interior widths (voxels) of the exact initial band for these options:
 /// options.exactBand on the solved side(s) (at least 3), 3 on the other.

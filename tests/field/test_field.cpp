@@ -37,7 +37,7 @@ Errors voxelErrors(const DistanceField& f, const Exact& exact)
     const double h = f.voxelSize();
     double sum = 0;
     f.forEachActiveVoxel([&](int i, int j, int k, double phi) {
-        const double d = std::fabs(phi - exact(Vec3(i, j, k) * h)) / h;
+        const double d = std::fabs(phi - exact(f.latticeOrigin() + Vec3(i, j, k) * h)) / h;
         e.maxVox = std::max(e.maxVox, d);
         (phi > 0 ? e.maxOut : e.maxIn) = std::max(phi > 0 ? e.maxOut : e.maxIn, d);
         sum += d;
@@ -347,6 +347,53 @@ TEST(FieldScale, ScaleInvariantInVoxelUnits)
     for (std::size_t i = 0; i < vals[0].size(); ++i) worst = std::max(worst, std::fabs(vals[0][i] - vals[1][i]));
     std::printf("scale 1e-3 vs 1e3: %zu voxels, max |diff| %.3g voxels\n", counts[0], worst);
     EXPECT_LE(worst, 1e-4);
+}
+
+// A model far from the world origin (plant coordinates: 10⁸ voxels away, where float index
+// coordinates resolve only 8 voxels) gets the field it gets at the origin: the same values voxel for
+// voxel, the same φ and ∇φ at corresponding points.
+TEST(FieldScale, TranslationInvariant)
+{
+    const Surface base = torus(1.0, 0.35, 64, 24);
+    const double h = 0.01;
+    const Vec3 far(1e6, -1e6, 5e5); // 1e8 voxels
+    Surface moved = base;
+    for (auto& p : moved.points) p += far;
+    const DistanceField a = computeDistanceField(base, opts(h, 0.1, Side::Both));
+    const DistanceField b = computeDistanceField(moved, opts(h, 0.1, Side::Both));
+    EXPECT_NEAR((b.latticeOrigin() - a.latticeOrigin() - far).norm(), 0, 1e-6);
+    std::vector<double> va, vb;
+    a.forEachActiveVoxel([&](int, int, int, double p) { va.push_back(p); });
+    b.forEachActiveVoxel([&](int, int, int, double p) { vb.push_back(p); });
+    ASSERT_EQ(va.size(), vb.size());
+    // A voxel on the very edge of the exact initial band can fall in (exact) or out (swept, over by
+    // the first-order sweep's error, < 0.1 voxel) with the last bit of the input: a handful may differ.
+    double worst = 0;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < va.size(); ++i) {
+        worst = std::max(worst, std::fabs(va[i] - vb[i]) / h);
+        differ += std::fabs(va[i] - vb[i]) > 1e-3 * h;
+    }
+    EXPECT_LE(worst, 0.1) << "voxels";
+    EXPECT_LE(differ, va.size() / 2000) << "voxels differing by more than 1e-3 voxel";
+    // φ and ∇φ at points of the band (world coordinates 10⁶ carry 10⁻¹⁰ in double).
+    const Exact exact = [](const Vec3& p) {
+        const double q = std::hypot(p.x(), p.y()) - 1.0;
+        return std::hypot(q, p.z()) - 0.35;
+    };
+    double worstPhi = 0, worstGrad = 0;
+    for (const Vec3& p : pointsInShell(exact, -0.08, 0.08, Vec3(-1.4, -1.4, -0.4), Vec3(1.4, 1.4, 0.4), 500)) {
+        double pa, pb;
+        Vec3 ga, gb;
+        ASSERT_TRUE(a.trySample(p, pa, ga));
+        ASSERT_TRUE(b.trySample(p + far, pb, gb));
+        worstPhi = std::max(worstPhi, std::fabs(pa - pb) / h);
+        worstGrad = std::max(worstGrad, (ga - gb).norm());
+    }
+    std::printf("torus at the origin vs 1e8 voxels away: %zu voxels, %zu differ by > 1e-3, max |diff| %.3g voxels; "
+                "samples phi %.3g voxels, grad %.3g\n", va.size(), differ, worst, worstPhi, worstGrad);
+    EXPECT_LE(worstPhi, 1e-3);
+    EXPECT_LE(worstGrad, 1e-3);
 }
 
 // Sparse leaf-block sweeping equals Zhao's dense sweeping on the box (same initialisation).
