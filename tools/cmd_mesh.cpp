@@ -160,7 +160,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     lo.thickness = a.thickness;
     lo.firstHeight = a.firstHeight;
     if (lo.firstHeight <= 0 && lo.thickness <= 0) {
-        lo.firstHeight = defaultFirstHeight(surface, a.noLayers);
+        lo.firstHeight = defaultFirstHeight(surface, a.noLayers, side);
     }
     lo.side = side;
     lo.noLayers = a.noLayers;
@@ -473,7 +473,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--first-height", a->firstHeight,
-                    "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, at least 1/500 of their longest edge)")
+                    "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, inside at most 5e-3 x the hydraulic diameter 4V/A, at least 1/500 of the walls' longest edge)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
         ->check(CLI::Range(0.5, 10.0))

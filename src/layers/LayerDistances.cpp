@@ -85,7 +85,7 @@ std::vector<double> layerDistances(const LayerOptions& o)
     return d;
 }
 
-double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers)
+double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers, Side side)
 {
     std::vector<char> layered(surface.patchNames.size(), 1);
     for (std::size_t p = 0; p < surface.patchNames.size(); ++p)
@@ -107,7 +107,15 @@ double defaultFirstHeight(const Surface& surface, const std::vector<std::string>
             lo = lo.cwiseMin(surface.points[q[i]]), hi = hi.cwiseMax(surface.points[q[i]]);
         }
     }
-    return surface.numFaces() ? std::max(5e-4 * (hi - lo).norm(), longest / 500) : 0.0;
+    if (!surface.numFaces()) return 0.0;
+    double h = 5e-4 * (hi - lo).norm();
+    if (side == Side::In) {
+        double area = 0;
+        for (std::size_t f = 0; f < surface.numFaces(); ++f) area += surface.faceArea(f);
+        const double hydraulicDiameter = 4 * std::abs(surface.signedVolume()) / area;
+        if (hydraulicDiameter > 0) h = std::min(h, 5e-3 * hydraulicDiameter);
+    }
+    return std::max(h, longest / 500);
 }
 
 } // namespace eiko

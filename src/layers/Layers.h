@@ -99,10 +99,12 @@ struct LayerOptions {
 std::vector<double> layerDistances(const LayerOptions& options);
 
 /// First layer height for a surface without one from y+: 5e-4 of the layered walls' bounding-box diagonal,
-/// but no thinner than 1/500 of their longest edge (OpenFOAM's checkMesh fails cells whose aspect ratio,
-/// ~ edge / 2 h, exceeds 1000). The walls are the faces not on a `noLayers` patch (a wing's, not those of a
-/// wind tunnel around it without layers); all faces when every patch is listed.
-double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers);
+/// and for internal flow (side In) at most 5e-3 of the fluid's hydraulic diameter 4V/A (enclosed volume
+/// over the whole surface's area: a pipe 200 diameters long would otherwise get layers of a tenth of its
+/// radius each); no thinner than 1/500 of the walls' longest edge (OpenFOAM's checkMesh fails cells whose
+/// aspect ratio, ~ edge / 2 h, exceeds 1000). The walls are the faces not on a `noLayers` patch (a wing's,
+/// not those of a wind tunnel around it without layers); all faces when every patch is listed.
+double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers, Side side = Side::Out);
 
 /// Samples φ and ∇φ at a point; false when outside the solved band. Must be thread-safe.
 using FieldSampler = std::function<bool(const Vec3& p, double& phi, Vec3& grad)>;
