@@ -473,7 +473,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--first-height", a->firstHeight,
-                    "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, inside at most 5e-3 x the hydraulic diameter 4V/A, at least 1/500 of the walls' longest edge)")
+                    "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, inside at most 1e-2 x the hydraulic diameter 4V/A, at least 1/500 of the walls' longest edge)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
         ->check(CLI::Range(0.5, 10.0))

@@ -113,7 +113,7 @@ double defaultFirstHeight(const Surface& surface, const std::vector<std::string>
         double area = 0;
         for (std::size_t f = 0; f < surface.numFaces(); ++f) area += surface.faceArea(f);
         const double hydraulicDiameter = 4 * std::abs(surface.signedVolume()) / area;
-        if (hydraulicDiameter > 0) h = std::min(h, 5e-3 * hydraulicDiameter);
+        if (hydraulicDiameter > 0) h = std::min(h, 1e-2 * hydraulicDiameter);
     }
     return std::max(h, longest / 500);
 }

@@ -99,9 +99,9 @@ struct LayerOptions {
 std::vector<double> layerDistances(const LayerOptions& options);
 
 /// First layer height for a surface without one from y+: 5e-4 of the layered walls' bounding-box diagonal,
-/// and for internal flow (side In) at most 5e-3 of the fluid's hydraulic diameter 4V/A (enclosed volume
+/// and for internal flow (side In) at most 1e-2 of the fluid's hydraulic diameter 4V/A (enclosed volume
 /// over the whole surface's area: a pipe 200 diameters long would otherwise get layers of a tenth of its
-/// radius each); no thinner than 1/500 of the walls' longest edge (OpenFOAM's checkMesh fails cells whose
+/// radius each; a domain less slender than 20 : 1 keeps the diagonal's); no thinner than 1/500 of the walls' longest edge (OpenFOAM's checkMesh fails cells whose
 /// aspect ratio, ~ edge / 2 h, exceeds 1000). The walls are the faces not on a `noLayers` patch (a wing's,
 /// not those of a wind tunnel around it without layers); all faces when every patch is listed.
 double defaultFirstHeight(const Surface& surface, const std::vector<std::string>& noLayers, Side side = Side::Out);

@@ -467,15 +467,15 @@ TEST(Layers, InternalFaceSkewnessReportedAndBounded)
     EXPECT_GE(b.minThicknessRatio, o.skewFloor - 1e-12);
 }
 
-// Inside a duct 20 long and 1 wide the default first height follows the hydraulic diameter 4V/A, not
-// the diagonal (which would make each layer a fiftieth of the width); outside, the body's length rules.
+// Inside a duct 50 long and 1 wide the default first height follows the hydraulic diameter 4V/A, not
+// the diagonal (which would make each layer a fortieth of the width); outside, the body's length rules.
 TEST(LayerDistances, DefaultFirstHeightInsideFollowsTheHydraulicDiameter)
 {
     Surface s = eiko::cubeSurface(40, 1.0, false);
-    for (Vec3& p : s.points) p.x() *= 20;
-    const double dh = 4 * 20.0 / (4 * 20.0 + 2);
-    const double diagonal = std::sqrt(400.0 + 2);
-    EXPECT_NEAR(defaultFirstHeight(s, {}, Side::In), 5e-3 * dh, 1e-9);
+    for (Vec3& p : s.points) p.x() *= 50;
+    const double dh = 4 * 50.0 / (4 * 50.0 + 2);
+    const double diagonal = std::sqrt(2500.0 + 2);
+    EXPECT_NEAR(defaultFirstHeight(s, {}, Side::In), 1e-2 * dh, 1e-9);
     EXPECT_NEAR(defaultFirstHeight(s, {}, Side::Out), 5e-4 * diagonal, 1e-6);
     EXPECT_LT(defaultFirstHeight(s, {}, Side::In), 0.5 * defaultFirstHeight(s, {}, Side::Out));
     // A compact domain (the unit cube: 4V/A = 2/3) keeps the diagonal's, the smaller there.
