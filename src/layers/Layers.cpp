@@ -273,6 +273,9 @@ struct Work {
     mutable std::atomic<std::size_t> badCells{0}, badNoLayer{0}, coreHits{0}, coreNear{0}, midHits{0}, skewFaces{0};
     mutable double worstSkew = 0;
     mutable Vec3 firstBadCell = Vec3::Zero();
+    /// per wall node, from the last check: the factor a bad node's thickness is cut by (0.5; milder
+    /// where only a near contact marked it: what opens the clearance there, see checkStack)
+    mutable std::vector<double> shrink;
 
     Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
 
@@ -804,6 +807,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
 {
     const Surface& s = W.s;
     bad.assign(W.nW, 0);
+    W.shrink.assign(W.nW, 1.0);
     W.badCells = 0, W.badNoLayer = 0, W.coreHits = 0, W.coreNear = 0, W.midHits = 0;
     std::atomic<std::size_t> nBad{0};
     std::atomic<long long> firstFace{-1};
@@ -914,6 +918,8 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             markFace(std::size_t(cb.src[a]));
             markFace(std::size_t(cb.src[b]));
         }
+        for (int w = 0; w < W.nW; ++w)
+            if (bad[w]) W.shrink[w] = 0.5; // invalid cells, intersecting tops
         for (const auto& [a, b] : si.near) {
             const double top = faceDistance(cb.core, std::size_t(a), std::size_t(b));
             const double base = faceDistance(s, std::size_t(cb.src[a]), std::size_t(cb.src[b]));
@@ -924,13 +930,22 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             // The clearance is at most a quarter of the gap between the walls: the layers keep at least 3/8
             // of it on each side, and a narrow place of the surface itself (a bevel strip, a step) is not theirs
             // to open.
-            if (!(top < std::min(std::max(clearance[a], clearance[b]), 0.25 * base))) continue;
+            const double need = std::min(std::max(clearance[a], clearance[b]), 0.25 * base);
+            if (!(top < need)) continue;
+            // Halving both sides for a gap a little short of the clearance gave up half the thickness
+            // (and, through the neighbour bound, that of large triangles around: part1.stl inside, 10
+            // layers, 85.8 -> 41.3 % reached): cut each side by what opens the clearance (the tops' gap
+            // grows by the walls' distance less the layers' both thicknesses), with a margin.
+            const double cut = std::clamp((base - 1.2 * need) / std::max(base - top, 1e-300), 0.5, 0.95);
             bool marked = false; // only nodes that still have layers to give
             for (const std::int32_t g : {cb.src[a], cb.src[b]}) {
                 const Face& q = s.faces[std::size_t(g)];
                 for (int i = 0; i < Surface::arity(q); ++i) {
                     const int w = W.topo.wallId[q[i]];
-                    if (w >= 0 && !W.collapsed[w] && W.alpha[w] > W.opt.minThicknessRatio * (1 + 1e-9)) bad[w] = 1, marked = true;
+                    if (w >= 0 && !W.collapsed[w] && W.alpha[w] > W.opt.minThicknessRatio * (1 + 1e-9)) {
+                        bad[w] = 1, marked = true;
+                        W.shrink[w] = std::min(W.shrink[w], cut);
+                    }
                 }
             }
             if (!marked) continue;
@@ -1064,7 +1079,7 @@ void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vecto
 struct Restart {};
 
 LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
-                    std::vector<char>& dropped, bool lastTry);
+                    std::vector<char>& dropped, bool lastTry, bool mildCuts);
 
 /// growOnce, restarted with the faces around hopeless nodes dropped (no layers there) when allowed.
 LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep)
@@ -1072,7 +1087,15 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<char> dropped(s.numFaces(), 0);
     for (int restart = 0;; ++restart) {
         try {
-            LayerStack st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid);
+            LayerStack st;
+            try {
+                st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, true);
+            } catch (const MeshingError& e) {
+                // The milder cuts at near contacts (checkStack) change the path the rounds take; where it
+                // does not converge (NACA0012 inside, 10 layers), the halving everywhere, as before them.
+                logInfo(std::string("layers: ") + e.what() + "; again with every bad node's thickness halved");
+                st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, false);
+            }
             std::size_t nd = 0;
             for (char d : dropped) nd += d != 0;
             st.droppedFaces = nd;
@@ -1092,7 +1115,7 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
 }
 
 LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
-                    std::vector<char>& dropped, bool lastTry)
+                    std::vector<char>& dropped, bool lastTry, bool mildCuts)
 {
     Work W(s, field, opt);
     prepare(W, opt, autoStep, dropped);
@@ -1313,7 +1336,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         }
         for (int w = 0; w < W.nW; ++w) {
             if (!bad[w]) continue;
-            if (canCollapse && 0.5 * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
+            // a node still too close after its milder cut gets the halving (the estimate assumes both
+            // sides give way; NACA0012's trailing edge inside never converged without this)
+            const double cut = mildCuts && W.shrink[w] < 1 && badCount[w] < 1 ? W.shrink[w] : 0.5;
+            if (canCollapse && cut * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
                 changed[w] = 1;
                 continue;
             }
@@ -1322,7 +1348,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                                    s.patchNames[wherePatch] + "' even with the thickness reduced to " +
                                    std::to_string(W.alpha[w] * W.T) +
                                    " (folded or self-intersecting surface there?)");
-            W.alpha[w] = std::max(0.5 * W.alpha[w], opt.minThicknessRatio);
+            W.alpha[w] = std::max(cut * W.alpha[w], opt.minThicknessRatio);
             changed[w] = 1;
             if (++badCount[w] >= 3) W.strict[w] = 1;
         }

@@ -323,6 +323,41 @@ TEST(Layers, ThinPlateInsideIsLimited)
     }
 }
 
+// The same plate with layers that leave the tops 0.0002 apart, less than the core's clearance (0.5 % of
+// the edges, ~0.00035): the tops must open to the clearance, and at the cost of what opens it (here
+// the cut's floor, 5 %), not of half the thickness (a gap a little short of the clearance used to
+// halve both sides: ratio 0.5).
+TEST(Layers, NearContactCostsOnlyTheClearance)
+{
+    // The field's spacing is the plate's thickness: as in a gap thinner than a voxel, the marching
+    // paths do not see the facing wall, only the check of the layer tops does.
+    const double kGridH = 0.1;
+    const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3(-0.2, -0.2, -0.2), Vec3(1.2, 1.2, 0.3), kGridH);
+    const Surface s = voxelSurface(20, 20, 2, 0.05, lo, all(), true);
+    LayerOptions o = opts(5, 0, 1.2, Side::In);
+    o.thickness = 0.0499;
+    const LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, 0.1, Side::In);
+    const std::size_t np = s.numPoints();
+    double worstRatio = 1, leastGap = 1;
+    std::map<std::pair<long, long>, double> bottomTop; // (x, y) grid point -> top of the bottom wall's layers
+    for (std::size_t i = 0; i < np; ++i) {
+        const Vec3& p = s.points[i];
+        if (p.x() < 0.2 || p.x() > 0.8 || p.y() < 0.2 || p.y() > 0.8) continue; // away from the rim's corners
+        if (p.z() < 1e-12 || p.z() > 0.1 - 1e-12) worstRatio = std::min(worstRatio, st.nodeThicknessRatio[i]);
+        if (p.z() < 1e-12) bottomTop[{std::lround(p.x() * 20), std::lround(p.y() * 20)}] = st.points[5 * np + i].z();
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+        const Vec3& p = s.points[i];
+        const auto it = bottomTop.find({std::lround(p.x() * 20), std::lround(p.y() * 20)});
+        if (p.z() > 0.1 - 1e-12 && it != bottomTop.end()) leastGap = std::min(leastGap, st.points[5 * np + i].z() - it->second);
+    }
+    std::printf("plate 0.1 with T = 0.0499: least thickness ratio %.4f, least gap between the tops %.6f\n", worstRatio, leastGap);
+    EXPECT_GT(leastGap, 0.005 * 0.05);
+    EXPECT_GT(worstRatio, 0.9);
+}
+
 // No-layer patch (the top of a box as an outlet): rim nodes slide on it, its faces stay on z = 1,
 // the side quads of the prisms lie on it, and the volume balance still closes.
 TEST(Layers, NoLayerPatchRimSlidesOnThePatch)
