@@ -1,11 +1,13 @@
 // `eikomesh check MESH [--surface SURFACE] [--json]`: conformity, corner Jacobians, closed boundary,
-// boundary == surface and volume balance of a mesh eikomesh wrote. Exit 0 when all pass, 3 otherwise.
+// boundary == surface and volume balance of a mesh eikomesh wrote, and the two quality bounds checkMesh
+// fails a valid mesh on (aspect ratio 1000, skewness 4). Exit 0 when all pass, 3 otherwise.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
 
 #include "io/MeshIO.h"
 #include "io/SurfaceIO.h"
 #include "mesh/MeshCheck.h"
+#include "quality/FoamCriteria.h"
 #include "surface/SurfaceCheck.h"
 
 namespace eiko::cli {
@@ -20,7 +22,8 @@ void registerCheck(CLI::App& app)
     auto a = std::make_shared<Args>();
     CLI::App* cmd = addCommand(app, "check",
                                "validate a volume mesh (.vtu .msh .su2 .cgns): conformity, positive Jacobians, closed "
-                               "boundary, volume balance; exit 3 if any check fails",
+                               "boundary, volume balance, checkMesh's aspect ratio 1000 and skewness 4; exit 3 if any "
+                               "check fails",
                                [a]() -> int {
                                    logInfo("reading " + a->mesh);
                                    const HybridMesh mesh = readMesh(a->mesh);
@@ -35,15 +38,20 @@ void registerCheck(CLI::App& app)
                                        o.surface = &surface;
                                    }
                                    const MeshCheckReport r = checkMesh(mesh, o);
+                                   // as checkMesh fails them ("highly skew faces", "high aspect ratio cells")
+                                   const FoamCriteria fc = foamCriteria(mesh);
+                                   const bool ok = r.ok() && fc.ok();
                                    if (a->json) {
                                        nlohmann::json j = r.toJson();
+                                       j["checkmesh_bounds"] = fc.toJson();
+                                       j["ok"] = ok;
                                        j["mesh"] = a->mesh;
                                        if (!a->surface.empty()) j["surface"] = a->surface;
                                        printJson(j);
                                    } else {
-                                       std::cout << r.text();
+                                       std::cout << r.text(false) << fc.text() << (ok ? "Mesh OK" : "Mesh has errors") << "\n";
                                    }
-                                   return r.ok() ? kExitOk : kExitMeshingFailed;
+                                   return ok ? kExitOk : kExitMeshingFailed;
                                });
     cmd->add_option("mesh", a->mesh, "volume mesh written by eikomesh (.vtu, .msh, .su2, .cgns, or an OpenFOAM case / polyMesh directory)")->required();
     cmd->add_option("--surface", a->surface, "the input surface: the mesh boundary (without farfield) must equal it");

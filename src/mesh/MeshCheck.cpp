@@ -211,7 +211,7 @@ nlohmann::json MeshCheckReport::toJson() const
     return j;
 }
 
-std::string MeshCheckReport::text() const
+std::string MeshCheckReport::text(bool verdict) const
 {
     std::ostringstream o;
     o << "mesh: " << points << " points, " << cells << " cells (" << tets << " tetrahedra, " << pyramids
@@ -227,7 +227,7 @@ std::string MeshCheckReport::text() const
                   (!volumeChecked || volumeError <= volumeTolerance) ? "  ok  " : "  FAIL", cellVolume, expectedVolume,
                   volumeError, volumeTolerance, volumeChecked ? "" : " [not checked]");
     o << b << "  min cell volume " << minCellVolume << "\n";
-    o << (ok() ? "Mesh OK" : "Mesh has errors") << "\n";
+    if (verdict) o << (ok() ? "Mesh OK" : "Mesh has errors") << "\n";
     return o.str();
 }
 

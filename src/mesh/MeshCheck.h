@@ -54,7 +54,8 @@ struct MeshCheckReport {
 
     bool ok() const;
     nlohmann::json toJson() const;
-    std::string text() const;
+    /// One line per check; the last one the verdict ("Mesh OK" / "Mesh has errors") unless !verdict.
+    std::string text(bool verdict = true) const;
     std::vector<const MeshCheckItem*> items() const;
 };
 

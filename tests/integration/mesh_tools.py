@@ -447,6 +447,22 @@ def foam_cad(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
+    # without the repair the lean tet stays: checkMesh fails the mesh on its skewness, and so must
+    # `eikomesh check`, with checkMesh's own maximum (and aspect ratio)
+    stl = os.path.join(args.work, "lean.stl")
+    case = os.path.join(args.work, "cad_lean_as_is")
+    mesh_json(args, stl, case, "--fix-orientation", "--remesh", "off", *CAD["lean"][2])
+    rc, out = foam(["checkMesh"], case)
+    skew = re.search(r"Max skewness = ([0-9.eE+-]+)", out)
+    aspect = re.search(r"Max aspect ratio = ([0-9.eE+-]+)", out)
+    p = run([args.eikomesh, "check", case, "--json", "-q"], ok=(0, 3))
+    j = json.loads(p.stdout[p.stdout.index("{"):])["checkmesh_bounds"]
+    print("lean as it is: checkMesh max skewness %s, aspect %s; eikomesh check exit %d, max skewness %g (%d faces "
+          "past 4), aspect %g" % (skew and skew.group(1), aspect and aspect.group(1), p.returncode, j["max_skewness"],
+                                  j["faces_past_skewness_4"], j["max_aspect"]))
+    ok &= bool(skew and aspect) and "Failed" in out and p.returncode == 3 and j["faces_past_skewness_4"] >= 1
+    ok &= bool(skew and aspect) and abs(float(skew.group(1)) - j["max_skewness"]) < 1e-6 * j["max_skewness"]
+    ok &= bool(skew and aspect) and abs(float(aspect.group(1)) - j["max_aspect"]) < 1e-6 * j["max_aspect"]
     return ok
 
 

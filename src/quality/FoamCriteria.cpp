@@ -1,0 +1,106 @@
+// eikomesh — checkMesh's aspect ratio and skewness bounds over a whole mesh.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "quality/FoamCriteria.h"
+
+#include "mesh/FaceNeighbours.h"
+#include "quality/CellGeometry.h"
+#include "surface/Surface.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <sstream>
+
+namespace eiko {
+
+namespace {
+
+struct Acc {
+    std::size_t aspectCells = 0, skewFaces = 0;
+    double aspect = 0, skew = 0;
+    std::int64_t aspectCell = -1, skewCell = -1;
+    int skewFace = 0;
+
+    void join(const Acc& o)
+    {
+        aspectCells += o.aspectCells, skewFaces += o.skewFaces;
+        if (o.aspect > aspect) aspect = o.aspect, aspectCell = o.aspectCell;
+        if (o.skew > skew) skew = o.skew, skewCell = o.skewCell, skewFace = o.skewFace;
+    }
+};
+
+} // namespace
+
+FoamCriteria foamCriteria(const HybridMesh& mesh)
+{
+    const std::vector<std::int32_t> nb = faceNeighbours(mesh);
+    auto pointsOf = [&](std::size_t c) {
+        const std::int32_t* v = mesh.cell(c);
+        return [&mesh, v](int i) { return mesh.points[v[i]]; };
+    };
+    auto centre = [&](std::size_t c) { return foamCellCentre(mesh.cellType[c], pointsOf(c)); };
+    const Acc a = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, mesh.numCells(), 4096), Acc{},
+        [&](const tbb::blocked_range<std::size_t>& r, Acc acc) {
+            for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                const CellType t = mesh.cellType[c];
+                const auto pt = pointsOf(c);
+                const double asp = foamCellAspectRatio(t, pt);
+                acc.aspectCells += asp > FoamCriteria::kMaxAspect;
+                if (asp > acc.aspect) acc.aspect = asp, acc.aspectCell = static_cast<std::int64_t>(c);
+                const Vec3 own = centre(c);
+                std::array<std::int8_t, 4> fs[6];
+                const int nf = cellFaces(t, fs);
+                for (int f = 0; f < nf; ++f) {
+                    const std::int32_t u = nb[mesh.cellOffset[c] + f];
+                    if (u >= 0 && static_cast<std::size_t>(u) < c) continue; // each interior face once
+                    const int m = fs[f][3] >= 0 ? 4 : 3;
+                    auto fp = [&](int i) { return pt(fs[f][i]); };
+                    const double s = u >= 0 ? foamFaceSkewness(m, fp, own, centre(static_cast<std::size_t>(u)))
+                                            : foamBoundaryFaceSkewness(m, fp, own);
+                    acc.skewFaces += s > FoamCriteria::kMaxSkewness;
+                    if (s > acc.skew) acc.skew = s, acc.skewCell = static_cast<std::int64_t>(c), acc.skewFace = f;
+                }
+            }
+            return acc;
+        },
+        [](Acc x, const Acc& y) {
+            x.join(y);
+            return x;
+        });
+    FoamCriteria r;
+    r.highAspectCells = a.aspectCells, r.skewFaces = a.skewFaces;
+    r.maxAspect = a.aspect, r.maxSkewness = a.skew;
+    if (a.aspectCell >= 0) r.maxAspectAt = centre(static_cast<std::size_t>(a.aspectCell));
+    if (a.skewCell >= 0) {
+        std::array<std::int8_t, 4> fs[6];
+        cellFaces(mesh.cellType[a.skewCell], fs);
+        const auto pt = pointsOf(static_cast<std::size_t>(a.skewCell));
+        const int m = fs[a.skewFace][3] >= 0 ? 4 : 3;
+        Vec3 area;
+        foamFaceCentre(m, [&](int i) { return pt(fs[a.skewFace][i]); }, r.maxSkewnessAt, area);
+    }
+    return r;
+}
+
+nlohmann::json FoamCriteria::toJson() const
+{
+    return {{"cells_past_aspect_1000", highAspectCells},
+            {"max_aspect", maxAspect},
+            {"max_aspect_at", {maxAspectAt.x(), maxAspectAt.y(), maxAspectAt.z()}},
+            {"faces_past_skewness_4", skewFaces},
+            {"max_skewness", maxSkewness},
+            {"max_skewness_at", {maxSkewnessAt.x(), maxSkewnessAt.y(), maxSkewnessAt.z()}}};
+}
+
+std::string FoamCriteria::text() const
+{
+    std::ostringstream s;
+    s << (highAspectCells ? "  FAIL " : "  ok   ") << "checkmesh-aspect-ratio-past-1000: " << highAspectCells << "  max "
+      << maxAspect << " at " << formatPoint(maxAspectAt) << "\n";
+    s << (skewFaces ? "  FAIL " : "  ok   ") << "checkmesh-skewness-past-4: " << skewFaces << "  max " << maxSkewness
+      << " at " << formatPoint(maxSkewnessAt) << "\n";
+    return s.str();
+}
+
+} // namespace eiko

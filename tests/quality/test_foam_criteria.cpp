@@ -1,0 +1,67 @@
+// eikomesh tests — checkMesh's two quality bounds over a mesh (quality/FoamCriteria.h): counts, maxima
+// and where, on meshes with known values; `eikomesh check` fails on them as checkMesh does.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "quality/CellGeometry.h"
+#include "quality/FoamCriteria.h"
+#include "mesh/MeshFixtures.h"
+
+#include <gtest/gtest.h>
+
+using namespace eiko;
+
+namespace {
+
+HybridMesh tets(const std::vector<Vec3>& p, std::vector<std::array<std::int32_t, 4>> ts)
+{
+    HybridMesh m;
+    m.points = p;
+    for (auto& t : ts) {
+        const Vec3& o = p[t[0]];
+        if ((p[t[1]] - o).dot((p[t[2]] - o).cross(p[t[3]] - o)) < 0) std::swap(t[1], t[2]);
+        m.addCell(CellType::Tet, t.data(), kCoreRegion);
+    }
+    return m;
+}
+
+} // namespace
+
+TEST(FoamCriteria, KuhnBoxPasses)
+{
+    HybridMesh m;
+    test::addKuhnBox(m, 3, Vec3::Zero(), Vec3::Ones());
+    const FoamCriteria c = foamCriteria(m);
+    EXPECT_TRUE(c.ok()) << c.text();
+    EXPECT_GT(c.maxAspect, 1.0);
+    EXPECT_LT(c.maxAspect, 10.0);
+    EXPECT_GT(c.maxSkewness, 0.0);
+    EXPECT_LT(c.maxSkewness, 1.0);
+}
+
+TEST(FoamCriteria, LeaningTetsAreOneSkewFaceBetweenThem)
+{
+    // Two tets on the face (1, 2, 3) in x = 0, their apexes 20 away to one side: the line between
+    // their centres crosses the face's plane far from its centre.
+    const std::vector<Vec3> p = {{-0.05, 20, 0.5}, {0, 0, 1}, {0, 1, 0}, {0, 1, 1}, {0.05, 20, 0.5}};
+    const HybridMesh m = tets(p, {{0, 1, 2, 3}, {4, 1, 3, 2}});
+    const FoamCriteria c = foamCriteria(m);
+    auto centre = [&](int apex) { return Vec3(0.25 * (p[apex] + p[1] + p[2] + p[3])); };
+    const double between = foamFaceSkewness(3, [&](int i) { return p[1 + i]; }, centre(0), centre(4));
+    ASSERT_GT(between, 4.0);
+    EXPECT_FALSE(c.ok());
+    EXPECT_GE(c.skewFaces, 1u);
+    EXPECT_GE(c.maxSkewness, between - 1e-12);
+    EXPECT_EQ(c.highAspectCells, 0u) << c.text();
+}
+
+TEST(FoamCriteria, FlatTetIsAHighAspectCell)
+{
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.3, 1e-5}};
+    const HybridMesh m = tets(p, {{0, 1, 2, 3}});
+    const FoamCriteria c = foamCriteria(m);
+    const double aspect = foamCellAspectRatio(CellType::Tet, [&](int i) { return p[m.cell(0)[i]]; });
+    ASSERT_GT(aspect, 1000.0);
+    EXPECT_EQ(c.highAspectCells, 1u);
+    EXPECT_NEAR(c.maxAspect, aspect, 1e-9 * aspect);
+    EXPECT_FALSE(c.ok());
+    EXPECT_EQ(c.toJson()["cells_past_aspect_1000"], 1);
+}
