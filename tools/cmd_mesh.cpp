@@ -9,6 +9,7 @@
 #include "io/MeshIO.h"
 #include "io/SurfaceIO.h"
 #include "layers/Layers.h"
+#include "quality/FoamCriteria.h"
 #include "quality/Quality.h"
 #include "quality/Report.h"
 #include "surface/SurfaceCheck.h"
@@ -90,6 +91,8 @@ void applyConfig(CLI::App* cmd, const std::string& path)
 constexpr int kRepairAndRetry = -1;
 /// checkMesh's bound on face skewness ("highly skew faces" past it fail the mesh).
 constexpr double kFoamSkewness = 4;
+/// Above this many cells the summary leaves out checkMesh's face skewness (its face index: ~40 B per cell).
+constexpr std::size_t kFoamCriteriaMaxCells = 20000000;
 /// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
 constexpr double kStripAspect = 10;
 
@@ -294,6 +297,19 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         }
         logWarning(where + ": --remesh auto and --defeature LENGTH change the surface there");
     }
+    // checkMesh's two bounds over every cell and face, as `eikomesh check` computes them: the verdict the
+    // solver's checkMesh will give, in the summary. Its face index costs ~40 B per cell: skipped on the
+    // largest meshes (issue #7), where the per-cell aspect ratio above still stands.
+    FoamCriteria fc;
+    const bool fcDone = mesh.numCells() <= kFoamCriteriaMaxCells;
+    if (fcDone) {
+        sw.reset();
+        fc = foamCriteria(mesh);
+        timings.emplace_back("checkMesh bounds", sw.seconds());
+        if (fc.skewFaces)
+            logWarning(std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4 (worst " + fmt(fc.maxSkewness, 4) +
+                       " at " + formatPoint(fc.maxSkewnessAt) + "): checkMesh will fail the mesh");
+    }
 
     // 7. Write.
     sw.reset();
@@ -330,7 +346,8 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         {"voxel", fmt(voxel)},
         {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},
         {"cells past checkMesh's aspect ratio 1000", std::to_string(needles)},
-        {"worst core face skewness (checkMesh's; exact past 2)", fmt(sl.worstSkewness, 4)},
+        {"faces past checkMesh's skewness 4", fcDone ? std::to_string(fc.skewFaces) : "not computed"},
+        {"max face skewness (checkMesh's)", fcDone ? fmt(fc.maxSkewness, 4) : "not computed"},
     };
 
     if (!a.report.empty()) {
@@ -388,6 +405,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         j["peak_rss_bytes"] = peakRssBytes();
         j["quality"] = qr.toJson();
         j["invalid_cells"] = invalid;
+        if (fcDone) j["checkmesh_bounds"] = fc.toJson();
         j["output"] = a.output;
         printJson(j);
     } else {

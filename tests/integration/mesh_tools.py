@@ -444,6 +444,8 @@ def foam_cad(args):
         meshed = case + "_surface.stl"
         j = mesh_json(args, stl, case, "--fix-orientation", "--write-surface", meshed, *extra)
         ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + " (gmsh CAD) " + " ".join(extra))
+        # the summary's checkMesh bounds agree with checkMesh's "Mesh OK"
+        ok &= j["checkmesh_bounds"]["faces_past_skewness_4"] == 0 and j["checkmesh_bounds"]["cells_past_aspect_1000"] == 0
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
