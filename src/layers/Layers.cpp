@@ -1092,7 +1092,8 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
                 st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, true);
             } catch (const MeshingError& e) {
                 // The milder cuts at near contacts (checkStack) change the path the rounds take; where it
-                // does not converge (NACA0012 inside, 10 layers), the halving everywhere, as before them.
+                // does not converge, the halving everywhere, as before them (NACA0012 inside with 10
+                // layers: 80 rounds, then the halving's 22; the stage 4.8 -> 14.2 s there).
                 logInfo(std::string("layers: ") + e.what() + "; again with every bad node's thickness halved");
                 st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, false);
             }
