@@ -89,8 +89,6 @@ void applyConfig(CLI::App* cmd, const std::string& path)
 
 /// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
 constexpr int kRepairAndRetry = -1;
-/// checkMesh's bound on face skewness ("highly skew faces" past it fail the mesh).
-constexpr double kFoamSkewness = 4;
 /// Above this many cells the summary leaves out checkMesh's face skewness (its face index: ~40 B per cell).
 constexpr std::size_t kFoamCriteriaMaxCells = 20000000;
 /// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
@@ -243,7 +241,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     std::size_t invalid = 0, needles = 0, worstNeedle = 0;
     for (std::size_t c = 0; c < q.size(); ++c) {
         invalid += q[c].minJacobian <= 0;
-        if (q[c].foamAspect > 1000) ++needles;
+        if (q[c].foamAspect > FoamCriteria::kMaxAspect) ++needles;
         if (q[c].foamAspect > q[worstNeedle].foamAspect) worstNeedle = c;
     }
     if (invalid > 0)
@@ -286,9 +284,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     // the core's sliver removal cannot bring down stands on the surface as it is (a core tet on a small
     // wall triangle where the layers end, leaning on the layer tops around it): repaired the same way.
     const SliverReport& sl = coreReport.slivers;
-    if (sl.worstSkewness > kFoamSkewness) {
+    if (sl.worstSkewness > FoamCriteria::kMaxSkewness) {
         const std::string where = "a core face of checkMesh skewness " + fmt(sl.worstSkewness, 4) + " (past " +
-                                  fmt(kFoamSkewness) + ") at " + formatPoint(sl.worstSkewnessAt);
+                                  fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(sl.worstSkewnessAt);
         if (repair) {
             repair->remeshed = srep.remeshed;
             repair->defeatureLength = std::min(2 * sl.worstSkewnessEdge, 0.005 * diag);

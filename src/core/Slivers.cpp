@@ -183,7 +183,7 @@ void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
         const Tet& v = m.tets[t];
         return std::array<std::int32_t, 4>{v[(i + 1) % 4], v[(i + 2) % 4], v[(i + 3) % 4], v[i]};
     };
-    const Worst w = tbb::parallel_reduce(
+    Worst w = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, m.tets.size(), 4096), Worst{},
         [&](const tbb::blocked_range<std::size_t>& rg, Worst acc) {
             for (std::size_t t = rg.begin(); t != rg.end(); ++t) {
@@ -212,7 +212,7 @@ void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
             return std::move(best);
         });
     r.worstSkewness = w.skew;
-    r.skewBoundaryFaces = w.boundary;
+    r.skewBoundaryFaces = std::move(w.boundary);
     if (w.tet < 0) return;
     const auto f = face(w.tet, w.face);
     const Vec3 &a = m.pts[f[0]], &b = m.pts[f[1]], &d = m.pts[f[2]];

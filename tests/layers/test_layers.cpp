@@ -302,17 +302,30 @@ TEST(Layers, SlotNarrowerThanTwiceTheThicknessIsLimited)
     EXPECT_EQ(outerFull, outer);
 }
 
+namespace {
+
+/// Five layers of total thickness T inside the plate [0, 1]² × [0, 0.1] (20 × 20 × 2 cubes of 0.05),
+/// the field sampled on a grid of spacing gridH; the stack checked by expectValid.
+LayerStack plateInside(double T, double gridH, Surface& s)
+{
+    const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
+    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3(-0.2, -0.2, -0.2), Vec3(1.2, 1.2, 0.3), gridH);
+    s = voxelSurface(20, 20, 2, 0.05, lo, all(), true);
+    LayerOptions o = opts(5, 0, 1.2, Side::In);
+    o.thickness = T;
+    LayerStack st = growLayers(s, g.sampler(), o);
+    expectValid(st, 0.1, Side::In);
+    return st;
+}
+
+} // namespace
+
 // A thin plate 0.1 thick, fluid inside: facing walls 0.1 apart, T = 0.08 — limited everywhere, the
 // tops of facing walls do not cross the mid-plane.
 TEST(Layers, ThinPlateInsideIsLimited)
 {
-    const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
-    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3(-0.2, -0.2, -0.2), Vec3(1.2, 1.2, 0.3), 0.01);
-    const Surface s = voxelSurface(20, 20, 2, 0.05, lo, all(), true);
-    LayerOptions o = opts(5, 0, 1.2, Side::In);
-    o.thickness = 0.08;
-    const LayerStack st = growLayers(s, g.sampler(), o);
-    expectValid(st, 0.1, Side::In);
+    Surface s;
+    const LayerStack st = plateInside(0.08, 0.01, s);
     // every node is limited, and the tops of the two facing walls stay on their side of z = 0.05
     const std::size_t np = s.numPoints();
     for (std::size_t i = 0; i < np; ++i) {
@@ -331,14 +344,8 @@ TEST(Layers, NearContactCostsOnlyTheClearance)
 {
     // The field's spacing is the plate's thickness: as in a gap thinner than a voxel, the marching
     // paths do not see the facing wall, only the check of the layer tops does.
-    const double kGridH = 0.1;
-    const Vec3 lo(0, 0, 0), hi(1, 1, 0.1);
-    const GridField g([&](const Vec3& p) { return sdBox(p, lo, hi); }, Vec3(-0.2, -0.2, -0.2), Vec3(1.2, 1.2, 0.3), kGridH);
-    const Surface s = voxelSurface(20, 20, 2, 0.05, lo, all(), true);
-    LayerOptions o = opts(5, 0, 1.2, Side::In);
-    o.thickness = 0.0499;
-    const LayerStack st = growLayers(s, g.sampler(), o);
-    expectValid(st, 0.1, Side::In);
+    Surface s;
+    const LayerStack st = plateInside(0.0499, 0.1, s);
     const std::size_t np = s.numPoints();
     double worstRatio = 1, leastGap = 1;
     std::map<std::pair<long, long>, double> bottomTop; // (x, y) grid point -> top of the bottom wall's layers
