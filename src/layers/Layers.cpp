@@ -703,8 +703,10 @@ CoreBuild buildCore(const Work& W)
 /// between consecutive layers of a column. Flags in faceBad the base faces of both cells of a face
 /// above lim; counts them in W.skewFaces and keeps the worst value in W.worstSkew. nodeBad (per
 /// wall node, optional) gets the wall nodes whose collapse removes such a face: the edge's two for
-/// a side face, the column's for a face between layers.
-void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr)
+/// a side face, the column's for a face between layers. pairs (optional) gets the base faces of
+/// the two cells of each such face ({f, f} between layers), once per pair.
+void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr,
+                   std::vector<std::array<std::int32_t, 2>>* pairs = nullptr)
 {
     const Surface& s = W.s;
     const std::size_t nf = s.numFaces();
@@ -722,6 +724,7 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
     std::vector<std::uint8_t> edgeSkew(nodeBad ? nf : 0, 0); // bit e: side face on edge e, bit 4: between layers
     std::atomic<std::size_t> count{0};
     tbb::enumerable_thread_specific<double> worst(0.0);
+    tbb::enumerable_thread_specific<std::vector<std::array<std::int32_t, 2>>> pairsLocal;
     tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
         if (!W.topo.faceLayered[f]) return;
         const Face& q = s.faces[f];
@@ -737,6 +740,7 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
             if (sk > lim) {
                 skew[f] = 1, ++count;
                 if (nodeBad) edgeSkew[f] |= 16;
+                if (pairs) pairsLocal.local().push_back({std::int32_t(f), std::int32_t(f)});
             }
         }
         for (int e = 0; e < m; ++e) {
@@ -753,6 +757,7 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
                 if (sk > lim) {
                     skew[f] = 1, skew[g] = 1, ++count;
                     if (nodeBad) edgeSkew[f] |= std::uint8_t(1u << e);
+                    if (pairs) pairsLocal.local().push_back({std::int32_t(f), g});
                 }
             }
         }
@@ -763,6 +768,12 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
     W.skewFaces = count.load();
     for (std::size_t f = 0; f < nf; ++f)
         if (skew[f]) faceBad[f] = 1;
+    if (pairs) {
+        pairs->clear();
+        for (const auto& v : pairsLocal) pairs->insert(pairs->end(), v.begin(), v.end());
+        std::sort(pairs->begin(), pairs->end());
+        pairs->erase(std::unique(pairs->begin(), pairs->end()), pairs->end());
+    }
     if (!nodeBad) return;
     for (std::size_t f = 0; f < nf; ++f) {
         if (!edgeSkew[f]) continue;
@@ -774,6 +785,73 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
                 (*nodeBad)[W.topo.wallId[q[(e + 1) % m]]] = 1;
             }
     }
+}
+
+/// Levels the thickness across skewed layer faces: checkMesh's skewness of a face between two columns
+/// grows with how much thicker one cell is than the face between them (at a 90° concave edge the edge
+/// node's path runs on the medial axis and stops early, while its neighbours a triangle away go on;
+/// with layers as thick as the triangles the side face between the two prisms across the edge reaches
+/// skewness 5). For each skewed face in `pairs` (markSkewFaces), the live nodes of both cells thicker
+/// than kLevel x the thinnest live one are thinned towards it (at most to kLevelCut of their thickness
+/// per round). Thinning the thick side leaves the thin node alone: ending the layers there instead
+/// (collapseSkewness) moves the step to the next node along the edge, round after round. Returns true
+/// when a node changed (marked in `changed`).
+bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pairs, std::vector<char>& changed)
+{
+    constexpr double kLevel = 1.25, kLevelCut = 0.7;
+    const Surface& s = W.s;
+    std::vector<double> target(W.nW, 2.0);
+    for (const auto& pr : pairs) {
+        double amin = std::numeric_limits<double>::infinity();
+        for (const std::int32_t f : pr) {
+            const Face& q = s.faces[std::size_t(f)];
+            for (int i = 0; i < Surface::arity(q); ++i) {
+                const int w = W.topo.wallId[q[i]];
+                if (w >= 0) amin = std::min(amin, W.collapsed[w] ? 0.0 : W.alpha[w]);
+            }
+        }
+        if (!(amin > 0) || !std::isfinite(amin)) continue; // a step where the layers end: collapseSkewness's
+        for (const std::int32_t f : pr) {
+            const Face& q = s.faces[std::size_t(f)];
+            for (int i = 0; i < Surface::arity(q); ++i) {
+                const int w = W.topo.wallId[q[i]];
+                if (w < 0 || W.collapsed[w] || W.alpha[w] <= kLevel * amin * (1 + 1e-9)) continue;
+                target[w] = std::min(target[w], std::max(kLevel * amin, kLevelCut * W.alpha[w]));
+            }
+        }
+    }
+    bool any = false;
+    for (int w = 0; w < W.nW; ++w)
+        if (target[w] < W.alpha[w]) W.alpha[w] = target[w], changed[w] = 1, any = true;
+    return any;
+}
+
+/// Per wall node, its neighbours across wall edges that are concave for the fluid (the fluid-side normals
+/// of the two faces turn towards each other by more than kChainTurn: a 90° inner edge of a box inside,
+/// a fillet-less root outside).
+std::vector<std::vector<int>> concaveEdgeChains(const Work& W)
+{
+    constexpr double kChainTurnCos = 0.7071; // 45°
+    const Surface& s = W.s;
+    std::vector<std::vector<int>> nbr(std::size_t(W.nW));
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!W.topo.faceLayered[f]) continue;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        const Vec3 nf = W.sign * s.faceAreaVector(f).normalized();
+        for (int e = 0; e < m; ++e) {
+            const std::int32_t g = W.topo.faceAcross[f][e];
+            if (g < 0 || std::size_t(g) < f || !W.topo.faceLayered[g]) continue;
+            const Vec3 ng = W.sign * s.faceAreaVector(std::size_t(g)).normalized();
+            if (nf.dot(ng) >= kChainTurnCos) continue;
+            if ((s.faceCentroid(std::size_t(g)) - s.faceCentroid(f)).dot(nf) <= 0) continue; // convex
+            const int a = W.topo.wallId[q[e]], c = W.topo.wallId[q[(e + 1) % m]];
+            if (a < 0 || c < 0) continue;
+            nbr[std::size_t(a)].push_back(c);
+            nbr[std::size_t(c)].push_back(a);
+        }
+    }
+    return nbr;
 }
 
 /// Where the layers end, the pyramids and tetrahedra next to collapsed nodes are flatter than the
@@ -1234,7 +1312,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     int wherePatch = 0;
     std::vector<char> bad;
     std::vector<int> smoothed(W.nW, 0), badCount(W.nW, 0);
-    int skewRounds = 0;
+    std::vector<std::vector<int>> chainNbr;
+    std::vector<char> skewEnded;
+    int skewRounds = 0, levelRounds = 0;
+    constexpr int kLevelRounds = 12;
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
         for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
@@ -1271,15 +1352,53 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
         }
+        if (nb == 0 && opt.collapseSkewness > 0 && levelRounds < kLevelRounds) {
+            // valid: first thin the thick side of skewed faces (the thin side's layers stay)
+            std::vector<char> faceSkew(s.numFaces(), 0);
+            std::vector<std::array<std::int32_t, 2>> pairs;
+            markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
+            std::fill(changed.begin(), changed.end(), 0);
+            if (levelSkewFaces(W, pairs, changed)) {
+                if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " +
+                                   std::to_string(W.skewFaces) + " faces: thick sides thinned");
+                ++levelRounds;
+                redo = smoothAndEnd(W, changed);
+                continue;
+            }
+            levelRounds = kLevelRounds;
+        }
         if (nb == 0 && canCollapse && (opt.collapseSkewness > 0 || opt.collapseAspect > 0) && skewRounds < 8) {
-            // valid: now end the layers where checkMesh's face skewness would still exceed its bound
-            std::vector<char> faceSkew(s.numFaces(), 0), nodeSkew(W.nW, 0);
+            // then end the layers where checkMesh's face skewness would still exceed its bound
+            std::vector<char> faceSkew(s.numFaces(), 0), nodeSkew(W.nW, 0), nodeFlat(W.nW, 0);
             if (opt.collapseSkewness > 0) markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew);
-            if (opt.collapseAspect > 0) markFlatEnds(W, 0.8 * 1000.0, nodeSkew);
+            if (opt.collapseAspect > 0) markFlatEnds(W, 0.8 * 1000.0, nodeFlat);
             std::fill(changed.begin(), changed.end(), 0);
             int ended = 0;
+            // Along a concave wall edge, ending one node at a time moves the step to the next node, round
+            // after round (cubeandring inside, 10 layers: 4 nodes a round, never done): once a node ends next
+            // to one that ended for skewness in an earlier round, the edge's limited nodes end together, so
+            // the layers end along it evenly. Not before: one round is often enough (fandisk inside,
+            // 10 layers: 7 nodes, where ending its edges whole costs 73.8 -> 64.3 % of the thickness).
+            if (chainNbr.empty()) chainNbr = concaveEdgeChains(W), skewEnded.assign(W.nW, 0);
+            std::vector<int> chain;
             for (int w = 0; w < W.nW; ++w)
-                if (nodeSkew[w] && !W.collapsed[w] && W.collapse(w)) changed[w] = 1, ++ended;
+                if ((nodeSkew[w] || nodeFlat[w]) && !W.collapsed[w] && W.collapse(w)) {
+                    changed[w] = 1, ++ended;
+                    if (!nodeSkew[w]) continue;
+                    for (const int v : chainNbr[std::size_t(w)])
+                        if (skewEnded[v]) {
+                            chain.push_back(w);
+                            break;
+                        }
+                }
+            for (int w = 0; w < W.nW; ++w)
+                if (nodeSkew[w] && W.collapsed[w]) skewEnded[w] = 1;
+            while (!chain.empty()) {
+                const int w = chain.back();
+                chain.pop_back();
+                for (const int v : chainNbr[std::size_t(w)])
+                    if (!W.collapsed[v] && W.alpha[v] < 1 && W.collapse(v)) changed[v] = 1, ++ended, chain.push_back(v);
+            }
             if (debug)
                 logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " + std::to_string(W.skewFaces) +
                         " faces, or flat layer ends: " + std::to_string(ended) + " nodes end their layers");

@@ -198,3 +198,34 @@ TEST(LayersRealField, AcuteWedgeLayersEndOnTheApexEdge)
         }
     }
 }
+
+// Layers as thick as the triangles at the 90° inner edges of a box (cubeandring inside: 10 layers,
+// T = 2.6 % of the diagonal, 2.6 × the edge triangles). The edge nodes' paths run on the medial axis
+// and stop early while their neighbours go on; ending the layers node by node there moved the step
+// along the edge round after round and left 17 faces past checkMesh's skewness 4 (worst 5.19). Thinning
+// the thick side of a skewed face, and ending a concave edge whole once its step moves, leave none.
+TEST(LayersRealField, ThickLayersAtTheInnerEdgesOfABoxStayBelowCheckMeshsSkewness)
+{
+    EIKO_REQUIRE_SHARED(path, "cubeandring_netgen.stl");
+    const Surface s = readSurface(path);
+    const double diag = s.diagonal();
+    LayerOptions o;
+    o.layers = 10;
+    o.growth = 1.2;
+    o.firstHeight = diag / 1000;
+    o.side = Side::In;
+    FieldOptions fo;
+    fo.voxel = diag / 200;
+    fo.band = layerDistances(o).back() + 4 * fo.voxel;
+    fo.side = Side::In;
+    const DistanceField f = computeDistanceField(s, fo);
+    const LayerStack st = growLayers(s, f, o);
+    double vol = 0;
+    EXPECT_EQ(invalidCells(st, vol), 0u);
+    EXPECT_TRUE(findSelfIntersections(st.core).pairs.empty());
+    EXPECT_EQ(st.skewFaces, 0u) << "worst " << st.worstSkewness;
+    EXPECT_LT(st.worstSkewness, 4.0);
+    // what it costs: the layers end on the inner edges' nodes, not on the faces around them
+    EXPECT_LT(st.collapsedNodes, int(s.numPoints() / 20));
+    EXPECT_GT(st.thicknessReached, 0.8);
+}
