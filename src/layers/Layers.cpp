@@ -827,7 +827,7 @@ bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pai
 }
 
 /// Per wall node, its neighbours across wall edges that are concave for the fluid (the fluid-side normals
-/// of the two faces turn towards each other by more than kChainTurn: a 90° inner edge of a box inside,
+/// of the two faces turn towards each other by more than 45°: a 90° inner edge of a box inside,
 /// a fillet-less root outside).
 std::vector<std::vector<int>> concaveEdgeChains(const Work& W)
 {

@@ -86,8 +86,11 @@ struct LayerOptions {
     /// such flat cells fail checkMesh's aspect ratio (1000; the pyramids and tetrahedra next to
     /// collapsed nodes reach about L / h). 0 = off.
     double collapseAspect = 500;
-    /// Once the stack is valid, the nodes of layer faces whose OpenFOAM skewness still exceeds
-    /// this (checkMesh's bound is 4) collapse, which removes those faces. 0 = off.
+    /// Once the stack is valid, layer faces whose OpenFOAM skewness still exceeds this (checkMesh's
+    /// bound is 4) are fixed: first the thick side of each is thinned towards its thinnest node (a
+    /// thickness mismatch across the face: an inner 90° edge under layers as thick as its triangles),
+    /// then, where that is not enough, their nodes collapse, which removes those faces (a concave
+    /// edge whose step moves on from one round to the next ends whole). 0 = off.
     double collapseSkewness = 3.5;
     /// Shrunk nodes keep the first height h1 (their growth ratio is re-solved so that d_N = αT;
     /// uniform layers of αT/N once αT < N h1) instead of scaling every layer by α: the wall
