@@ -304,6 +304,23 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         sw.reset();
         fc = foamCriteria(mesh);
         timings.emplace_back("checkMesh bounds", sw.seconds());
+        if (fc.skewFaces && fc.maxSkewness > FoamCriteria::kMaxSkewness && fc.maxSkewnessOnBoundary &&
+            fc.maxSkewnessFaceSize == 3) {
+            // A wall triangle as thin as a strip (a cap: one corner a hair from the opposite edge, left by the
+            // remeshing on a flat face) under a cell whose centre is off it sideways by more than that hair
+            // (lever.stl outside, 10 layers: 0.41 long, 0.001 wide, skewness 4.42): collapsed like the needles.
+            const auto& p = fc.maxSkewnessFace;
+            const double longest = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+            const double altitude = (p[1] - p[0]).cross(p[2] - p[0]).norm() / longest;
+            if (repair && longest > kStripAspect * altitude) {
+                repair->remeshed = srep.remeshed;
+                repair->defeatureLength = std::min(2 * altitude, 0.005 * diag);
+                repair->where = "a wall face of checkMesh skewness " + fmt(fc.maxSkewness, 4) + " (past " +
+                                fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(fc.maxSkewnessAt) +
+                                ", a strip " + fmt(altitude, 3) + " wide";
+                return kRepairAndRetry;
+            }
+        }
         if (fc.skewFaces)
             logWarning(std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4 (worst " + fmt(fc.maxSkewness, 4) +
                        " at " + formatPoint(fc.maxSkewnessAt) + "): checkMesh will fail the mesh");

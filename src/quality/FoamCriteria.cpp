@@ -20,12 +20,13 @@ struct Acc {
     double aspect = 0, skew = 0;
     std::int64_t aspectCell = -1, skewCell = -1;
     int skewFace = 0;
+    bool skewBoundary = false;
 
     void join(const Acc& o)
     {
         aspectCells += o.aspectCells, skewFaces += o.skewFaces;
         if (o.aspect > aspect) aspect = o.aspect, aspectCell = o.aspectCell;
-        if (o.skew > skew) skew = o.skew, skewCell = o.skewCell, skewFace = o.skewFace;
+        if (o.skew > skew) skew = o.skew, skewCell = o.skewCell, skewFace = o.skewFace, skewBoundary = o.skewBoundary;
     }
 };
 
@@ -59,7 +60,8 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
                     const double s = u >= 0 ? foamFaceSkewness(m, fp, own, centre(static_cast<std::size_t>(u)))
                                             : foamBoundaryFaceSkewness(m, fp, own);
                     acc.skewFaces += s > FoamCriteria::kMaxSkewness;
-                    if (s > acc.skew) acc.skew = s, acc.skewCell = static_cast<std::int64_t>(c), acc.skewFace = f;
+                    if (s > acc.skew)
+                        acc.skew = s, acc.skewCell = static_cast<std::int64_t>(c), acc.skewFace = f, acc.skewBoundary = u < 0;
                 }
             }
             return acc;
@@ -77,6 +79,9 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
         cellFaces(mesh.cellType[a.skewCell], fs);
         const auto pt = pointsOf(static_cast<std::size_t>(a.skewCell));
         const int m = fs[a.skewFace][3] >= 0 ? 4 : 3;
+        for (int i = 0; i < m; ++i) r.maxSkewnessFace[std::size_t(i)] = pt(fs[a.skewFace][i]);
+        r.maxSkewnessFaceSize = m;
+        r.maxSkewnessOnBoundary = a.skewBoundary;
         Vec3 area;
         foamFaceCentre(m, [&](int i) { return pt(fs[a.skewFace][i]); }, r.maxSkewnessAt, area);
     }

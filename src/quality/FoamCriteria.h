@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -19,6 +20,11 @@ struct FoamCriteria {
     std::size_t skewFaces = 0;       ///< faces past kMaxSkewness (each interior face once, boundary faces too)
     double maxAspect = 0, maxSkewness = 0;
     Vec3 maxAspectAt = Vec3::Zero(), maxSkewnessAt = Vec3::Zero(); ///< cell centre / face centre of the worst
+    /// The most skewed face itself: its corners (maxSkewnessFaceSize of them) and whether it is a boundary
+    /// face (a wall triangle under a prism whose top has slid sideways across a sliver, say).
+    std::array<Vec3, 4> maxSkewnessFace{};
+    int maxSkewnessFaceSize = 0;
+    bool maxSkewnessOnBoundary = false;
 
     bool ok() const { return highAspectCells == 0 && skewFaces == 0; }
     nlohmann::json toJson() const;

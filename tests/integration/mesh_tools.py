@@ -160,9 +160,12 @@ def foam_layers(args):
     # sliver triangles (1 long and 3e-6 wide; a 0.0025 step on a 217-long part) and are remeshed first
     # (surface/Remesh.h); cheese.off's 1.3e-4 bevels leave needle cells, so it is meshed again remeshed,
     # then with the bevels' strips collapsed (surface/Defeature.h). The mesh's boundary is the surface
-    # written by --write-surface, which `eikomesh check` compares.
-    for name, extra in (("NACA0012.obj", []), ("lever.stl", []), ("cheese.off", [])):
-        case = os.path.join(args.work, "layers_remeshed_" + name.split(".")[0])
+    # written by --write-surface, which `eikomesh check` compares. lever.stl outside with 10 layers keeps,
+    # remeshed, a cap 0.41 long and 0.001 wide on a flat face: its prism's base face has checkMesh skewness
+    # 4.42, and the cap is collapsed in a third attempt.
+    for name, extra in (("NACA0012.obj", []), ("lever.stl", []), ("cheese.off", []),
+                        ("lever.stl", ["--layers", "10", "--side", "out", "--farfield", "box"])):
+        case = os.path.join(args.work, "layers_remeshed_" + name.split(".")[0] + ("_" + extra[-1] if extra else ""))
         meshed = case + "_surface.stl"
         j = mesh_json(args, model(args, name), case, *extra, "--write-surface", meshed)
         ok &= j["cells"]["prism"] > 0 and check_mesh(case, name + ", " + (" ".join(extra) or "defaults"))

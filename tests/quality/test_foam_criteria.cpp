@@ -65,3 +65,25 @@ TEST(FoamCriteria, FlatTetIsAHighAspectCell)
     EXPECT_FALSE(c.ok());
     EXPECT_EQ(c.toJson()["cells_past_aspect_1000"], 1);
 }
+
+TEST(FoamCriteria, ReportsTheWorstFaceItselfOnABoundary)
+{
+    // One prism on a cap 1 long and 0.002 wide, its top slid 0.2 across the cap's narrow side: the cell
+    // centre is far off the base sideways (checkMesh's boundary skewness), what `eikomesh mesh` repairs
+    // by collapsing the cap. The face reported must be the one of the reported skewness.
+    HybridMesh m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 0.002, 0}, {0, 0.2, 0.05}, {1, 0.2, 0.05}, {0.5, 0.202, 0.05}};
+    const std::int32_t w[6] = {0, 1, 2, 3, 4, 5};
+    m.addCell(CellType::Wedge, w, 1);
+    auto pt = [&](int i) { return m.points[i]; };
+    const Vec3 centre = foamCellCentre(CellType::Wedge, pt);
+    const double base = foamBoundaryFaceSkewness(3, pt, centre);
+    ASSERT_GT(base, 4.0);
+    const FoamCriteria c = foamCriteria(m);
+    EXPECT_FALSE(c.ok());
+    EXPECT_TRUE(c.maxSkewnessOnBoundary);
+    ASSERT_TRUE(c.maxSkewnessFaceSize == 3 || c.maxSkewnessFaceSize == 4);
+    const double again = foamBoundaryFaceSkewness(c.maxSkewnessFaceSize, [&](int i) { return c.maxSkewnessFace[i]; }, centre);
+    EXPECT_NEAR(again, c.maxSkewness, 1e-12 * c.maxSkewness);
+    EXPECT_GE(c.maxSkewness, base - 1e-12);
+}
