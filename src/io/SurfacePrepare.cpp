@@ -93,6 +93,10 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     }
     SurfaceReport r = checkSurface(s, check);
     r.remeshed = remeshed;
+    for (SurfaceProblem& p : r.problems)
+        if (remeshed && p.kind == "sliver-triangles") // the default repair ran already: what is left is a feature's
+            p.hint = "left by the remeshing along feature edges (a strip narrower than its triangles: a tiny step or "
+                     "chamfer); --defeature LENGTH collapses it";
     for (const SurfaceProblem& p : r.problems)
         if (!p.fatal)
             logWarning(path + ": " + p.message() + (p.where.empty() ? "" : " (first: " + p.where[0] + ")") +

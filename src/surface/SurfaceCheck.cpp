@@ -228,7 +228,7 @@ std::string SurfaceProblem::message() const
     if (p.kind == "self-intersections") return n + " pairs of faces intersect each other";
     if (p.kind == "sliver-triangles")
         return n + " sliver triangles (longest edge over " + std::to_string(static_cast<int>(kSliverAspect)) +
-               " x their altitude): the cells on them will fail solvers' aspect-ratio checks";
+               " x their altitude): cells on them can fail solvers' aspect-ratio checks";
     if (p.kind == "several-shells") return "the surface has " + n + " separate shells (a shell inside another bounds a cavity, the others are separate bodies)";
     return n + " " + p.kind;
 }
