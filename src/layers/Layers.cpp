@@ -794,9 +794,11 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
 /// skewness 5). For each skewed face in `pairs` (markSkewFaces), the live nodes of both cells thicker
 /// than kLevel x the thinnest live one are thinned towards it (at most to kLevelCut of their thickness
 /// per round). Thinning the thick side leaves the thin node alone: ending the layers there instead
-/// (collapseSkewness) moves the step to the next node along the edge, round after round. Returns true
-/// when a node changed (marked in `changed`).
-bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pairs, std::vector<char>& changed)
+/// (collapseSkewness) moves the step to the next node along the edge, round after round. With `steps`,
+/// faces at a node whose layers end (the thinnest is 0) get their live nodes thinned by kLevelCut too:
+/// the last resort once ending more nodes is not allowed. Returns true when a node changed (marked in
+/// `changed`).
+bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pairs, bool steps, std::vector<char>& changed)
 {
     constexpr double kLevel = 1.25, kLevelCut = 0.7;
     const Surface& s = W.s;
@@ -810,12 +812,13 @@ bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pai
                 if (w >= 0) amin = std::min(amin, W.collapsed[w] ? 0.0 : W.alpha[w]);
             }
         }
-        if (!(amin > 0) || !std::isfinite(amin)) continue; // a step where the layers end: collapseSkewness's
+        const bool step = !(amin > 0);
+        if (!std::isfinite(amin) || (step && !steps)) continue;
         for (const std::int32_t f : pr) {
             const Face& q = s.faces[std::size_t(f)];
             for (int i = 0; i < Surface::arity(q); ++i) {
                 const int w = W.topo.wallId[q[i]];
-                if (w < 0 || W.collapsed[w] || W.alpha[w] <= kLevel * amin * (1 + 1e-9)) continue;
+                if (w < 0 || W.collapsed[w] || (!step && W.alpha[w] <= kLevel * amin * (1 + 1e-9))) continue;
                 target[w] = std::min(target[w], std::max(kLevel * amin, kLevelCut * W.alpha[w]));
             }
         }
@@ -1314,7 +1317,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<int> smoothed(W.nW, 0), badCount(W.nW, 0);
     std::vector<std::vector<int>> chainNbr;
     std::vector<char> skewEnded;
-    int skewRounds = 0, levelRounds = 0;
+    int skewRounds = 0, levelRounds = 0, stepRounds = 0;
     constexpr int kLevelRounds = 12;
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
@@ -1358,7 +1361,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             std::vector<std::array<std::int32_t, 2>> pairs;
             markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
             std::fill(changed.begin(), changed.end(), 0);
-            if (levelSkewFaces(W, pairs, changed)) {
+            if (levelSkewFaces(W, pairs, false, changed)) {
                 if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " +
                                    std::to_string(W.skewFaces) + " faces: thick sides thinned");
                 ++levelRounds;
@@ -1407,6 +1410,22 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 redo = smoothAndEnd(W, changed);
                 continue;
             }
+        }
+        if (nb == 0 && opt.collapseSkewness > 0 && stepRounds < kLevelRounds) {
+            // what ending nodes left (its rounds used up: random CAD parts under 10 layers keep one face
+            // of skewness 5 between two pyramids at a layer end): the live side of those steps thinned
+            std::vector<char> faceSkew(s.numFaces(), 0);
+            std::vector<std::array<std::int32_t, 2>> pairs;
+            markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
+            std::fill(changed.begin(), changed.end(), 0);
+            if (levelSkewFaces(W, pairs, true, changed)) {
+                if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " +
+                                   std::to_string(W.skewFaces) + " faces: thinned at the layer ends");
+                ++stepRounds;
+                redo = smoothAndEnd(W, changed);
+                continue;
+            }
+            stepRounds = kLevelRounds;
         }
         if (nb == 0) break;
         if (it >= opt.maxIterations)
