@@ -427,6 +427,14 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
              "BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }\n"
              "c() = Curve{:};\npick() = {c(0), c(#c() / 2)};\nFillet{1}{pick()}{0.0377309}\nMesh.MeshSizeFromCurvature = 12;\n",
              0.3, ["--layers", "10", "--growth", "1.2"]),
+    # 10 layers on a cylinder with a cone through it and a box cut out: ending the layers node by node
+    # left 3 faces between layer-end pyramids at skewness 4.97 (its rounds used up); the step's live side
+    # is thinned now (cad_sweep.py --seed 9 --extra "--layers 10", s19)
+    "ends": ("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};\nCone(10) = {-1.10604,-0.0079186,-0.254832, 1.62963,0,0, 0.435185,0.0157524};\n"
+             "BooleanUnion{ Volume{1}; Delete; }{ Volume{10}; Delete; }\n"
+             "Box(11) = {-0.103918,-0.425392,-0.702888, 0.693853,1.14742,0.82618};\n"
+             "BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n",
+             0.06, ["--layers", "10"]),
 }
 
 
