@@ -1319,6 +1319,24 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<char> skewEnded;
     int skewRounds = 0, levelRounds = 0, stepRounds = 0;
     constexpr int kLevelRounds = 12;
+    // One round of levelSkewFaces over the faces past collapseSkewness; false (and no more such rounds)
+    // once it changes nothing.
+    auto levelRound = [&](bool steps, int& rounds) {
+        std::vector<char> faceSkew(s.numFaces(), 0);
+        std::vector<std::array<std::int32_t, 2>> pairs;
+        markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
+        std::fill(changed.begin(), changed.end(), 0);
+        if (!levelSkewFaces(W, pairs, steps, changed)) {
+            rounds = kLevelRounds;
+            return false;
+        }
+        if (debug)
+            logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " + std::to_string(W.skewFaces) +
+                    (steps ? " faces: thinned at the layer ends" : " faces: thick sides thinned"));
+        ++rounds;
+        redo = smoothAndEnd(W, changed);
+        return true;
+    };
     for (;; ++it) {
         // re-march changed nodes; a node that still cannot reach its targets is shrunk
         for (int guard = 0; !redo.empty() && guard < 200; ++guard) {
@@ -1357,18 +1375,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         }
         if (nb == 0 && opt.collapseSkewness > 0 && levelRounds < kLevelRounds) {
             // valid: first thin the thick side of skewed faces (the thin side's layers stay)
-            std::vector<char> faceSkew(s.numFaces(), 0);
-            std::vector<std::array<std::int32_t, 2>> pairs;
-            markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
-            std::fill(changed.begin(), changed.end(), 0);
-            if (levelSkewFaces(W, pairs, false, changed)) {
-                if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " +
-                                   std::to_string(W.skewFaces) + " faces: thick sides thinned");
-                ++levelRounds;
-                redo = smoothAndEnd(W, changed);
-                continue;
-            }
-            levelRounds = kLevelRounds;
+            if (levelRound(false, levelRounds)) continue;
         }
         if (nb == 0 && canCollapse && (opt.collapseSkewness > 0 || opt.collapseAspect > 0) && skewRounds < 8) {
             // then end the layers where checkMesh's face skewness would still exceed its bound
@@ -1414,18 +1421,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         if (nb == 0 && opt.collapseSkewness > 0 && stepRounds < kLevelRounds) {
             // what ending nodes left (its rounds used up: random CAD parts under 10 layers keep one face
             // of skewness 5 between two pyramids at a layer end): the live side of those steps thinned
-            std::vector<char> faceSkew(s.numFaces(), 0);
-            std::vector<std::array<std::int32_t, 2>> pairs;
-            markSkewFaces(W, faceSkew, opt.collapseSkewness, nullptr, &pairs);
-            std::fill(changed.begin(), changed.end(), 0);
-            if (levelSkewFaces(W, pairs, true, changed)) {
-                if (debug) logInfo("layers: skewness > " + std::to_string(opt.collapseSkewness) + " on " +
-                                   std::to_string(W.skewFaces) + " faces: thinned at the layer ends");
-                ++stepRounds;
-                redo = smoothAndEnd(W, changed);
-                continue;
-            }
-            stepRounds = kLevelRounds;
+            if (levelRound(true, stepRounds)) continue;
         }
         if (nb == 0) break;
         if (it >= opt.maxIterations)
