@@ -526,7 +526,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     cmd->add_option("--collapse-skewness", a->collapseSkewness,
-                    "end the layers where OpenFOAM's face skewness of a layer face stays above this (0: never)")
+                    "thin, then end, the layers where OpenFOAM's face skewness of a layer face is above this (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     cmd->add_flag("--scale-layers", a->scaleLayers,
