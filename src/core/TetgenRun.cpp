@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +20,9 @@
 #include <unordered_map>
 
 #include <poll.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -294,6 +298,7 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
     int fds[2];
     std::cout.flush();
     std::fflush(nullptr);
+    const pid_t parent = ::getpid();
     const pid_t pid = ::pipe(fds) == 0 ? ::fork() : -1;
     if (pid < 0) {
         tetgenio out;
@@ -307,6 +312,11 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         return job;
     }
     if (pid == 0) { // child: never returns
+#ifdef __linux__
+        // A parent killed (a timeout, ^C) must not leave its TetGen children running for minutes.
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent) ::_exit(1);
+#endif
         ::close(fds[0]);
         std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
         TetOutput r;
