@@ -304,8 +304,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         sw.reset();
         fc = foamCriteria(mesh);
         timings.emplace_back("checkMesh bounds", sw.seconds());
-        if (fc.skewFaces && fc.maxSkewness > FoamCriteria::kMaxSkewness && fc.maxSkewnessOnBoundary &&
-            fc.maxSkewnessFaceSize == 3) {
+        if (fc.skewFaces && fc.maxSkewnessOnBoundary && fc.maxSkewnessFaceSize == 3) {
             // A wall triangle as thin as a strip (a cap: one corner a hair from the opposite edge, left by the
             // remeshing on a flat face) under a cell whose centre is off it sideways by more than that hair
             // (lever.stl outside, 10 layers: 0.41 long, 0.001 wide, skewness 4.42): collapsed like the needles.
