@@ -94,6 +94,19 @@ constexpr std::size_t kFoamCriteriaMaxCells = 20000000;
 /// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
 constexpr double kStripAspect = 10;
 
+/// Triangle (p0, p1, p2) as a strip of the surface: its width (the shortest altitude) and whether its
+/// longest edge is over kStripAspect times that.
+struct Strip {
+    double width = 0;
+    bool thin = false;
+};
+Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
+{
+    const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+    const double altitude = (p1 - p0).cross(p2 - p0).norm() / longest;
+    return {altitude, longest > kStripAspect * altitude};
+}
+
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
@@ -265,11 +278,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         double width = shortest;
         bool surfaceMade = mesh.cellRegion[worstNeedle] == kCoreRegion;
         if (!surfaceMade && mesh.cellType[worstNeedle] == CellType::Wedge) {
-            const Vec3 &p0 = mesh.points[v[0]], &p1 = mesh.points[v[1]], &p2 = mesh.points[v[2]];
-            const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
-            const double altitude = (p1 - p0).cross(p2 - p0).norm() / longest;
-            surfaceMade = longest > kStripAspect * altitude;
-            width = altitude;
+            const Strip base = stripOf(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]]);
+            surfaceMade = base.thin;
+            width = base.width;
         }
         if (repair && surfaceMade) {
             repair->remeshed = srep.remeshed;
@@ -309,14 +320,13 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             // remeshing on a flat face) under a cell whose centre is off it sideways by more than that hair
             // (lever.stl outside, 10 layers: 0.41 long, 0.001 wide, skewness 4.42): collapsed like the needles.
             const auto& p = fc.maxSkewnessFace;
-            const double longest = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
-            const double altitude = (p[1] - p[0]).cross(p[2] - p[0]).norm() / longest;
-            if (repair && longest > kStripAspect * altitude) {
+            const Strip face = stripOf(p[0], p[1], p[2]);
+            if (repair && face.thin) {
                 repair->remeshed = srep.remeshed;
-                repair->defeatureLength = std::min(2 * altitude, 0.005 * diag);
+                repair->defeatureLength = std::min(2 * face.width, 0.005 * diag);
                 repair->where = "a wall face of checkMesh skewness " + fmt(fc.maxSkewness, 4) + " (past " +
                                 fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(fc.maxSkewnessAt) +
-                                ", a strip " + fmt(altitude, 3) + " wide";
+                                ", a strip " + fmt(face.width, 3) + " wide";
                 return kRepairAndRetry;
             }
         }
