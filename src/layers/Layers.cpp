@@ -791,41 +791,59 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
 /// grows with how much thicker one cell is than the face between them (at a 90° concave edge the edge
 /// node's path runs on the medial axis and stops early, while its neighbours a triangle away go on;
 /// with layers as thick as the triangles the side face between the two prisms across the edge reaches
-/// skewness 5). For each skewed face in `pairs` (markSkewFaces), the live nodes of both cells thicker
-/// than kLevel x the thinnest live one are thinned towards it (at most to kLevelCut of their thickness
-/// per round). Thinning the thick side leaves the thin node alone: ending the layers there instead
-/// (collapseSkewness) moves the step to the next node along the edge, round after round. With `steps`,
-/// faces at a node whose layers end (the thinnest is 0) get their live nodes thinned by kLevelCut too:
-/// the last resort once ending more nodes is not allowed. Returns true when a node changed (marked in
-/// `changed`).
+/// skewness 5). Thickness is the distance reached, |φ| at the node's top, not the share α of the
+/// marched length: a node on a concave edge of fluid angle θ reaches only sin(θ/2) of its arc length
+/// (0.71 at 90°), so equal α there still leaves the layer surface dipping into the edge, and the
+/// skewness grows layer by layer (screw_gmsh outside, 10 layers: 2.5 at layer 1, 4.4 at layer 9). For
+/// each skewed face in `pairs` (markSkewFaces), the live nodes of both cells that reach more than
+/// kLevel x the least reached by a live one are thinned towards it (at most to kLevelCut of their
+/// thickness per round). Thinning the thick side leaves the thin node alone: ending the layers there
+/// instead (collapseSkewness) moves the step to the next node along the edge, round after round. With
+/// `steps`, faces at a node whose layers end (the least is 0) get their live nodes thinned by kLevelCut
+/// too: the last resort once ending more nodes is not allowed. Returns true when a node changed
+/// (marked in `changed`).
 bool levelSkewFaces(Work& W, const std::vector<std::array<std::int32_t, 2>>& pairs, bool steps, std::vector<char>& changed)
 {
     constexpr double kLevel = 1.25, kLevelCut = 0.7;
     const Surface& s = W.s;
-    std::vector<double> target(W.nW, 2.0);
-    for (const auto& pr : pairs) {
-        double amin = std::numeric_limits<double>::infinity();
+    std::vector<double> reached(W.nW, -1.0); // per wall node of a pair: distance reached, 0 where collapsed
+    for (const auto& pr : pairs)
         for (const std::int32_t f : pr) {
             const Face& q = s.faces[std::size_t(f)];
             for (int i = 0; i < Surface::arity(q); ++i) {
                 const int w = W.topo.wallId[q[i]];
-                if (w >= 0) amin = std::min(amin, W.collapsed[w] ? 0.0 : W.alpha[w]);
+                if (w < 0 || reached[w] >= 0) continue;
+                double phi = 0;
+                Vec3 grad;
+                reached[w] = W.collapsed[w] ? 0.0
+                             : W.field(W.at(W.N, q[i]), phi, grad) && std::isfinite(phi) ? std::abs(phi)
+                                                                                          : W.alpha[w] * W.T;
             }
         }
-        const bool step = !(amin > 0);
-        if (!std::isfinite(amin) || (step && !steps)) continue;
+    std::vector<double> target(W.nW, 2.0); // per wall node: the factor its α is cut by
+    for (const auto& pr : pairs) {
+        double hmin = std::numeric_limits<double>::infinity();
         for (const std::int32_t f : pr) {
             const Face& q = s.faces[std::size_t(f)];
             for (int i = 0; i < Surface::arity(q); ++i) {
                 const int w = W.topo.wallId[q[i]];
-                if (w < 0 || W.collapsed[w] || (!step && W.alpha[w] <= kLevel * amin * (1 + 1e-9))) continue;
-                target[w] = std::min(target[w], std::max(kLevel * amin, kLevelCut * W.alpha[w]));
+                if (w >= 0) hmin = std::min(hmin, reached[w]);
+            }
+        }
+        const bool step = !(hmin > 0);
+        if (!std::isfinite(hmin) || (step && !steps)) continue;
+        for (const std::int32_t f : pr) {
+            const Face& q = s.faces[std::size_t(f)];
+            for (int i = 0; i < Surface::arity(q); ++i) {
+                const int w = W.topo.wallId[q[i]];
+                if (w < 0 || W.collapsed[w] || (!step && reached[w] <= kLevel * hmin * (1 + 1e-9))) continue;
+                target[w] = std::min(target[w], std::max(kLevel * hmin / reached[w], kLevelCut));
             }
         }
     }
     bool any = false;
     for (int w = 0; w < W.nW; ++w)
-        if (target[w] < W.alpha[w]) W.alpha[w] = target[w], changed[w] = 1, any = true;
+        if (target[w] < 1) W.alpha[w] *= target[w], changed[w] = 1, any = true;
     return any;
 }
 

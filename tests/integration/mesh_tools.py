@@ -172,6 +172,12 @@ def foam_layers(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s against the remeshed surface: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
+    # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
+    # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
+    # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
+    case = os.path.join(args.work, "layers_screw_out10")
+    j = mesh_json(args, model(args, "screw_gmsh.stl"), case, "--layers", "10", "--side", "out", "--farfield", "box")
+    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "screw_gmsh.stl, --layers 10 --side out")
     return ok
 
 
