@@ -6,6 +6,11 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
+                               [--random-options]
+
+--random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
+1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
+prints them in the operations column.
 """
 import argparse, json, os, random, shutil, subprocess, sys, tempfile, time
 
@@ -74,6 +79,18 @@ def shape(seed, finishing=True, size=None):
     return "\n".join(lines) + "\n", ops + ([finish] if finish else [])
 
 
+def random_options(rng, side):
+    """Mesh options a user might pass, drawn per run (--random-options)."""
+    o = ["--layers", str(rng.choice([1, 2, 3, 5, 8, 12, 20])), "--growth", "%.2f" % rng.uniform(1.05, 1.35)]
+    if rng.random() < 0.5:
+        o += ["--first-height", "%.2g" % (2.5 * 10 ** rng.uniform(-4, -2.3))]
+    if side == "in" and rng.random() < 0.4:  # outside, a farfield at that size would be 10^8 tets
+        o += ["--max-size", "%.2g" % rng.uniform(0.05, 0.4)]
+    if side == "out":
+        o += ["--farfield", rng.choice(["box", "sphere"])]
+    return o
+
+
 def run_case(a, name, stl, side_args):
     case = os.path.join(a.work, name)
     shutil.rmtree(case, ignore_errors=True)
@@ -106,6 +123,7 @@ def main():
     ap.add_argument("--extra", default="")
     ap.add_argument("--only", default="")
     ap.add_argument("--size", type=float, default=None, help="gmsh element size for every shape (coarse: slivers)")
+    ap.add_argument("--random-options", action="store_true", help="draw layer and core options per run")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -135,18 +153,23 @@ def main():
         tris = sum(1 for l in open(stl) if l.lstrip().startswith("facet"))
         for side in a.sides.split(","):
             side_args = ["--side", "out", "--farfield", "box"] if side == "out" else []
+            label = " ".join(ops)
+            if a.random_options:
+                side_args = (["--side", "out"] if side == "out" else []) + random_options(
+                    random.Random("%d %s" % (seed, side)), side)
+                label += " `" + " ".join(side_args) + "`"
             name = "s%02d_%s" % (i, side)
             j, verdict, dt = run_case(a, name, stl, side_args)
             if j is None:
                 bad += 1
-                print("| s%02d | %s | %s | %d | %s | | | %.1f | | |" % (i, " ".join(ops), side, tris, verdict, dt),
+                print("| s%02d | %s | %s | %d | %s | | | %.1f | | |" % (i, label, side, tris, verdict, dt),
                       flush=True)
                 continue
             cm = checkmesh(os.path.join(a.work, name))
             bad += verdict != "ok" or cm != "Mesh OK"
             c = j["cells"]
             print("| s%02d | %s | %s | %d | %d | %d / %d / %d | %.1f %% | %.1f | %s | %s |" % (
-                i, " ".join(ops), side, tris, c["total"], c["prism"], c["tet"], c["pyramid"],
+                i, label, side, tris, c["total"], c["prism"], c["tet"], c["pyramid"],
                 100 * j["layers"]["wall_faces_full_thickness"], dt, verdict, cm), flush=True)
     print("\n(work directory: %s)" % a.work, file=sys.stderr)
     sys.exit(1 if bad else 0)
