@@ -263,11 +263,14 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         // Valid, but OpenFOAM's checkMesh fails the mesh on them.
         const std::int32_t* v = mesh.cell(worstNeedle);
         const int n = cellNodeCount(mesh.cellType[worstNeedle]);
-        double shortest = std::numeric_limits<double>::infinity();
+        double shortest = std::numeric_limits<double>::infinity(), longest = 0;
         Vec3 c = Vec3::Zero();
         for (int i = 0; i < n; ++i) {
             c += mesh.points[v[i]] / n;
-            for (int j = i + 1; j < n; ++j) shortest = std::min(shortest, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
+            for (int j = i + 1; j < n; ++j) {
+                const double l = (mesh.points[v[i]] - mesh.points[v[j]]).norm();
+                shortest = std::min(shortest, l), longest = std::max(longest, l);
+            }
         }
         const std::string where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
                                   fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
@@ -288,8 +291,16 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             repair->where = where;
             return kRepairAndRetry;
         }
-        logWarning(where + ", next to surface features far thinner than their neighbours (bevels, steps): "
-                   "--remesh auto and --defeature LENGTH change the surface there");
+        if (mesh.cellRegion[worstNeedle] != kCoreRegion)
+            // a layer cell on a wall triangle of normal shape: its thinness is the layer height's (with
+            // an explicit --first-height below 1/1000 of the triangles, the pyramids and tetrahedra where
+            // the layers end are ~2x flatter than the prisms by checkMesh's measure)
+            logWarning(where + ": a " + cellTypeName(mesh.cellType[worstNeedle]) + " of the layers, " + fmt(shortest, 3) +
+                       " thick on a wall triangle " + fmt(longest, 3) + " long; a larger --first-height, or a surface of "
+                       "smaller triangles (--remesh LENGTH), keeps the layer cells within it");
+        else
+            logWarning(where + ", next to surface features far thinner than their neighbours (bevels, steps): "
+                       "--remesh auto and --defeature LENGTH change the surface there");
     }
     // checkMesh also fails a mesh on one face past skewness 4. The layers end theirs below that; what
     // the core's sliver removal cannot bring down stands on the surface as it is (a core tet on a small

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -243,6 +244,15 @@ Vec3 visibilityNormal(const std::vector<Vec3>& normals, const std::vector<double
     return best;
 }
 
+/// SplitMix64's finaliser (Steele, Lea & Flood 2014): a 64-bit mix for hashing positions.
+std::uint64_t splitMix64(std::uint64_t x)
+{
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
 /// Everything the limiter loop works on.
 struct Work {
     const Surface& s;
@@ -276,6 +286,9 @@ struct Work {
     /// per wall node, from the last check: the factor a bad node's thickness is cut by (0.5; milder
     /// where only a near contact marked it: what opens the clearance there, see checkStack)
     mutable std::vector<double> shrink;
+    /// per point, a hash of its positions on every layer when the mid-layer surfaces last all passed the
+    /// self-intersection test (checkStack); empty before
+    mutable std::vector<std::uint64_t> midPassedHash;
 
     Work(const Surface& s_, const FieldSampler& f_, const LayerOptions& o_) : s(s_), field(f_), opt(o_) {}
 
@@ -990,8 +1003,9 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
     for (std::size_t f = 0; f < s.numFaces(); ++f)
         if (faceBad[f]) markFace(f);
     // core surface self-intersections
-    auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src, std::atomic<std::size_t>& hits) {
-        const SelfIntersections si = findSelfIntersections(surf);
+    auto checkSurface = [&](const Surface& surf, const std::vector<std::int32_t>& src, std::atomic<std::size_t>& hits,
+                            const std::vector<char>& moved) {
+        const SelfIntersections si = findSelfIntersections(surf, {}, {}, moved);
         hits += si.pairs.size();
         for (const auto& [a, b] : si.pairs) {
             markFace(std::size_t(src[a]));
@@ -1054,21 +1068,50 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
             ++nBad;
         }
     }
-    if (midLayers && nBad == 0) {
-        for (int k = 1; k < W.N; ++k) {
+    if (midLayers && nBad == 0 && W.N > 1) {
+        // Two faces neither of whose nodes moved since the mid-layer surfaces last all passed still do not
+        // intersect: only pairs with a moved face are tested (the thinning rounds move few nodes, and each
+        // round re-tested all N - 1 surfaces whole).
+        std::vector<std::uint64_t> hash(s.numPoints());
+        tbb::parallel_for(std::size_t(0), s.numPoints(), [&](std::size_t p) {
+            std::uint64_t h = 0x9e3779b97f4a7c15ull;
+            for (int k = 1; k <= W.N; ++k) {
+                const Vec3& x = W.at(k, std::int32_t(p));
+                for (int d = 0; d < 3; ++d) {
+                    std::uint64_t b;
+                    std::memcpy(&b, &x[d], sizeof b);
+                    h = splitMix64(h ^ b);
+                }
+            }
+            hash[p] = h;
+        });
+        const bool incremental = !W.midPassedHash.empty();
+        std::vector<char> moved;
+        std::vector<std::int32_t> src;
+        bool anyMoved = !incremental;
+        for (std::size_t f = 0; f < s.numFaces(); ++f) {
+            if (!W.topo.faceLayered[f]) continue;
+            src.push_back(std::int32_t(f));
+            if (!incremental) continue;
+            const Face& q = s.faces[f];
+            bool m = false;
+            for (int i = 0; i < Surface::arity(q) && !m; ++i) m = hash[q[i]] != W.midPassedHash[q[i]];
+            moved.push_back(m);
+            anyMoved = anyMoved || m;
+        }
+        for (int k = 1; k < W.N && anyMoved; ++k) {
             Surface ls;
-            std::vector<std::int32_t> src;
             ls.points.reserve(s.numPoints());
             for (std::size_t p = 0; p < s.numPoints(); ++p) ls.points.push_back(W.at(k, std::int32_t(p)));
-            for (std::size_t f = 0; f < s.numFaces(); ++f)
-                if (W.topo.faceLayered[f]) {
-                    ls.faces.push_back(s.faces[f]);
-                    ls.facePatch.push_back(s.facePatch[f]);
-                    src.push_back(std::int32_t(f));
-                }
-            checkSurface(ls, src, W.midHits);
+            ls.faces.reserve(src.size());
+            for (const std::int32_t f : src) {
+                ls.faces.push_back(s.faces[std::size_t(f)]);
+                ls.facePatch.push_back(s.facePatch[std::size_t(f)]);
+            }
+            checkSurface(ls, src, W.midHits, moved);
             if (nBad) break;
         }
+        if (nBad == 0) W.midPassedHash.swap(hash);
     }
     if (firstFace >= 0) {
         where = s.faceCentroid(std::size_t(firstFace.load()));

@@ -167,7 +167,8 @@ bool trianglesIntersect(const std::vector<Vec3>& p, const Tri& t, const Tri& u)
     return trianglesIntersect({&p[t[0]], &p[t[1]], &p[t[2]]}, {&p[u[0]], &p[u[1]], &p[u[2]]}, t, u);
 }
 
-SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char>& skip, const std::vector<double>& clearance)
+SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char>& skip, const std::vector<double>& clearance,
+                                        const std::vector<char>& moved)
 {
     // Triangles: quads split along their 0-2 diagonal; each remembers its face.
     std::vector<Tri> tris;
@@ -206,6 +207,18 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
 
     std::vector<std::pair<std::int32_t, std::int32_t>> leaves;
     leafPairs(tree, 0, 0, leaves);
+    std::vector<char> leafMoved; // per tree node: a leaf holding a triangle of a moved face
+    if (!moved.empty()) {
+        leafMoved.assign(tree.nodes.size(), 0);
+        for (std::size_t n = 0; n < tree.nodes.size(); ++n) {
+            const Node& nd = tree.nodes[n];
+            if (nd.left >= 0) continue;
+            for (std::int32_t i = nd.begin; i < nd.end && !leafMoved[n]; ++i) leafMoved[n] = moved[triFace[tree.order[i]]];
+        }
+        leaves.erase(std::remove_if(leaves.begin(), leaves.end(),
+                                    [&](const auto& pr) { return !leafMoved[pr.first] && !leafMoved[pr.second]; }),
+                     leaves.end());
+    }
 
     using PairList = std::vector<std::pair<std::int32_t, std::int32_t>>;
     tbb::combinable<PairList> found, nearFound;
@@ -221,7 +234,8 @@ SelfIntersections findSelfIntersections(const Surface& s, const std::vector<char
                 for (std::int32_t j = same ? i + 1 : nb.begin; j < nb.end; ++j) {
                     const std::int32_t tj = tree.order[j];
                     const std::int32_t fi = triFace[ti], fj = triFace[tj];
-                    if (fi == fj || !tree.box(ti).overlaps(tree.box(tj))) continue;
+                    if (fi == fj || (!moved.empty() && !moved[fi] && !moved[fj]) || !tree.box(ti).overlaps(tree.box(tj)))
+                        continue;
                     if (trianglesIntersect(s.points, tris[ti], tris[tj])) {
                         local.emplace_back(std::min(fi, fj), std::max(fi, fj));
                         continue;

@@ -24,9 +24,13 @@ struct SelfIntersections {
 
 /// Finds all intersecting face pairs, and with `clearance` (one distance per face) the facing pairs closer
 /// than it (two walls' layer tops about to meet across a thin gap: the core between them would be needles). Faces flagged in `skip` (e.g. degenerate ones, which are
-/// reported separately) are ignored; `skip` may be empty. Runs the pair tests in parallel (TBB).
+/// reported separately) are ignored; `skip` may be empty. With `moved` (one flag per face, optional) only
+/// pairs with at least one flagged face are tested: for a surface checked before whose other faces have
+/// not moved since (the layer stage re-checking its mid-layer surfaces after thinning a few nodes). Runs
+/// the pair tests in parallel (TBB).
 SelfIntersections findSelfIntersections(const Surface& surface, const std::vector<char>& skip = {},
-                                        const std::vector<double>& clearance = {});
+                                        const std::vector<double>& clearance = {},
+                                        const std::vector<char>& moved = {});
 
 /// Exact test: do closed triangles (a,b,c) and (d,e,f) of point indices into `p` intersect other
 /// than in the vertices they share by index? Both triangles must be non-degenerate.

@@ -208,6 +208,26 @@ TEST(SurfaceCheck, OverlappingBoxesSelfIntersect)
     EXPECT_EQ(checkSurface(s, CheckOptions{false, 30}).selfIntersections, 0u);
 }
 
+// With `moved`, only pairs with a moved face are tested: exactly the full answer's pairs that have one.
+TEST(SurfaceCheck, MovedFacesLimitThePairsToThoseTouchingThem)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1));                 // faces 0-11
+    addBox(s, Vec3(0.5, 0.25, 0.25), Vec3(1.5, 0.75, 0.75)); // 12-23, cuts the first
+    addBox(s, Vec3(1.2, 0.1, 0.1), Vec3(2, 0.9, 0.9));       // 24-35, cuts the second only
+    const auto all = findSelfIntersections(s).pairs;
+    std::vector<char> moved(s.numFaces(), 0);
+    for (std::size_t f = 24; f < 36; ++f) moved[f] = 1;
+    std::vector<std::pair<std::int32_t, std::int32_t>> expected;
+    for (const auto& p : all)
+        if (moved[std::size_t(p.first)] || moved[std::size_t(p.second)]) expected.push_back(p);
+    ASSERT_FALSE(expected.empty());
+    ASSERT_LT(expected.size(), all.size());
+    EXPECT_EQ(findSelfIntersections(s, {}, {}, moved).pairs, expected);
+    EXPECT_TRUE(findSelfIntersections(s, {}, {}, std::vector<char>(s.numFaces(), 0)).pairs.empty());
+    EXPECT_EQ(findSelfIntersections(s, {}, {}, std::vector<char>(s.numFaces(), 1)).pairs, all);
+}
+
 // Near contacts (the layers' core clearance): a slab g thick has its top and bottom facing each other g
 // apart; they are "near" under a clearance above g, not below it; faces sharing a point never are.
 TEST(SurfaceCheck, NearContactsAreFacingPairsCloserThanTheClearance)
