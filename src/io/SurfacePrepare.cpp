@@ -13,6 +13,24 @@
 #include <sstream>
 
 namespace eiko {
+namespace {
+
+/// "cannot be meshed as it is:" and every fatal problem with its first locations and hint.
+std::string fatalProblems(const SurfaceReport& r)
+{
+    std::ostringstream msg;
+    msg << "cannot be meshed as it is:";
+    for (const SurfaceProblem& p : r.problems) {
+        if (!p.fatal) continue;
+        msg << "\n  " << p.message();
+        for (const std::string& w : p.where) msg << "\n      " << w;
+        if (p.count > p.where.size() && !p.where.empty()) msg << "\n      ...";
+        if (!p.hint.empty()) msg << "\n    hint: " << p.hint;
+    }
+    return msg.str();
+}
+
+} // namespace
 
 Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report)
 {
@@ -38,20 +56,28 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         if (flips) logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles (surface/Caps.h)");
     }
     double remesh = options.remesh;
+    std::size_t slivers = 0;
     if (remesh < 0 && options.remeshSlivers) {
-        std::size_t slivers = 0;
         for (std::size_t f = 0; f < s.faces.size(); ++f) {
             const double a = triangleAspect(s, f);
             slivers += std::isfinite(a) && a > kSliverAspect; // degenerate faces are the check's fatal problem
         }
-        if (slivers) {
-            logWarning(path + ": " + std::to_string(slivers) + " sliver triangles (longest edge over " +
-                       std::to_string(static_cast<int>(kSliverAspect)) +
-                       " x altitude; every cell on one fails checkMesh): remeshing the surface (--remesh auto; "
-                       "--remesh off keeps it as it is, --write-surface FILE saves what is meshed)");
-            remesh = 0;
+        if (slivers) remesh = 0;
+    }
+    if (remesh >= 0 || options.defeature > 0) {
+        // The repairs need a closed, oriented manifold that does not cut itself; anything else gets the
+        // check's report (what is wrong, where, the hint) rather than the remesher's failure on it.
+        SurfaceReport pre = checkSurface(s, check);
+        if (!pre.meshable()) {
+            if (report) *report = pre;
+            throw InputError(path, fatalProblems(pre));
         }
     }
+    if (slivers && remesh == 0 && options.remesh < 0)
+        logWarning(path + ": " + std::to_string(slivers) + " sliver triangles (longest edge over " +
+                   std::to_string(static_cast<int>(kSliverAspect)) +
+                   " x altitude; every cell on one fails checkMesh): remeshing the surface (--remesh auto; "
+                   "--remesh off keeps it as it is, --write-surface FILE saves what is meshed)");
     // Remeshing first: it cuts long slivers into pieces whose short edges the collapses can then take.
     bool remeshed = false;
     if (remesh >= 0) {
@@ -102,18 +128,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
             logWarning(path + ": " + p.message() + (p.where.empty() ? "" : " (first: " + p.where[0] + ")") +
                        (p.hint.empty() ? "" : "; " + p.hint));
     if (report) *report = r;
-    if (!r.meshable()) {
-        std::ostringstream msg;
-        msg << "cannot be meshed as it is:";
-        for (const SurfaceProblem& p : r.problems) {
-            if (!p.fatal) continue;
-            msg << "\n  " << p.message();
-            for (const std::string& w : p.where) msg << "\n      " << w;
-            if (p.count > p.where.size() && !p.where.empty()) msg << "\n      ...";
-            if (!p.hint.empty()) msg << "\n    hint: " << p.hint;
-        }
-        throw InputError(path, msg.str());
-    }
+    if (!r.meshable()) throw InputError(path, fatalProblems(r));
     return s;
 }
 

@@ -142,6 +142,20 @@ TEST(PublicModels, FixOrientationRepairsTheOrientationDefects)
         EXPECT_NE(w.find("inside out"), std::string::npos) << w;
         EXPECT_NE(w.find("--fix-orientation"), std::string::npos) << w;
     }
+    // oblong-shuffled.off also has a sliver, which is remeshed by default: the orientation is still what
+    // the message names (the remesher used to fail first: "faces 10-9-7 do not form a manifold ...")
+    try {
+        PrepareOptions o;
+        o.remeshSlivers = true; // as `eikomesh mesh` does by default
+        prepareSurface(kData + "/defective/oblong-shuffled.off", o);
+        FAIL() << "no exception";
+    } catch (const InputError& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("oblong-shuffled.off"), std::string::npos) << w;
+        EXPECT_NE(w.find("disagree in orientation"), std::string::npos) << w;
+        EXPECT_NE(w.find("--fix-orientation"), std::string::npos) << w;
+        EXPECT_EQ(w.find("remesh"), std::string::npos) << w;
+    }
 }
 
 TEST(PublicModels, FeatureAngleSplitsAnUnpatchedPart)
