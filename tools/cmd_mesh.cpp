@@ -466,6 +466,8 @@ int runMesh(const MeshArgs& a)
     int rc = 0;
     try {
         rc = runMeshOnce(a, &hint, total);
+    } catch (const ResourceError&) {
+        throw;
     } catch (const MeshingError& e) {
         // The layers or the core failed on the surface as it is (TetGen rejecting a PLC of needle-thin
         // triangles, say): the remeshed surface is one more chance before the error stands.

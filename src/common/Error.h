@@ -22,4 +22,10 @@ struct MeshingError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// What was asked for cannot fit this machine (a core of 10^10 tetrahedra): no repair of the surface
+/// changes that, so the CLI does not retry (exit 3).
+struct ResourceError : MeshingError {
+    using MeshingError::MeshingError;
+};
+
 } // namespace eiko

@@ -5,9 +5,11 @@
 #include <atomic>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 namespace eiko {
 
@@ -24,6 +26,14 @@ void logInfo(const std::string& msg)
 }
 
 void logWarning(const std::string& msg) { std::cerr << "eikomesh: warning: " << msg << std::endl; }
+
+double availableMemoryBytes()
+{
+    double bytes = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    rlimit as{};
+    if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(as.rlim_cur));
+    return bytes > 0 ? bytes : std::numeric_limits<double>::infinity();
+}
 
 std::size_t peakRssBytes()
 {

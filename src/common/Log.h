@@ -18,6 +18,10 @@ void logWarning(const std::string& msg);
 /// largest of its finished child processes (getrusage RUSAGE_CHILDREN).
 std::size_t peakRssBytes();
 
+/// The memory this process may use at most, bytes: the machine's physical memory, or the address-space
+/// limit (RLIMIT_AS, `prlimit --as`) when smaller. For refusing up front what cannot fit.
+double availableMemoryBytes();
+
 class Stopwatch {
 public:
     Stopwatch() : t0_(std::chrono::steady_clock::now()) {}

@@ -313,6 +313,36 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         const double extent = external ? (1.0 + 2.0 * options.farfield.padding) * coreDiag : coreDiag;
         maxSize = std::max(maxEdge, extent / (external ? 10.0 : 20.0));
     }
+    {
+        // TetGen's volume bound (-a below) caps every tetrahedron at the regular one of edge maxSize, so
+        // the domain's volume over that is a lower bound of the count (and the far field's triangles at
+        // its size one of theirs): refuse up front what cannot fit in memory (at ~100 B a tetrahedron,
+        // less than measured) rather than allocate the far field, the seeds' lattice and TetGen's mesh
+        // until the kernel kills the process (--max-size 1e-9 on a unit cube did).
+        double body = 0;
+        for (const auto& t : tris) body += pts[t[0]].dot(pts[t[1]].cross(pts[t[2]]));
+        body = std::abs(body) / 6.0;
+        double volume = body, ffTriangles = 0;
+        if (external) {
+            const double pad = options.farfield.padding * coreDiag;
+            const Vec3 e = (hi - lo) + Vec3::Constant(2 * pad);
+            const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
+            const double R = (0.5 + options.farfield.padding) * coreDiag;
+            const bool box = options.farfield.kind == FarfieldOptions::Kind::Box;
+            const double ffVolume = box ? e.prod() : 4.0 / 3.0 * 3.14159265358979323846 * R * R * R;
+            const double ffArea = box ? 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) : 4 * 3.14159265358979323846 * R * R;
+            volume = std::max(ffVolume - body, 0.0);
+            ffTriangles = 2 * ffArea / (ffSize * ffSize) * (box ? 1.0 : 0.5);
+        }
+        const double atLeast = volume / (maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0))) + ffTriangles / 2;
+        const double memory = availableMemoryBytes();
+        if (options.tetgenRefine && atLeast * 100.0 > memory) {
+            std::ostringstream m;
+            m << where << ": core fill: a largest tetrahedron edge of " << maxSize << " (--max-size) means at least " << atLeast << " tetrahedra in a core of volume " << volume
+              << ", more than this machine's " << memory / (1u << 30) << " GiB of memory can hold; choose a larger --max-size";
+            throw ResourceError(m.str());
+        }
+    }
     std::int32_t farfieldPatch = -1;
     if (external) {
         const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
@@ -320,7 +350,6 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         farfieldPatch = patchOf("farfield");
     }
     for (auto& s : size) s = std::min(std::max(s, 1e-300), maxSize);
-
     // Sizing (-m): the graded field h(x) = min(maxSize, min_s h_s + (g − 1)·|x − s|) over the body's
     // core-surface points s (SizeField.h), given to TetGen as a background mesh. Without one TetGen
     // interpolates the sizes of the PLC points linearly over tets that span the core from wall to

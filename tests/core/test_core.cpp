@@ -73,6 +73,25 @@ TEST(Core, MaxSizeBoundsTetEdges)
     expectValid(m, &s);
 }
 
+// A --max-size whose tetrahedra cannot fit in memory (TetGen's volume bound makes volume / v_max a lower
+// bound of their count) is refused before anything is allocated, naming the option; inside and outside.
+TEST(Core, AMaxSizeBeyondMemoryIsRefusedUpFront)
+{
+    const Surface s = test::icosphere(2);
+    for (const bool external : {false, true}) {
+        SCOPED_TRACE(external);
+        CoreOptions o;
+        o.maxSize = 1e-7; // ~10^21 tetrahedra in the unit sphere
+        if (external) o.farfield.kind = FarfieldOptions::Kind::Box;
+        try {
+            buildHybridMesh(s, noLayers(s, external), o);
+            FAIL() << "no exception";
+        } catch (const ResourceError& e) {
+            EXPECT_NE(std::string(e.what()).find("--max-size"), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(Core, SphereInBoxExternalVolumeIsBoxMinusBody)
 {
     const Surface s = test::icosphere(2);
