@@ -16,17 +16,6 @@ namespace eiko::cli {
 namespace {
 
 /// MemAvailable from /proc/meminfo, bytes (0 if unknown).
-double availableMemory()
-{
-    std::ifstream in("/proc/meminfo");
-    std::string key;
-    double kb;
-    std::string unit;
-    while (in >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024.0;
-    return 0;
-}
-
 int usageError(const std::string& msg)
 {
     std::cerr << "eikomesh distance: error: " << msg << std::endl;
@@ -74,22 +63,14 @@ void registerDistance(CLI::App& app)
             const Surface surface = prepareSurface(a->surface, po, &report); // InputError -> exit 1
             const double readSeconds = total.seconds();
 
-            // Refuse absurd resolutions before allocating: ~5 B per voxel at rest, ~2.5× while solving.
+            // Refuse absurd resolutions before allocating.
             Vec3 lo, hi;
             surface.bounds(lo, hi);
             const double extent = std::max((hi - lo).maxCoeff(), lo.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff());
             if (extent / a->voxel + a->band / a->voxel > double(1 << 28))
                 return usageError("--voxel " + std::to_string(a->voxel) + " puts the model " +
                                   std::to_string(extent / a->voxel) + " voxels across: beyond the grid's index range");
-            const double est = estimateActiveVoxels(surface, o);
-            const double need = est * 12.0, avail = availableMemory();
-            if (est > 2e10 || (avail > 0 && need > avail)) {
-                std::ostringstream m;
-                m << "--voxel " << a->voxel << " with --band " << a->band << " needs about " << est
-                  << " active voxels (~" << need / double(1 << 30) << " GiB while solving; "
-                  << avail / double(1 << 30) << " GiB available): use a larger voxel or a smaller band";
-                return usageError(m.str());
-            }
+            const double est = estimateActiveVoxels(surface, o); // more than memory holds: computeDistanceField refuses
             logInfo("distance field: voxel " + std::to_string(a->voxel) + ", band " + std::to_string(a->band) +
                     ", side " + a->side + ", ~" + std::to_string(std::llround(est)) + " voxels estimated");
             DistanceField f;

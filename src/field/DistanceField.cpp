@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -204,6 +205,19 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
     if (!(o.tolerance > 0.0)) throw std::invalid_argument("tolerance must be > 0");
     if (o.maxIterations < 1) throw std::invalid_argument("maxIterations must be >= 1");
     if (surface.faces.empty()) throw std::invalid_argument("the surface has no faces");
+    {
+        // Refused before allocating: OpenVDB's voxelizer cannot unwind from running out of memory (a tree
+        // destructor throws again and the process aborts), and the kernel kills it first without a limit.
+        // ~5 B a voxel at rest, ~12 B while the band is built and solved (measured).
+        const double voxels = estimateActiveVoxels(surface, o), memory = availableMemoryBytes();
+        if (voxels * 12.0 > memory) {
+            std::ostringstream m;
+            m << (surface.source.empty() ? std::string() : surface.source + ": ") << "distance field: voxel " << o.voxel << " (--voxel) with a band of " << o.band << " needs about "
+              << voxels << " active voxels (~" << voxels * 12.0 / double(1u << 30) << " GiB while solving), more than "
+              << "this machine's " << memory / double(1u << 30) << " GiB: use a larger voxel or a thinner band (fewer, thinner layers)";
+            throw ResourceError(m.str());
+        }
+    }
     field::initOpenVdb();
 
     auto impl = std::make_shared<DistanceField::Impl>();

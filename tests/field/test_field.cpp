@@ -6,6 +6,7 @@
 // see tests/field/README.md for the table and the observed convergence order.
 #include "field/DenseFastSweeping.h"
 #include "field/DistanceField.h"
+#include "common/Error.h"
 #include "field/Shapes.h"
 
 #include <gtest/gtest.h>
@@ -276,6 +277,18 @@ TEST(FieldAccuracy, ExactBandImprovesNormals)
 // Every point within D on the requested side can be sampled (φ and ∇φ), and the band holds not
 // more than 1.2× the voxels the stencils need (lattice points with −(√3+1)h ≤ φ ≤ D + (√3+1)h on
 // the side, and the thin band): the Euclidean extension, not a diamond.
+// A voxel whose band cannot fit in memory is refused before anything is allocated (OpenVDB's voxelizer
+// aborts the process when it runs out), naming the option.
+TEST(FieldBand, AVoxelBeyondMemoryIsRefusedUpFront)
+{
+    try {
+        computeDistanceField(icosphere(1.0, 2), opts(1e-6, 0.1, Side::Both)); // ~10^18 voxels
+        FAIL() << "no exception";
+    } catch (const eiko::ResourceError& e) {
+        EXPECT_NE(std::string(e.what()).find("--voxel"), std::string::npos) << e.what();
+    }
+}
+
 TEST(FieldBand, CoversRequestedDistanceEverywhere)
 {
     struct Case { const char* name; Surface s; Exact exact; Side side; double D; Vec3 lo, hi; };
