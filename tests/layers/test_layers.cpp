@@ -174,6 +174,16 @@ TEST(Layers, SphereInwardAndOutwardHitAnalyticRadii)
     }
 }
 
+// More layer cells than memory can hold (N x wall faces at ~100 B) are refused before anything is made.
+TEST(Layers, MoreCellsThanMemoryAreRefusedUpFront)
+{
+    const Surface s = icosphere(1.0, 2);
+    const GridField g([](const Vec3& p) { return p.norm() - 1.0; }, Vec3::Constant(-1.3), Vec3::Constant(1.3), 0.05);
+    LayerOptions o = opts(3, 1e-9, 1.0, Side::Out);
+    o.layers = 2000000000; // 6.4e11 cells on 320 faces
+    EXPECT_THROW(growLayers(s, g.sampler(), o), ResourceError);
+}
+
 // y+ ≈ 1: a first height 1000 times below the voxel must still land on R - h1.
 TEST(Layers, FirstHeightFarBelowVoxel)
 {
