@@ -66,6 +66,9 @@ int main(int argc, char** argv)
     } catch (const InputError& e) {
         std::cerr << "eikomesh: error: " << e.what() << std::endl;
         return kExitBadInput;
+    } catch (const ResourceError& e) { // the options ask for more than the machine holds: change them
+        std::cerr << "eikomesh: error: " << e.what() << std::endl;
+        return kExitUsage;
     } catch (const MeshingError& e) {
         std::cerr << "eikomesh: meshing failed: " << e.what() << std::endl;
         return kExitMeshingFailed;

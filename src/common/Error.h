@@ -22,8 +22,8 @@ struct MeshingError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-/// What was asked for cannot fit this machine (a core of 10^10 tetrahedra): no repair of the surface
-/// changes that, so the CLI does not retry (exit 3).
+/// What the options ask for cannot fit this machine (a core of 10^10 tetrahedra): no repair of the
+/// surface changes that, so the CLI does not retry; it exits as for a usage error (2).
 struct ResourceError : MeshingError {
     using MeshingError::MeshingError;
 };

@@ -214,7 +214,7 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
             std::ostringstream m;
             m << (surface.source.empty() ? std::string() : surface.source + ": ") << "distance field: voxel " << o.voxel << " (--voxel) with a band of " << o.band << " needs about "
               << voxels << " active voxels (~" << voxels * 12.0 / double(1u << 30) << " GiB while solving), more than "
-              << "this machine's " << memory / double(1u << 30) << " GiB: use a larger voxel or a thinner band (fewer, thinner layers)";
+              << "this machine's " << memory / double(1u << 30) << " GiB of memory: use a larger voxel or a thinner band (fewer, thinner layers)";
             throw ResourceError(m.str());
         }
     }

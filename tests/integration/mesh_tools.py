@@ -404,6 +404,13 @@ def check_cli(args):
     ok &= bool(broken("flipped-prism", flip))
     ok &= bool(broken("duplicated-cell", duplicate))
     ok &= bool(broken("boundary-hole", hole))
+    # options asking for more than the machine holds: a usage error before any allocation, no file
+    for extra in (["--max-size", "1e-9"], ["--voxel", "1e-6"], ["--max-size", "1e-9", "--side", "out", "--farfield", "box"]):
+        out = os.path.join(args.work, "too_big.vtu")
+        p = run([args.eikomesh, "mesh", surf, "-o", out, "-q"] + extra, ok=(0, 1, 2, 3), timeout=120)
+        refused = p.returncode == 2 and "memory" in p.stdout and extra[0] in p.stdout and not os.path.exists(out)
+        print("eikomesh mesh %s: exit %d, %s" % (" ".join(extra), p.returncode, "refused" if refused else "NOT refused"))
+        ok &= refused
     return ok
 
 
