@@ -19,6 +19,7 @@
 #include <limits>
 #include <fstream>
 #include <map>
+#include <iomanip>
 #include <sstream>
 
 namespace eiko::cli {
@@ -111,6 +112,7 @@ Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
     double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
+    double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
     std::string where;
 };
 
@@ -290,6 +292,23 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             repair->defeatureLength = std::min(2 * width, 0.005 * diag);
             repair->where = where;
             return kRepairAndRetry;
+        }
+        const CellType worstType = mesh.cellType[worstNeedle];
+        if (repair && !surfaceMade && (worstType == CellType::Pyramid || worstType == CellType::Tet)) {
+            // A pyramid or tetrahedron where the layers end is about as flat as the layer is thin over its
+            // wall triangle (an explicit --first-height under ~1/1000 of the triangles, s13 of the random
+            // CAD sweep): triangles short enough to bring the worst to ~600, if the surface stays of a
+            // size to mesh (at most 20 times its faces, 2 million).
+            const double length = longest * 600.0 / q[worstNeedle].foamAspect;
+            double area = 0;
+            for (std::size_t f = 0; f < surface.numFaces(); ++f) area += surface.faceArea(f);
+            const double faces = area / (0.433 * length * length);
+            if (faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
+                repair->remeshed = srep.remeshed;
+                repair->remeshLength = length;
+                repair->where = where;
+                return kRepairAndRetry;
+            }
         }
         if (mesh.cellRegion[worstNeedle] != kCoreRegion)
             // a layer cell on a wall triangle of normal shape: its thinness is the layer height's (with
@@ -495,6 +514,15 @@ int runMesh(const MeshArgs& a)
         }
     };
     MeshArgs b = a;
+    if (hint.remeshLength > 0) {
+        std::ostringstream len;
+        len << std::setprecision(17) << hint.remeshLength;
+        logWarning(hint.where + ": a cell where the layers end, as thin as the layers over wall triangles too long "
+                   "for them; meshing again from the surface remeshed at edge length " + fmt(hint.remeshLength, 3) +
+                   " (--remesh " + fmt(hint.remeshLength, 3) + "; --remesh off keeps the surface as it is)");
+        b.remesh = len.str();
+        return attempt(b, nullptr);
+    }
     if (!hint.remeshed) {
         logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
                    "the surface as it is)");

@@ -448,6 +448,14 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
              "Box(11) = {-0.103918,-0.425392,-0.702888, 0.693853,1.14742,0.82618};\n"
              "BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n",
              0.06, ["--layers", "10"]),
+    # one layer at an explicit first height of 2.5e-4 outside a part of 0.3-long triangles: where the layer
+    # ends, a tetrahedron that thin had checkMesh aspect ratio 1495; the repair remeshes at a length the
+    # layer fits (cad_sweep.py --seed 13 --size 0.3 --random-options, s13)
+    "thinlayer": ("Cylinder(1) = {-1,0,0, 2,0,0, 0.6};\nSphere(10) = {0.509842,-0.266134,0.00873195, 0.494693};\n"
+                  "BooleanDifference{ Volume{1}; Delete; }{ Volume{10}; Delete; }\n"
+                  "Box(11) = {-0.531144,-0.0966026,-0.441528, 0.668299,0.475493,0.469022};\n"
+                  "BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }\nMesh.MeshSizeFromCurvature = 12;\n",
+                  0.3, ["--side", "out", "--farfield", "box", "--layers", "1", "--growth", "1.23", "--first-height", "0.00025"]),
 }
 
 
