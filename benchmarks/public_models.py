@@ -4,8 +4,13 @@
 
 usage: benchmarks/public_models.py [--eikomesh build/eikomesh] [--shared ../shared/data] [--work DIR]
                                    [--timeout 600] [--extra "--layers 5"] [--only a.off,b.stl]
+                                   [--random-options SEED]
+
+--random-options SEED draws per model a side (inside, or outside in a box or sphere farfield), 1-20
+layers, growth 1.05-1.35 and, for half of them, a first height of 1e-4..5e-3 of the diagonal (the
+options in the table's first column).
 """
-import argparse, glob, json, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, glob, json, os, random, re, shutil, subprocess, sys, tempfile, time
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
@@ -38,6 +43,16 @@ def checkmesh(case):
     return ('Failed %s: ' % (m.group(1) if m else '?')) + '; '.join(x.strip()[:70] for x in failed[:2])
 
 
+def random_options(rng, diag):
+    """Options a user might pass, drawn per model (--random-options); lengths relative to the diagonal."""
+    o = ["--layers", str(rng.choice([1, 2, 3, 5, 8, 12, 20])), "--growth", "%.2f" % rng.uniform(1.05, 1.35)]
+    if rng.random() < 0.5:
+        o += ["--first-height", "%.3g" % (diag * 10 ** rng.uniform(-4, -2.3))]
+    if rng.random() < 0.5:
+        o += ["--side", "out", "--farfield", rng.choice(["box", "sphere"])]
+    return o
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
@@ -47,6 +62,7 @@ def main():
     ap.add_argument('--extra', default='')
     ap.add_argument('--only', default='')
     ap.add_argument('--skip', default='', help='models to leave out, e.g. NACA0012.obj (TetGen needs ~9 min)')
+    ap.add_argument('--random-options', type=int, default=None, metavar='SEED', help='draw options per model')
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix='eiko_models_')
     models = sorted(glob.glob(os.path.join(a.shared, '*.*')))
@@ -62,16 +78,24 @@ def main():
         case = os.path.join(work, name)
         shutil.rmtree(case, ignore_errors=True)
         t0 = time.time()
+        extra = a.extra.split()
+        label = name
+        if a.random_options is not None:
+            info = json.loads(subprocess.run([a.eikomesh, 'info', '--json', m], capture_output=True, text=True).stdout)
+            lo, hi = info['bbox']['min'], info['bbox']['max']
+            diag = sum((h - l) ** 2 for l, h in zip(lo, hi)) ** 0.5
+            extra += random_options(random.Random('%d %s' % (a.random_options, name)), diag)
+            label = name + ' `' + ' '.join(extra) + '`'
         try:
-            p = subprocess.run([a.eikomesh, 'mesh', m, '-o', case, '--json', '-q'] + a.extra.split(),
+            p = subprocess.run([a.eikomesh, 'mesh', m, '-o', case, '--json', '-q'] + extra,
                                capture_output=True, text=True, timeout=a.timeout)
         except subprocess.TimeoutExpired:
-            print(f'| {name} | timed out after {a.timeout:.0f} s | | | | | | | |', flush=True)
+            print(f'| {label} | timed out after {a.timeout:.0f} s | | | | | | | |', flush=True)
             continue
         if p.returncode:
             err = p.stderr.strip().splitlines()
             err = [l for l in err if 'error' in l or 'failed' in l] or err
-            print(f'| {name} | exit {p.returncode}: {err[-1][:160] if err else ""} | | | | | | | |', flush=True)
+            print(f'| {label} | exit {p.returncode}: {err[-1][:160] if err else ""} | | | | | | | |', flush=True)
             continue
         j = json.loads(p.stdout)
         c = j['cells']
@@ -81,7 +105,7 @@ def main():
         # A surface of slivers is remeshed by default, --remesh / --defeature change it too: check
         # against the surface meshed, not the input.
         meshed = os.path.join(work, name + '_meshed.stl')
-        extra = a.extra.split() + ['--write-surface', meshed]
+        extra = extra + ['--write-surface', meshed]
         try:
             subprocess.run([a.eikomesh, 'mesh', m, '-o', vtu, '-q'] + extra, capture_output=True,
                            timeout=a.timeout)
@@ -91,7 +115,7 @@ def main():
         verdict = 'ok' if chk.returncode == 0 else 'FAIL: ' + ' '.join(
             l.strip() for l in chk.stdout.splitlines() if l.strip().startswith('FAIL'))[:100]
         lay = j['layers']
-        print(f"| {name} | {c['total']} | {c['prism']} | {c['tet']} | {c['pyramid']} | "
+        print(f"| {label} | {c['total']} | {c['prism']} | {c['tet']} | {c['pyramid']} | "
               f"{100 * lay.get('wall_faces_all_layers', float('nan')):.1f} % / "
               f"{100 * lay['wall_faces_full_thickness']:.1f} % / {100 * lay['thickness_reached']:.1f} % | "
               f"{t['total']:.1f}, {100 * share:.0f} % | {verdict} | {checkmesh(case)} |", flush=True)
