@@ -189,7 +189,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     try {
         d = layerDistances(lo);
     } catch (const std::invalid_argument& e) {
-        throw CLI::ValidationError("layers", e.what());
+        std::string m = e.what();
+        if (m.rfind("layers: ", 0) == 0) m.erase(0, 8); // ValidationError adds the name
+        throw CLI::ValidationError("layers", m);
     }
     const double T = d.empty() ? 0.0 : d.back();
 
@@ -638,6 +640,9 @@ void registerMesh(CLI::App& app)
         if (!a->config.empty()) applyConfig(cmd, a->config);
         if (a->surface.empty()) throw CLI::RequiredError("surface");
         if (a->output.empty()) throw CLI::RequiredError("--output");
+        // T fixes one of (N, h1, r): all four given is a contradiction the growth used to lose silently
+        if (cmd->count("--thickness") && cmd->count("--layers") && cmd->count("--first-height") && cmd->count("--growth"))
+            throw CLI::ValidationError("--thickness", "give it with two of --layers, --first-height and --growth (the third follows), not all three");
     });
 }
 

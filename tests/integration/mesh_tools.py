@@ -411,6 +411,12 @@ def check_cli(args):
         refused = p.returncode == 2 and "memory" in p.stdout and extra[0] in p.stdout and not os.path.exists(out)
         print("eikomesh mesh %s: exit %d, %s" % (" ".join(extra), p.returncode, "refused" if refused else "NOT refused"))
         ok &= refused
+    # --thickness with all three of --layers, --first-height, --growth contradicts one of them: a usage error
+    out = os.path.join(args.work, "overdetermined.vtu")
+    p = run([args.eikomesh, "mesh", surf, "-o", out, "-q", "--thickness", "0.1", "--layers", "5", "--first-height",
+             "0.01", "--growth", "1.2"], ok=(0, 2))
+    print("eikomesh mesh with --thickness, --layers, --first-height and --growth: exit %d" % p.returncode)
+    ok &= p.returncode == 2 and "--thickness" in p.stdout and not os.path.exists(out)
     return ok
 
 
