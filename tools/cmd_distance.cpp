@@ -8,14 +8,11 @@
 #include "surface/SurfaceCheck.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace eiko::cli {
 
 namespace {
 
-/// MemAvailable from /proc/meminfo, bytes (0 if unknown).
 int usageError(const std::string& msg)
 {
     std::cerr << "eikomesh distance: error: " << msg << std::endl;

@@ -282,9 +282,10 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
         // the core does): the caller remeshes, then collapses the edges about as short as the needle's
         // shortest one. A layer cell's thinness is the first height's, unless its base triangle is a
         // strip itself (a step 0.002 high on a face 0.1 wide): then the strip's width is what to collapse.
+        const CellType worstType = mesh.cellType[worstNeedle];
         double width = shortest;
         bool surfaceMade = mesh.cellRegion[worstNeedle] == kCoreRegion;
-        if (!surfaceMade && mesh.cellType[worstNeedle] == CellType::Wedge) {
+        if (!surfaceMade && worstType == CellType::Wedge) {
             const Strip base = stripOf(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]]);
             surfaceMade = base.thin;
             width = base.width;
@@ -295,16 +296,13 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             repair->where = where;
             return kRepairAndRetry;
         }
-        const CellType worstType = mesh.cellType[worstNeedle];
-        if (repair && !surfaceMade && (worstType == CellType::Pyramid || worstType == CellType::Tet)) {
+        if (repair && (worstType == CellType::Pyramid || worstType == CellType::Tet)) { // not surfaceMade: returned above
             // A pyramid or tetrahedron where the layers end is about as flat as the layer is thin over its
             // wall triangle (an explicit --first-height under ~1/1000 of the triangles, s13 of the random
             // CAD sweep): triangles short enough to bring the worst to ~600, if the surface stays of a
             // size to mesh (at most 20 times its faces, 2 million).
             const double length = longest * 600.0 / q[worstNeedle].foamAspect;
-            double area = 0;
-            for (std::size_t f = 0; f < surface.numFaces(); ++f) area += surface.faceArea(f);
-            const double faces = area / (0.433 * length * length);
+            const double faces = srep.area / (0.433 * length * length); // srep: the surface as meshed
             if (faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
                 repair->remeshed = srep.remeshed;
                 repair->remeshLength = length;
@@ -316,7 +314,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             // a layer cell on a wall triangle of normal shape: its thinness is the layer height's (with
             // an explicit --first-height below 1/1000 of the triangles, the pyramids and tetrahedra where
             // the layers end are ~2x flatter than the prisms by checkMesh's measure)
-            logWarning(where + ": a " + cellTypeName(mesh.cellType[worstNeedle]) + " of the layers, " + fmt(shortest, 3) +
+            logWarning(where + ": a " + cellTypeName(worstType) + " of the layers, " + fmt(shortest, 3) +
                        " thick on a wall triangle " + fmt(longest, 3) + " long; a larger --first-height, or a surface of "
                        "smaller triangles (--remesh LENGTH), keeps the layer cells within it");
         else

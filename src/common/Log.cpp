@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Log.h"
 
+#include "common/Error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <fstream>
@@ -33,6 +35,16 @@ double availableMemoryBytes()
     rlimit as{};
     if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(as.rlim_cur));
     return bytes > 0 ? bytes : std::numeric_limits<double>::infinity();
+}
+
+void requireMemory(double bytes, const std::string& what, const std::string& remedy)
+{
+    const double memory = availableMemoryBytes();
+    if (!(bytes > memory)) return;
+    std::ostringstream m;
+    m << what << " needs about " << bytes / double(1u << 30) << " GiB, more than this machine's "
+      << memory / double(1u << 30) << " GiB of memory: " << remedy;
+    throw ResourceError(m.str());
 }
 
 std::size_t peakRssBytes()

@@ -22,6 +22,10 @@ std::size_t peakRssBytes();
 /// limit (RLIMIT_AS, `prlimit --as`) when smaller. For refusing up front what cannot fit.
 double availableMemoryBytes();
 
+/// Throws ResourceError("<what> needs about X GiB, more than this machine's Y GiB of memory: <remedy>")
+/// when `bytes` exceed availableMemoryBytes(): the stages' up-front refusal of what cannot fit.
+void requireMemory(double bytes, const std::string& what, const std::string& remedy);
+
 class Stopwatch {
 public:
     Stopwatch() : t0_(std::chrono::steady_clock::now()) {}

@@ -38,16 +38,45 @@ namespace eiko {
 
 namespace {
 
+/// The far field around the body box [lo, hi]: a box grown by padding x its diagonal on every side,
+/// or a sphere about its centre of radius (0.5 + padding) x the diagonal.
+struct FarfieldShape {
+    Vec3 lo, hi, centre;
+    double pad = 0, radius = 0;
+    bool box = true;
+    double volume() const
+    {
+        return box ? (hi - lo).prod() : 4.0 / 3.0 * 3.14159265358979323846 * radius * radius * radius;
+    }
+    double area() const
+    {
+        const Vec3 e = hi - lo;
+        return box ? 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) : 4 * 3.14159265358979323846 * radius * radius;
+    }
+};
+FarfieldShape farfieldShape(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi)
+{
+    FarfieldShape f;
+    const double diag = (hi - lo).norm();
+    f.pad = ff.padding * diag;
+    f.lo = lo - Vec3::Constant(f.pad);
+    f.hi = hi + Vec3::Constant(f.pad);
+    f.centre = 0.5 * (lo + hi);
+    f.radius = (0.5 + ff.padding) * diag;
+    f.box = ff.kind == FarfieldOptions::Kind::Box;
+    return f;
+}
+
 /// The far-field boundary triangles (outward), appended to pts/tris; returns the point where the
 /// fluid region lies for TetGen -A (inside the far field, outside the body).
 Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, double size,
                  std::vector<Vec3>& pts, std::vector<std::array<std::int32_t, 3>>& tris)
 {
-    const double diag = (hi - lo).norm();
-    const double pad = ff.padding * diag;
-    const Vec3 c = 0.5 * (lo + hi);
-    if (ff.kind == FarfieldOptions::Kind::Box) {
-        const Vec3 blo = lo - Vec3::Constant(pad), bhi = hi + Vec3::Constant(pad);
+    const FarfieldShape shape = farfieldShape(ff, lo, hi);
+    const double diag = (hi - lo).norm(), pad = shape.pad;
+    const Vec3 c = shape.centre;
+    if (shape.box) {
+        const Vec3 blo = shape.lo, bhi = shape.hi;
         // Each of the 6 faces as an n×m grid of quads split into triangles; the grid points on
         // shared box edges are merged through a coordinate-keyed map.
         std::unordered_map<std::string, std::int32_t> index;
@@ -94,7 +123,7 @@ Vec3 addFarfield(const FarfieldOptions& ff, const Vec3& lo, const Vec3& hi, doub
         return blo + Vec3::Constant(0.5 * pad);
     }
     // Sphere: an icosphere of radius R, subdivided until its edges are no longer than `size`.
-    const double R = (0.5 + ff.padding) * diag;
+    const double R = shape.radius;
     Surface sphere = icosphere(0, R, c);
     auto edgeLen = [&]() { return (sphere.points[sphere.faces[0][0]] - sphere.points[sphere.faces[0][1]]).norm(); };
     for (int level = 1; edgeLen() > size && sphere.faces.size() < 2000000; ++level) sphere = icosphere(level, R, c);
@@ -324,23 +353,17 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         body = std::abs(body) / 6.0;
         double volume = body, ffTriangles = 0;
         if (external) {
-            const double pad = options.farfield.padding * coreDiag;
-            const Vec3 e = (hi - lo) + Vec3::Constant(2 * pad);
+            const FarfieldShape ff = farfieldShape(options.farfield, lo, hi);
             const double ffSize = options.farfield.size > 0 ? options.farfield.size : maxSize;
-            const double R = (0.5 + options.farfield.padding) * coreDiag;
-            const bool box = options.farfield.kind == FarfieldOptions::Kind::Box;
-            const double ffVolume = box ? e.prod() : 4.0 / 3.0 * 3.14159265358979323846 * R * R * R;
-            const double ffArea = box ? 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) : 4 * 3.14159265358979323846 * R * R;
-            volume = std::max(ffVolume - body, 0.0);
-            ffTriangles = 2 * ffArea / (ffSize * ffSize) * (box ? 1.0 : 0.5);
+            volume = std::max(ff.volume() - body, 0.0);
+            ffTriangles = 2 * ff.area() / (ffSize * ffSize) * (ff.box ? 1.0 : 0.5);
         }
         const double atLeast = volume / (maxSize * maxSize * maxSize / (6.0 * std::sqrt(2.0))) + ffTriangles / 2;
-        const double memory = availableMemoryBytes();
-        if (options.tetgenRefine && atLeast * 100.0 > memory) {
-            std::ostringstream m;
-            m << where << ": core fill: a largest tetrahedron edge of " << maxSize << " (--max-size) means at least " << atLeast << " tetrahedra in a core of volume " << volume
-              << ", more than this machine's " << memory / (1u << 30) << " GiB of memory can hold; choose a larger --max-size";
-            throw ResourceError(m.str());
+        if (options.tetgenRefine) {
+            std::ostringstream what;
+            what << where << ": core fill: a largest tetrahedron edge of " << maxSize << " (--max-size), at least "
+                 << atLeast << " tetrahedra in a core of volume " << volume << ",";
+            requireMemory(atLeast * 100.0, what.str(), "choose a larger --max-size");
         }
     }
     std::int32_t farfieldPatch = -1;

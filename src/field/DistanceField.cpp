@@ -209,14 +209,11 @@ DistanceField computeDistanceField(const Surface& surface, const FieldOptions& o
         // Refused before allocating: OpenVDB's voxelizer cannot unwind from running out of memory (a tree
         // destructor throws again and the process aborts), and the kernel kills it first without a limit.
         // ~5 B a voxel at rest, ~12 B while the band is built and solved (measured).
-        const double voxels = estimateActiveVoxels(surface, o), memory = availableMemoryBytes();
-        if (voxels * 12.0 > memory) {
-            std::ostringstream m;
-            m << (surface.source.empty() ? std::string() : surface.source + ": ") << "distance field: voxel " << o.voxel << " (--voxel) with a band of " << o.band << " needs about "
-              << voxels << " active voxels (~" << voxels * 12.0 / double(1u << 30) << " GiB while solving), more than "
-              << "this machine's " << memory / double(1u << 30) << " GiB of memory: use a larger voxel or a thinner band (fewer, thinner layers)";
-            throw ResourceError(m.str());
-        }
+        const double voxels = estimateActiveVoxels(surface, o);
+        std::ostringstream what;
+        what << (surface.source.empty() ? std::string() : surface.source + ": ") << "distance field: voxel " << o.voxel
+             << " (--voxel) with a band of " << o.band << ", about " << voxels << " active voxels while solving,";
+        requireMemory(voxels * 12.0, what.str(), "use a larger voxel or a thinner band (fewer, thinner layers)");
     }
     field::initOpenVdb();
 

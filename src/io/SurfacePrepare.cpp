@@ -73,7 +73,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
             throw InputError(path, fatalProblems(pre));
         }
     }
-    if (slivers && remesh == 0 && options.remesh < 0)
+    if (slivers) // remesh was set to 0 (auto) for them above
         logWarning(path + ": " + std::to_string(slivers) + " sliver triangles (longest edge over " +
                    std::to_string(static_cast<int>(kSliverAspect)) +
                    " x altitude; every cell on one fails checkMesh): remeshing the surface (--remesh auto; "

@@ -1231,14 +1231,10 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
         // arrays; less than measured): refused before allocating what cannot fit
         const double n = opt.layers > 0 ? double(opt.layers) : double(layerDistances(opt).size());
         const double cells = n * double(s.numFaces());
-        const double memory = availableMemoryBytes();
-        if (cells * 100.0 > memory) {
-            std::ostringstream m;
-            m << s.source << ": layers: " << n << " layers (--layers) on " << s.numFaces()
-              << " wall faces make " << cells << " cells, more than this machine's " << memory / double(1u << 30)
-              << " GiB of memory can hold: fewer layers (or a coarser surface)";
-            throw ResourceError(m.str());
-        }
+        std::ostringstream what;
+        what << s.source << ": layers: " << n << " layers (--layers) on " << s.numFaces() << " wall faces, " << cells
+             << " cells,";
+        requireMemory(cells * 100.0, what.str(), "fewer layers (or a coarser surface)");
     }
     std::vector<char> dropped(s.numFaces(), 0);
     for (int restart = 0;; ++restart) {

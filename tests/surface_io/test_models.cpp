@@ -133,29 +133,28 @@ TEST(PublicModels, FixOrientationRepairsTheOrientationDefects)
         EXPECT_GT(s.signedVolume(), 0);
     }
     // Without the flag the defects are fatal; the message names file, problem and hint.
-    try {
-        prepareSurface(kData + "/defective/mushroom_inward.off", PrepareOptions{});
-        FAIL() << "no exception";
-    } catch (const InputError& e) {
-        const std::string w = e.what();
-        EXPECT_NE(w.find("mushroom_inward.off"), std::string::npos) << w;
-        EXPECT_NE(w.find("inside out"), std::string::npos) << w;
-        EXPECT_NE(w.find("--fix-orientation"), std::string::npos) << w;
-    }
+    auto refusal = [](const std::string& file, const PrepareOptions& o) -> std::string {
+        try {
+            prepareSurface(kData + "/" + file, o);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        ADD_FAILURE() << file << ": no exception";
+        return "";
+    };
+    const std::string w = refusal("defective/mushroom_inward.off", PrepareOptions{});
+    EXPECT_NE(w.find("mushroom_inward.off"), std::string::npos) << w;
+    EXPECT_NE(w.find("inside out"), std::string::npos) << w;
+    EXPECT_NE(w.find("--fix-orientation"), std::string::npos) << w;
     // oblong-shuffled.off also has a sliver, which is remeshed by default: the orientation is still what
     // the message names (the remesher used to fail first: "faces 10-9-7 do not form a manifold ...")
-    try {
-        PrepareOptions o;
-        o.remeshSlivers = true; // as `eikomesh mesh` does by default
-        prepareSurface(kData + "/defective/oblong-shuffled.off", o);
-        FAIL() << "no exception";
-    } catch (const InputError& e) {
-        const std::string w = e.what();
-        EXPECT_NE(w.find("oblong-shuffled.off"), std::string::npos) << w;
-        EXPECT_NE(w.find("disagree in orientation"), std::string::npos) << w;
-        EXPECT_NE(w.find("--fix-orientation"), std::string::npos) << w;
-        EXPECT_EQ(w.find("remesh"), std::string::npos) << w;
-    }
+    PrepareOptions o;
+    o.remeshSlivers = true; // as `eikomesh mesh` does by default
+    const std::string v = refusal("defective/oblong-shuffled.off", o);
+    EXPECT_NE(v.find("oblong-shuffled.off"), std::string::npos) << v;
+    EXPECT_NE(v.find("disagree in orientation"), std::string::npos) << v;
+    EXPECT_NE(v.find("--fix-orientation"), std::string::npos) << v;
+    EXPECT_EQ(v.find("remesh"), std::string::npos) << v;
 }
 
 TEST(PublicModels, FeatureAngleSplitsAnUnpatchedPart)
