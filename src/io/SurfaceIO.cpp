@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <sstream>
 #include <ostream>
 
 namespace eiko {
@@ -112,6 +114,16 @@ Surface readSurface(const std::string& path, const ReadOptions& options)
     else
         throw InputError(path, "unknown surface format '" + ext + "' (expected .stl, .obj, .off or .ply)");
     s.source = path;
+    // Every length downstream (weld tolerance, voxel, sizes, volumes as their cubes) derives from the
+    // diagonal; beyond 1e±60 its cube leaves a double's range, and -1e308 .. 1e308 overflows it outright.
+    const double diagonal = s.diagonal();
+    if (!std::isfinite(diagonal))
+        throw InputError(path, "the coordinates span more than a double can hold (the bounding box's diagonal overflows); rescale the surface");
+    if (diagonal > 0 && (diagonal > 1e60 || diagonal < 1e-60)) {
+        std::ostringstream msg;
+        msg << "the bounding box's diagonal " << diagonal << " is outside the supported 1e-60 .. 1e60; rescale the surface";
+        throw InputError(path, msg.str());
+    }
     if (options.weldTolerance >= 0) weldPoints(s, options.weldTolerance * s.diagonal());
     return s;
 }

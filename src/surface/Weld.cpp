@@ -24,7 +24,7 @@ std::size_t weldPoints(Surface& s, double tol)
     Vec3 lo, hi;
     s.bounds(lo, hi);
     // Cell keys must fit in 64 bits; a tolerance that small is identical coordinates anyway.
-    if (tol > 0 && (hi - lo).maxCoeff() / tol > 1e14) tol = 0;
+    if (!(std::isfinite(tol) && (hi - lo).maxCoeff() / tol <= 1e14)) tol = 0;
     if (!(tol > 0)) {
         auto less = [&](std::int32_t a, std::int32_t b) {
             const Vec3 &p = s.points[a], &q = s.points[b];

@@ -270,6 +270,11 @@ TEST(SurfaceIO, UnreadableInputsAreInputErrors)
     EXPECT_NE(inputErrorOf([&] { readSurface(writeText("x.step", "ISO-10303-21;")); }).find("unknown surface format"), std::string::npos);
     EXPECT_NE(inputErrorOf([&] { readSurface(tmpDir().string() + "/"); }).find("directory"), std::string::npos);
     EXPECT_NE(inputErrorOf([&] { readSurface(writeText("short.stl", "abc")); }).find("not an STL"), std::string::npos);
+    // finite coordinates whose bounding box overflows a double (found by fuzz_readers)
+    EXPECT_NE(inputErrorOf([&] { readSurface(writeText("huge.obj", "v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n")); }).find("overflows"),
+              std::string::npos);
+    EXPECT_NE(inputErrorOf([&] { readSurface(writeText("tiny.obj", "v 0 0 0\nv 1e-150 0 0\nv 0 1e-150 0\nf 1 2 3\n")); }).find("supported"),
+              std::string::npos);
 }
 
 TEST(SurfaceIO, WriteFailsCleanly)
