@@ -4,11 +4,15 @@
 
 usage: benchmarks/public_models.py [--eikomesh build/eikomesh] [--shared ../shared/data] [--work DIR]
                                    [--timeout 600] [--extra "--layers 5"] [--only a.off,b.stl]
-                                   [--random-options SEED]
+                                   [--random-options SEED] [--transform SEED]
 
 --random-options SEED draws per model a side (inside, or outside in a box or sphere farfield), 1-20
 layers, growth 1.05-1.35 and, for half of them, a first height of 1e-4..5e-3 of the diagonal (the
 options in the table's first column).
+
+--transform SEED meshes, instead of each model, a copy under a random affine map: a rotation, scale
+factors 0.3-3 per axis (stretched triangles, thinner gaps one way) and a shift by up to a diagonal
+(written by meshio as OFF; patches are lost). The factors are in the table's first column.
 """
 import argparse, glob, json, os, random, re, shutil, subprocess, sys, tempfile, time
 
@@ -53,6 +57,24 @@ def random_options(rng, diag):
     return o
 
 
+def transformed(rng, path, out):
+    """A copy of the surface at path under a random rotation, per-axis scale and shift (--transform)."""
+    import meshio
+    import numpy as np
+    m = meshio.read(path)
+    q, r = np.linalg.qr(np.array([[rng.gauss(0, 1) for _ in range(3)] for _ in range(3)]))
+    q = q * np.sign(np.diag(r))  # a uniformly random orthogonal map
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]  # a rotation: a reflection would turn the surface inside out
+    scale = [10 ** rng.uniform(-0.52, 0.48) for _ in range(3)]
+    p = m.points.astype(float)
+    diag = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
+    p = (p * scale) @ q.T + [rng.uniform(-diag, diag) for _ in range(3)]
+    tri = [c.data for c in m.cells if c.type == 'triangle']
+    meshio.write(out, meshio.Mesh(p, [('triangle', np.concatenate(tri))]), file_format='off')
+    return 'scale %.2f %.2f %.2f' % tuple(scale)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--eikomesh', default=os.path.join(root, 'build', 'eikomesh'))
@@ -63,6 +85,7 @@ def main():
     ap.add_argument('--only', default='')
     ap.add_argument('--skip', default='', help='models to leave out, e.g. NACA0012.obj (TetGen needs ~9 min)')
     ap.add_argument('--random-options', type=int, default=None, metavar='SEED', help='draw options per model')
+    ap.add_argument('--transform', type=int, default=None, metavar='SEED', help='mesh a randomly mapped copy')
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix='eiko_models_')
     models = sorted(glob.glob(os.path.join(a.shared, '*.*')))
@@ -80,6 +103,11 @@ def main():
         t0 = time.time()
         extra = a.extra.split()
         label = name
+        if a.transform is not None:
+            os.makedirs(work, exist_ok=True)
+            mapped = os.path.join(work, name + '_mapped.off')
+            label += ' (' + transformed(random.Random('%d %s' % (a.transform, name)), m, mapped) + ')'
+            m = mapped
         if a.random_options is not None:
             info = json.loads(subprocess.run([a.eikomesh, 'info', '--json', m], capture_output=True, text=True).stdout)
             lo, hi = info['bbox']['min'], info['bbox']['max']
