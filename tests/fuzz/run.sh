@@ -1,8 +1,11 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # SPDX-License-Identifier: AGPL-3.0-or-later
 # Build the libFuzzer targets for the surface readers and the volume mesh readers (VTU, MSH, SU2, OpenFOAM) (clang, ASan + UBSan)
 # and run each for SECONDS (default 60) on a seed corpus of tiny valid files. Fails on any crash, leak
 # or sanitizer report.
+# Inputs that once failed (tests/fuzz/regressions/<target>/) are replayed first. The fuzzing itself is
+# seeded (EIKO_FUZZ_SEED, default 1) so that a CI run repeats what passed here; EIKO_FUZZ_SEED=0 draws
+# a random seed, for longer exploring runs: add each input found to the regressions and fix it.
 # Usage: tests/fuzz/run.sh [SECONDS]      (BUILD=dir to choose the build directory)
 set -eu
 SECONDS_TO_RUN=${1:-60}
@@ -47,21 +50,28 @@ if [ -x "$CORE_FILL" ]; then
     fi
 fi
 
-fuzz() { # target corpus
+fuzz() { # target corpus regressions
     local LOG="$BUILD/$1.log" rc runs
+    local env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1)
     set +e
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-        "$BUILD/$1" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
-        -dict="$SRC/tests/fuzz/readers.dict" -artifact_prefix="$BUILD/$1-" "$2" >"$LOG" 2>&1
-    rc=$?
+    rc=0
+    if ls "$3"/* >/dev/null 2>&1; then
+        env "${env[@]}" "$BUILD/$1" -timeout=10 -rss_limit_mb=2048 "$3"/* >"$LOG" 2>&1
+        rc=$?
+    fi
+    if [ $rc -eq 0 ]; then
+        env "${env[@]}" "$BUILD/$1" -seed="${EIKO_FUZZ_SEED:-1}" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 \
+            -timeout=10 -rss_limit_mb=2048 -dict="$SRC/tests/fuzz/readers.dict" -artifact_prefix="$BUILD/$1-" "$2" >>"$LOG" 2>&1
+        rc=$?
+    fi
     set -e
     tail -n 5 "$LOG"
-    runs=$(grep -Eo 'Done [0-9]+ runs' "$LOG" | grep -Eo '[0-9]+' || true)
+    runs=$(grep -Eo 'Done [0-9]+ runs' "$LOG" | tail -n 1 | grep -Eo '[0-9]+' || true)
     if [ $rc -ne 0 ] || grep -Eq 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$LOG"; then
         echo "run.sh: FUZZING $1 FOUND A PROBLEM (exit $rc); see $LOG and the $1-crash-* files in $BUILD" >&2
         exit 1
     fi
-    echo "run.sh: $1 clean, ${runs:-?} executions in $SECONDS_TO_RUN s"
+    echo "run.sh: $1 clean (its $(ls "$3" | wc -l) regression inputs too), ${runs:-?} executions in $SECONDS_TO_RUN s"
 }
-fuzz fuzz_readers "$CORPUS"
-fuzz fuzz_mesh_readers "$MCORPUS"
+fuzz fuzz_readers "$CORPUS" "$SRC/tests/fuzz/regressions/readers"
+fuzz fuzz_mesh_readers "$MCORPUS" "$SRC/tests/fuzz/regressions/mesh_readers"
