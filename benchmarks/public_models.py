@@ -113,7 +113,7 @@ def main():
             lo, hi = info['bbox']['min'], info['bbox']['max']
             diag = sum((h - l) ** 2 for l, h in zip(lo, hi)) ** 0.5
             extra += random_options(random.Random('%d %s' % (a.random_options, name)), diag)
-            label = name + ' `' + ' '.join(extra) + '`'
+            label += ' `' + ' '.join(extra) + '`'
         try:
             p = subprocess.run([a.eikomesh, 'mesh', m, '-o', case, '--json', '-q'] + extra,
                                capture_output=True, text=True, timeout=a.timeout)

@@ -40,6 +40,15 @@ public:
     /// The file's size when opened, 0 when it has none (a pipe; sizeKnown() is false then).
     std::uintmax_t fileSize() const { return size_; }
     bool sizeKnown() const { return sizeKnown_; }
+    /// How many entries of at least `minBytes` bytes each the rest of the file can hold, at most n: what
+    /// a list of n is reserved for, so that a corrupt size is an error at its end, not an allocation.
+    std::size_t plausible(std::size_t n, std::size_t minBytes) const
+    {
+        const std::uintmax_t at = offset();
+        if (!sizeKnown_ || size_ < at) return n < (std::size_t(1) << 20) ? n : std::size_t(1) << 20;
+        const std::uintmax_t fit = (size_ - at) / minBytes + 1;
+        return fit < n ? static_cast<std::size_t>(fit) : n;
+    }
     /// The window's bytes: kMaxBytes, less for a small file, more once avail() asked for more.
     std::size_t capacity() const { return cap_; }
 

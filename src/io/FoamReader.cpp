@@ -150,14 +150,7 @@ public:
         }
     }
 
-    /// How many entries of at least `minBytes` bytes each the rest of the file can hold, at most n: what
-    /// a list of n is reserved for, so that a corrupt size is an error at its end, not an allocation.
-    std::size_t plausible(std::size_t n, std::size_t minBytes) const
-    {
-        const std::uintmax_t at = w_.offset(), size = w_.fileSize();
-        if (!w_.sizeKnown() || size < at) return std::min<std::size_t>(n, 1 << 20);
-        return static_cast<std::size_t>(std::min<std::uintmax_t>(n, (size - at) / minBytes + 1));
-    }
+    std::size_t plausible(std::size_t n, std::size_t minBytes) const { return w_.plausible(n, minBytes); }
 
 private:
     /// At a '/': skips a comment and returns true, or returns false if it starts none.

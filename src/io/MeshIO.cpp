@@ -781,6 +781,16 @@ public:
     }
     long long integer() { return number<long long>("an integer"); }
     double real() { return number<double>("a number"); }
+    /// A count read from the file, checked against what the rest of the file can hold at minBytes per
+    /// entry (FileWindow::plausible): a corrupt count is an error here, not an allocation.
+    std::size_t count(std::size_t minBytes, const char* what)
+    {
+        const long long n = integer();
+        if (n < 0 || w_.plausible(static_cast<std::size_t>(n), minBytes) < static_cast<std::size_t>(n))
+            throw InputError(path(), std::string("a count of ") + std::to_string(n) + " " + what + " near byte " +
+                                         std::to_string(w_.offset()) + " is more than the rest of the file holds");
+        return static_cast<std::size_t>(n);
+    }
     void expect(const std::string& w)
     {
         const std::string got = word();
@@ -930,14 +940,15 @@ HybridMesh readMsh(const std::string& path)
             T.expect("$EndEntities");
         } else if (section == "$Nodes") {
             if (v4) {
-                const long long blocks = T.integer(), total = T.integer();
+                const long long blocks = T.integer();
+                const std::size_t total = T.count(8, "nodes"); // "t\nx y z\n"
                 T.integer(), T.integer();
-                m.points.reserve(static_cast<std::size_t>(std::max(0LL, total)));
+                m.points.reserve(total);
                 for (long long b = 0; b < blocks; ++b) {
                     T.integer(), T.integer();
                     if (T.integer() != 0) throw InputError(path, "parametric nodes are not supported");
-                    const long long n = T.integer();
-                    std::vector<long long> tags(static_cast<std::size_t>(n));
+                    const std::size_t n = T.count(8, "nodes");
+                    std::vector<long long> tags(n);
                     for (auto& t : tags) t = T.integer();
                     for (auto t : tags) {
                         const double x = T.real(), y = T.real(), z = T.real();

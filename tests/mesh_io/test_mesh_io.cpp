@@ -227,6 +227,15 @@ TEST(MeshIO, ReadErrorsAreInputErrors)
             EXPECT_THROW(readMesh(t.string()), InputError) << ext << " cut at " << cut;
         }
     }
+    // a node count no file of that size can hold is an error, not an allocation (found by fuzz_mesh_readers)
+    const fs::path huge = d / "huge.msh";
+    std::ofstream(huge) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 22222222222 1 4\n";
+    try {
+        readMesh(huge.string());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("more than the rest of the file holds"), std::string::npos) << e.what();
+    }
 }
 
 TEST(MeshIO, MalformedVtuIsAnInputError)
