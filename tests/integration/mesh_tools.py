@@ -487,11 +487,12 @@ def foam_cad(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
-    # without the repair the lean tet stays: checkMesh fails the mesh on its skewness, and so must
-    # `eikomesh check`, with checkMesh's own maximum (and aspect ratio)
+    # without the repairs (the surface as it is, layer faces never thinned for skewness) faces past
+    # skewness 4 stay: checkMesh fails the mesh on its skewness, and so must `eikomesh check`, with
+    # checkMesh's own maximum (and aspect ratio)
     stl = os.path.join(args.work, "lean.stl")
     case = os.path.join(args.work, "cad_lean_as_is")
-    mesh_json(args, stl, case, "--fix-orientation", "--remesh", "off", *CAD["lean"][2])
+    mesh_json(args, stl, case, "--fix-orientation", "--remesh", "off", "--collapse-skewness", "0", *CAD["lean"][2])
     rc, out = foam(["checkMesh"], case)
     skew = re.search(r"Max skewness = ([0-9.eE+-]+)", out)
     aspect = re.search(r"Max aspect ratio = ([0-9.eE+-]+)", out)
