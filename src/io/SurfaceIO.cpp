@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
-#include <sstream>
 #include <ostream>
+#include <sstream>
 
 namespace eiko {
 namespace {
@@ -124,7 +124,7 @@ Surface readSurface(const std::string& path, const ReadOptions& options)
         msg << "the bounding box's diagonal " << diagonal << " is outside the supported 1e-60 .. 1e60; rescale the surface";
         throw InputError(path, msg.str());
     }
-    if (options.weldTolerance >= 0) weldPoints(s, options.weldTolerance * s.diagonal());
+    if (options.weldTolerance >= 0) weldPoints(s, options.weldTolerance * diagonal);
     return s;
 }
 

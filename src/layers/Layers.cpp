@@ -493,9 +493,6 @@ void setupGuides(Work& W)
     W.straightNodes = straight;
 }
 
-/// Layer distances of a node whose total thickness is α T: α d_k, or with keepFirstHeight the same
-/// first height d_1 and the growth ratio re-solved (bisection) so that the last one is α T — uniform
-/// layers once α T < N d_1.
 /// The share of T below which a limited node ends its layers: collapseRatio, or N h1 / T where that
 /// is smaller (keepFirstHeight: a shrunk stack keeps h1 until α T < N h1, then turns uniform). With
 /// a total of hundreds of first heights (20 layers at growth 1.32: T = 800 h1) a share of T would
@@ -508,6 +505,9 @@ double collapseShare(const LayerOptions& opt, const std::vector<double>& d)
     return std::min(opt.collapseRatio, N * d[0] / d.back());
 }
 
+/// Layer distances of a node whose total thickness is α T: α d_k, or with keepFirstHeight the same
+/// first height d_1 and the growth ratio re-solved (bisection) so that the last one is α T — uniform
+/// layers once α T < N d_1.
 void nodeTargets(const Work& W, double alpha, double* out)
 {
     const int N = W.N;
