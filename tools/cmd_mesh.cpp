@@ -572,7 +572,7 @@ void registerMesh(CLI::App& app)
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
     cmd->add_option("--collapse-ratio", a->collapseRatio,
-                    "end the layers where collisions would leave less than this share of the thickness, or than N first heights if that is less (0: never)")
+                    "end the layers where collisions would leave less than this share of the thickness (0: never)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     cmd->add_option("--collapse-skewness", a->collapseSkewness,

@@ -261,8 +261,6 @@ struct Work {
     Topology topo;
     std::vector<double> d; ///< requested distances
     double T = 0, sign = 1, hmax = 0;
-    /// share of T below which a limited node ends its layers (collapseShare)
-    double collapseAt = 0;
     int N = 0, nW = 0, nP = 0;
     std::vector<Guide> guide;
     std::vector<double> alpha;     ///< per wall node: share of T
@@ -493,18 +491,6 @@ void setupGuides(Work& W)
     W.straightNodes = straight;
 }
 
-/// The share of T below which a limited node ends its layers: collapseRatio, or N h1 / T where that
-/// is smaller (keepFirstHeight: a shrunk stack keeps h1 until α T < N h1, then turns uniform). With
-/// a total of hundreds of first heights (20 layers at growth 1.32: T = 800 h1) a share of T would
-/// end the layers where a gap leaves room for 80 first heights; thus they end only where the N
-/// layers would get thinner than the first.
-double collapseShare(const LayerOptions& opt, const std::vector<double>& d)
-{
-    const int N = int(d.size());
-    if (!(opt.collapseRatio > 0) || N < 2 || !opt.keepFirstHeight) return opt.collapseRatio;
-    return std::min(opt.collapseRatio, N * d[0] / d.back());
-}
-
 /// Layer distances of a node whose total thickness is α T: α d_k, or with keepFirstHeight the same
 /// first height d_1 and the growth ratio re-solved (bisection) so that the last one is α T — uniform
 /// layers once α T < N d_1.
@@ -594,11 +580,7 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
             // nodes found invalid repeatedly propagate by the ratio alone: their neighbours are
             // usually in the same collision (a thin trailing edge), shrinking them together converges
             const double l = W.strict[w] && !W.collapsed[w] ? 0.0 : (W.guide[nb].x0 - W.guide[w].x0).norm();
-            // an ended node bounds its neighbours as the thinnest stack that does not end: the end
-            // is a step anyway, and a ramp down to zero would end the neighbours in turn (but not
-            // where the node was found invalid repeatedly: there the neighbours must give way too)
-            const double a0 = W.collapsed[w] && !W.strict[w] ? std::max(a, W.collapseAt) : a;
-            const double lim = std::max(a0 * r, a0 + sT * l);
+            const double lim = std::max(a * r, a + sT * l);
             if (W.alpha[nb] > lim * (1 + 1e-12)) {
                 W.alpha[nb] = lim;
                 changed[nb] = 1;
@@ -1388,7 +1370,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<int> lim = marchAll(W, {}, true);
     if (canCollapse)
         for (int w : lim)
-            if (W.alpha[w] < W.collapseAt) W.collapse(w);
+            if (W.alpha[w] < opt.collapseRatio) W.collapse(w);
     if (debug) {
         int n = 0;
         double amin = 1;
@@ -1433,7 +1415,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             if (fail.empty()) break;
             std::fill(changed.begin(), changed.end(), 0);
             for (int w : fail) {
-                if (canCollapse && 0.5 * W.alpha[w] < W.collapseAt && W.collapse(w)) {
+                if (canCollapse && 0.5 * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
                     changed[w] = 1;
                     continue;
                 }
@@ -1534,7 +1516,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 // only once shrinking has not helped (slivers, creases): parallel straight paths
                 // are harmless for collisions at that thickness
                 if (!bad[w] || smoothed[w] >= 2) return;
-                if (canCollapse ? 0.5 * W.alpha[w] >= W.collapseAt : W.alpha[w] > 0.07) return;
+                if (canCollapse ? 0.5 * W.alpha[w] >= opt.collapseRatio : W.alpha[w] > 0.07) return;
                 Vec3 a = W.guide[w].dir;
                 for (int nb : W.topo.wallNbr[w]) a += W.guide[nb].dir;
                 const Guide& g = W.guide[w];
@@ -1563,7 +1545,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             // a node still too close after its milder cut gets the halving (the estimate assumes both
             // sides give way; NACA0012's trailing edge inside never converged without this)
             const double cut = mildCuts && W.shrink[w] < 1 && badCount[w] < 1 ? W.shrink[w] : 0.5;
-            if (canCollapse && cut * W.alpha[w] < W.collapseAt && W.collapse(w)) {
+            if (canCollapse && cut * W.alpha[w] < opt.collapseRatio && W.collapse(w)) {
                 changed[w] = 1;
                 continue;
             }
@@ -1614,7 +1596,6 @@ void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vecto
     W.d = layerDistances(opt);
     W.N = int(W.d.size());
     W.T = W.N ? W.d.back() : 0.0;
-    W.collapseAt = collapseShare(opt, W.d);
     W.sign = opt.side == Side::Out ? 1.0 : -1.0;
     if (opt.side == Side::Both) throw std::invalid_argument("layers: side must be 'in' or 'out'");
     if (!(opt.maxThicknessRatio >= 1.0)) throw std::invalid_argument("layers: maxThicknessRatio must be >= 1");

@@ -77,8 +77,7 @@ struct LayerOptions {
     /// checkMesh's 4 for turns over ~116° — acute fluid wedges below 64°, knife edges above 296°.
     double collapseAngle = 110;
     /// A node the limiter would shrink below collapseRatio · T (a collision, an invalid prism it
-    /// cannot fix otherwise) collapses instead — with keepFirstHeight, below N h1 where that is less
-    /// (T of hundreds of h1: 20 layers at growth 1.3); so does a node whose faces see no common direction
+    /// cannot fix otherwise) collapses instead; so does a node whose faces see no common direction
     /// (a surface fold). Nodes on quad faces never collapse (they shrink, or fail as before).
     /// 0 = never: shrink down to minThicknessRatio, then fail.
     double collapseRatio = 0.1;
