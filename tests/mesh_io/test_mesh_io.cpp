@@ -1,6 +1,7 @@
 // Mesh writers/readers: round trips (CGNS included) keep points bit for bit, cells, regions, boundary
 // faces and patches; the OpenFOAM polyMesh obeys its ordering rules; errors are InputErrors; writes are atomic.
 // SPDX-License-Identifier: AGPL-3.0-or-later
+#include "InputErrorOf.h"
 #include "common/Error.h"
 #include "core/Core.h"
 #include "io/MeshIO.h"
@@ -230,12 +231,8 @@ TEST(MeshIO, ReadErrorsAreInputErrors)
     // a node count no file of that size can hold is an error, not an allocation (found by fuzz_mesh_readers)
     const fs::path huge = d / "huge.msh";
     std::ofstream(huge) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 22222222222 1 4\n";
-    try {
-        readMesh(huge.string());
-        ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("more than the rest of the file holds"), std::string::npos) << e.what();
-    }
+    const std::string e = test::inputErrorOf([&] { readMesh(huge.string()); });
+    EXPECT_NE(e.find("more than the rest of the file holds"), std::string::npos) << e;
 }
 
 TEST(MeshIO, MalformedVtuIsAnInputError)
@@ -661,11 +658,7 @@ TEST(MeshIO, CgnsWithoutTheLibraryIsAClearError)
     EXPECT_THROW(writeMesh(hybrid(), (tmpDir() / "m.cgns").string()), InputError);
     const fs::path p = tmpDir() / "m.cgns";
     std::ofstream(p) << "not read";
-    try {
-        readMesh(p.string());
-        ADD_FAILURE() << "read without CGNS";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("without CGNS"), std::string::npos) << e.what();
-    }
+    const std::string e = test::inputErrorOf([&] { readMesh(p.string()); });
+    EXPECT_NE(e.find("without CGNS"), std::string::npos) << e;
 }
 #endif

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Surface readers and writers: round trips for every format, format corner cases, and the
 // errors on broken files (each must be an InputError naming the file, never a crash).
+#include "InputErrorOf.h"
 #include "io/SurfaceIO.h"
 
 #include "common/Error.h"
@@ -67,18 +68,7 @@ std::string binaryStl(const Surface& s, const std::string& header, std::size_t d
     return out;
 }
 
-template <class F>
-std::string inputErrorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    } catch (const std::exception& e) {
-        return std::string("WRONG EXCEPTION: ") + e.what();
-    }
-    return "NO EXCEPTION";
-}
+using test::inputErrorOf;
 
 } // namespace
 
