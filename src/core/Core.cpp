@@ -572,6 +572,20 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
             seededOut = !seeds.empty();
         }
     }
+    if (out.status < 0 && !split) {
+        // TetGen's Delaunay aborts on some exactly symmetric point sets (runTetgenJittered says which):
+        // every point moved by up to 1e-9 of the core's size for the run, the PLC's put back after.
+        tetgenio jittered;
+        fillPlc(jittered, !seeds.empty());
+        TetOutput retry = runTetgenJittered(switches, jittered, bg, 1e-9 * coreDiag, static_cast<int>(pts.size()));
+        if (retry.status == 0) {
+            logInfo("core fill: TetGen failed (" + reason(out.status) +
+                    "); succeeded with the points moved by up to 1e-9 of the core's size, the surface's put back");
+            out = std::move(retry);
+            out.bind();
+            seededOut = !seeds.empty();
+        }
+    }
     if (out.status != 0) {
         const int code = out.status;
         std::string msg = "core fill (TetGen) failed: " +

@@ -4,6 +4,7 @@
 
 #include "common/Error.h"
 #include "common/Keys.h"
+#include "surface/Predicates.h"
 
 #include <algorithm>
 #include <cctype>
@@ -445,6 +446,72 @@ TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundP
 {
     TetgenJob job = startTetgen(switches, in, bg);
     return finishTetgen(job);
+}
+
+namespace {
+/// A reproducible offset in [-eps, eps] for coordinate k of p (splitmix64 of its bit patterns).
+double jitterOf(const REAL* p, int k, double eps)
+{
+    std::uint64_t h = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k + 1);
+    for (int i = 0; i < 3; ++i) {
+        std::uint64_t bits;
+        std::memcpy(&bits, p + i, sizeof bits);
+        h ^= bits + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+        h ^= h >> 30, h *= 0xBF58476D1CE4E5B9ull, h ^= h >> 27, h *= 0x94D049BB133111EBull, h ^= h >> 31;
+    }
+    return eps * (static_cast<double>(h >> 11) * 0x1.0p-52 - 1.0);
+}
+
+void jitter(REAL* xyz, std::size_t n, double eps)
+{
+    for (std::size_t i = 0; i < n; ++i) {
+        REAL* p = xyz + 3 * i;
+        const REAL o[3] = {p[0], p[1], p[2]};
+        for (int k = 0; k < 3; ++k) p[k] = o[k] + jitterOf(o, k, eps);
+    }
+}
+
+/// Exact orientation sign of tetrahedron v (Shewchuk's orient3d): the check below compares signs, so
+/// a floating determinant rounding to the wrong side near flat tetrahedra would let a flipped one through.
+int orientation(const REAL* xyz, const int* v)
+{
+    auto at = [xyz](int i) { return Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]); };
+    return orient3d(at(v[0]), at(v[1]), at(v[2]), at(v[3]));
+}
+} // namespace
+
+TetOutput runTetgenJittered(const std::string& switches, tetgenio& in, const BackgroundPoints* bg, double eps,
+                            int keep)
+{
+    const std::vector<REAL> original(in.pointlist, in.pointlist + 3 * static_cast<std::size_t>(in.numberofpoints));
+    jitter(in.pointlist, static_cast<std::size_t>(in.numberofpoints), eps);
+    const std::vector<REAL> jittered(in.pointlist, in.pointlist + original.size());
+    BackgroundPoints moved;
+    if (bg) {
+        moved = *bg;
+        static_assert(sizeof(Vec3) == 3 * sizeof(REAL), "the points are read as one array of coordinates");
+        if (!moved.points.empty()) jitter(moved.points[0].data(), moved.points.size(), eps);
+    }
+    TetOutput out = runTetgen(switches, in, bg ? &moved : nullptr);
+    std::copy(original.begin(), original.end(), in.pointlist);
+    if (out.status != 0) return out;
+    out.bind();
+    auto refuse = [&out] {
+        out = TetOutput();
+        out.status = 2;
+        return std::move(out);
+    };
+    const std::size_t kept = 3 * static_cast<std::size_t>(std::max(keep, 0));
+    if (kept > out.points.size() || kept > original.size()) return refuse();
+    for (std::size_t i = 0; i < kept; ++i)
+        if (out.points[i] != jittered[i]) return refuse();
+    std::vector<std::int8_t> sign(out.numberoftetrahedra);
+    for (int t = 0; t < out.numberoftetrahedra; ++t)
+        sign[t] = static_cast<std::int8_t>(orientation(out.pointlist, out.tetrahedronlist + 4 * t));
+    std::copy_n(original.begin(), kept, out.points.begin());
+    for (int t = 0; t < out.numberoftetrahedra; ++t)
+        if (sign[t] == 0 || orientation(out.pointlist, out.tetrahedronlist + 4 * t) != sign[t]) return refuse();
+    return out;
 }
 
 std::vector<std::int8_t> fluidSide(const TetOutput& out, const std::vector<Tri>& tris, int numPlcPoints,

@@ -103,6 +103,15 @@ TetOutput finishTetgen(TetgenJob& job);
 /// startTetgen + finishTetgen.
 TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
 
+/// runTetgen on `in` with every point moved first by a deterministic offset of at most `eps` per
+/// coordinate, a hash of the point's coordinates (so that a point of both `in` and `bg` moves alike),
+/// and the first `keep` points (the PLC's, which -Y keeps) put back afterwards. TetGen 1.5's Delaunay
+/// aborts on some point sets with exact symmetries (insphere_s: assertion `oriB != 0`: a cube's layer
+/// top centred in a box, four points on one diagonal and cospherical quintuples), which its symbolic
+/// perturbation does not resolve; the offset breaks them. The result is refused (status 2) when TetGen
+/// moved a kept point or when putting them back flattens or turns over a tetrahedron.
+TetOutput runTetgenJittered(const std::string& switches, tetgenio& in, const BackgroundPoints* bg, double eps,
+                            int keep);
 /// Up to `jobs` TetGen children at once over tasks 0..tasks-1 (the core by subdomains): take(p) waits,
 /// starting the next tasks as children finish (the pieces' times differ 20-fold), so the caller can
 /// consume the outputs in task order while the pool stays full. `prepare(p, in)` fills TetGen's input

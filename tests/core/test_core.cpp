@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/Error.h"
 #include "core/Core.h"
+#include "core/TetgenRun.h"
 #include "mesh/FaceNeighbours.h"
 #include "mesh/MeshCheck.h"
 #include "quality/CellGeometry.h"
@@ -250,6 +251,48 @@ TEST(Core, InternalFlowAroundAnInnerBodyLeavesItEmpty)
     EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * vol); // outer minus inner
     EXPECT_LT(s.signedVolume(), test::icosphere(2, 2.0).signedVolume());
     expectValid(m, &s);
+}
+
+TEST(Core, TetgenAbortOnASymmetricPointSetIsRetriedWithTheSurfaceKept)
+{
+    // The core TetGen got from a unit cube centred in a 4-unit box, fluid between, 5 layers grown on
+    // both (as TetGen's save_nodes wrote it): four corners on the box's diagonal, the rest symmetric
+    // under permuting the axes. TetGen 1.5's Delaunay aborts on it (insphere_s: assertion oriB != 0).
+    Surface s;
+    s.points = {{-1.451391672346945, -1.451391672346945, -1.451391672346945},
+                {-1.451643600920135, -1.451643600920135, 2.45093511926631},
+                {-1.450513889333186, 2.451846419962675, 2.451846419962675},
+                {-1.451643600920135, 2.45093511926631, -1.451643600920135},
+                {2.45093511926631, -1.451643600920135, -1.451643600920135},
+                {2.451846419962675, 2.451846419962675, -1.450513889333186},
+                {2.451391672346946, 2.451391672346946, 2.451391672346946},
+                {2.451846419962675, -1.450513889333186, 2.451846419962675},
+                {-0.04924000650132653, 1.048285843391817, 1.048285843391817},
+                {-0.04805406396109365, -0.04805406396109365, 1.049690422600556},
+                {-0.04860832765305412, -0.04860832765305412, -0.04860832765305412},
+                {-0.04805406396109365, 1.049690422600556, -0.04805406396109365},
+                {1.048608327653055, 1.048608327653055, 1.048608327653055},
+                {1.048285843210889, 1.048285843481523, -0.04924000659180498},
+                {1.049690422600556, -0.04805406396109365, -0.04805406396109365},
+                {1.048285843210889, -0.04924000659180498, 1.048285843481523}};
+    const int tris[24][3] = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}, {0, 4, 7}, {0, 7, 1}, {3, 2, 6}, {3, 6, 5}, {0, 3, 5}, {0, 5, 4}, {1, 7, 6}, {1, 6, 2}, {8, 9, 10}, {11, 8, 10}, {12, 13, 14}, {15, 12, 14}, {15, 14, 10}, {9, 15, 10}, {12, 8, 11}, {13, 12, 11}, {13, 11, 10}, {14, 13, 10}, {12, 15, 9}, {8, 12, 9}};
+    for (const auto& t : tris) s.faces.push_back({t[0], t[1], t[2], -1});
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"wall"};
+    {
+        tetgenio in;
+        in.firstnumber = 0;
+        in.numberofpoints = static_cast<int>(s.numPoints());
+        in.pointlist = new REAL[3 * s.numPoints()];
+        for (std::size_t i = 0; i < s.numPoints(); ++i)
+            for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = s.points[i][k];
+        ASSERT_LT(runTetgen("Q", in).status, 0) << "premise: TetGen's Delaunay of these points aborts";
+    }
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
+    double vol = 0;
+    for (std::size_t c = 0; c < m.numCells(); ++c) vol += cellVolume(m, c);
+    EXPECT_NEAR(vol, s.signedVolume(), 1e-9 * vol);
+    expectValid(m, &s); // the surface's points exactly where they were: every wall triangle a tet face
 }
 
 TEST(Core, ThinPlateInAFarfieldBox)
