@@ -3,6 +3,7 @@
 // OpenVDB level set (grid "phi", world units) readable by vdb_print, Houdini, Blender.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
+#include "common/AtomicFile.h"
 
 #include "field/DistanceField.h"
 #include "surface/SurfaceCheck.h"
@@ -52,6 +53,7 @@ void registerDistance(CLI::App& app)
             o.maxIterations = a->maxIterations;
             o.exactBand = a->exactBand;
 
+            requireWritable(a->output, false); // before the solve, not after it
             Stopwatch total;
             PrepareOptions po;
             po.fixOrientation = a->fixOrientation;

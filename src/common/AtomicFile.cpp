@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "common/AtomicFile.h"
+#include "common/Error.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -59,6 +60,29 @@ void writeDirectoryAtomically(const std::string& dir,
         fs::remove_all(tmp, ec);
         throw;
     }
+}
+
+void requireWritable(const std::string& path, bool directory)
+{
+    if (path.empty()) throw InputError(path, "empty output path");
+    std::error_code ec;
+    fs::path p(path);
+    while (p.has_relative_path() && !p.has_filename()) p = p.parent_path(); // "case/" -> "case"
+    if (fs::exists(p, ec)) {
+        const bool isDir = fs::is_directory(p, ec);
+        if (directory && !isDir) throw InputError(path, "is a file, not a directory to write a case into");
+        if (!directory && isDir) throw InputError(path, "is a directory; give a file name");
+    }
+    // The temporary file or directory goes beside `path` and is renamed onto it: its directory counts.
+    fs::path parent = p.parent_path();
+    if (parent.empty()) parent = ".";
+    if (directory)
+        while (!fs::exists(parent, ec) && parent.has_parent_path() && parent != parent.parent_path())
+            parent = parent.parent_path();
+    if (!fs::is_directory(parent, ec))
+        throw InputError(path, "cannot be written: the directory " + parent.string() + " does not exist");
+    if (::access(parent.c_str(), W_OK) != 0)
+        throw InputError(path, "cannot be written: the directory " + parent.string() + " is not writable");
 }
 
 } // namespace eiko

@@ -20,4 +20,10 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 void writeDirectoryAtomically(const std::string& dir,
                               const std::function<void(const std::string& tmpDir)>& fill);
 
+/// Throws InputError(path, why) unless `path` can be written by the functions above: its directory
+/// exists and is writable and `path` is not a directory (a file), or the nearest existing ancestor is
+/// a writable directory and `path` is not a file (`directory`: created as needed). Lets a command
+/// refuse an output it could never write before it spends minutes meshing.
+void requireWritable(const std::string& path, bool directory);
+
 } // namespace eiko

@@ -11,6 +11,7 @@
 #include "io/MeshIO.h"
 
 #include "common/Error.h"
+#include "common/Text.h"
 
 #include <cgnslib.h>
 
@@ -34,8 +35,7 @@ void ok(int status, const char* what, const std::string& path)
 
 CGNS_ENUMT(BCType_t) bcType(const std::string& name)
 {
-    std::string n = name;
-    for (auto& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string n = lowerAscii(name);
     if (n.find("inlet") != std::string::npos || n.find("inflow") != std::string::npos) return CGNS_ENUMV(BCInflow);
     if (n.find("outlet") != std::string::npos || n.find("outflow") != std::string::npos) return CGNS_ENUMV(BCOutflow);
     if (n.find("farfield") != std::string::npos) return CGNS_ENUMV(BCFarfield);

@@ -9,6 +9,7 @@
 #include "common/Error.h"
 #include "common/Keys.h"
 #include "common/Log.h"
+#include "common/Text.h"
 #include "mesh/FaceNeighbours.h"
 #include "mesh/MeshCheck.h"
 
@@ -93,8 +94,7 @@ void writeSystemDicts(const std::string& system)
 
 std::string foamPatchType(const std::string& name)
 {
-    std::string n = name;
-    for (auto& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string n = lowerAscii(name);
     for (const char* w : {"inlet", "outlet", "farfield", "far_field", "freestream", "inflow", "outflow",
                           "atmosphere", "open", "ambient"})
         if (n.find(w) != std::string::npos) return "patch";

@@ -8,6 +8,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Text.h"
 #include "io/FileWindow.h"
 
 #include <algorithm>
@@ -116,12 +117,6 @@ bool parseRegionName(const std::string& s, Region& r)
         }
     }
     return false;
-}
-
-std::string lower(std::string s)
-{
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
 }
 
 std::vector<Region> regionsOf(const HybridMesh& m)
@@ -1130,7 +1125,7 @@ void validateForWrite(const HybridMesh& m)
 std::string meshFormatFor(const std::string& path, const std::string& format)
 {
     if (!format.empty()) {
-        const std::string f = lower(format);
+        const std::string f = lowerAscii(format);
         if (f == "vtu" || f == "vtu-ascii" || f == "msh2" || f == "su2" || f == "foam" || f == "cgns") return f;
         if (f == "vtuascii" || f == "vtu_ascii") return "vtu-ascii";
         if (f == "msh" || f == "msh4" || f == "msh41") return "msh";
@@ -1138,15 +1133,20 @@ std::string meshFormatFor(const std::string& path, const std::string& format)
         throw InputError(path, "unknown mesh format '" + format + "' (vtu, vtu-ascii, msh, msh2, su2, foam, cgns)");
     }
     std::string p = path;
+    // A trailing '/' or an existing directory says OpenFOAM whatever the name ("run_0.5/").
+    const bool dirSyntax = p.size() > 1 && p.back() == '/';
     while (p.size() > 1 && p.back() == '/') p.pop_back();
     const fs::path fp(p);
-    const std::string ext = lower(fp.extension().string());
-    if (fp.filename() == "polyMesh" || ext.empty()) return "foam";
+    const std::string ext = lowerAscii(fp.extension().string());
+    std::error_code ec;
+    if (fp.filename() == "polyMesh" || ext.empty() || dirSyntax || fs::is_directory(fp, ec)) return "foam";
     if (ext == ".vtu") return "vtu";
     if (ext == ".msh") return "msh";
     if (ext == ".su2") return "su2";
     if (ext == ".cgns") return "cgns";
-    throw InputError(path, "unknown mesh file extension '" + ext + "' (.vtu, .msh, .su2, .cgns, or a directory for OpenFOAM)");
+    throw InputError(path, "unknown mesh file extension '" + ext +
+                               "' (.vtu, .msh, .su2, .cgns; an OpenFOAM case directory: no extension, a trailing '/', "
+                               "or --format foam)");
 }
 
 void writeMesh(const HybridMesh& mesh, const std::string& path, const std::string& format,

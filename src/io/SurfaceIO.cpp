@@ -4,6 +4,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Text.h"
 #include "io/SurfaceReaders.h"
 #include "surface/Weld.h"
 
@@ -21,9 +22,7 @@ namespace {
 
 std::string lowerExtension(const std::string& path)
 {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext;
+    return lowerAscii(std::filesystem::path(path).extension().string());
 }
 
 void checkWritable(const Surface& s, const std::string& path)

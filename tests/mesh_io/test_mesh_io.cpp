@@ -153,6 +153,13 @@ TEST(MeshIO, FormatByExtension)
     EXPECT_EQ(meshFormatFor("case"), "foam");
     EXPECT_EQ(meshFormatFor("case/constant/polyMesh/"), "foam");
     EXPECT_THROW(meshFormatFor("a.xyz"), InputError);
+    // a case directory whose name has a dot: a trailing '/', or the directory already there
+    EXPECT_EQ(meshFormatFor("run_0.5/"), "foam");
+    EXPECT_THROW(meshFormatFor("run_0.5"), InputError);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "eiko_case_0.5";
+    std::filesystem::create_directories(dir);
+    EXPECT_EQ(meshFormatFor(dir.string()), "foam");
+    std::filesystem::remove_all(dir);
 }
 
 TEST(MeshIO, FoamPolyMeshOrderingRules)
