@@ -2,7 +2,9 @@
 // hybrid mesh -> quality -> writers (+ report). Every stage lives in src/; this file only wires them.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
+#include "common/AtomicFile.h"
 #include "common/Release.h"
+#include "common/Text.h"
 
 #include "core/Core.h"
 #include "field/DistanceField.h"
@@ -145,13 +147,29 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             std::to_string(surface.numPatches()) + " patches (" + fmt(sw.seconds(), 3) + " s)");
 
     const double diag = surface.diagonal();
-    for (const std::string& p : a.noLayers)
+    // --no-layers names: spaces around them ("inlet, outlet") dropped; a name that matches no patch
+    // exactly but one patch without regard to case is that patch.
+    std::vector<std::string> noLayers;
+    for (std::string p : a.noLayers) {
+        p.erase(0, p.find_first_not_of(" \t"));
+        p.erase(p.find_last_not_of(" \t") + 1);
+        if (p.empty()) continue;
         if (surface.patchIndex(p) < 0) {
-            std::string names;
-            for (const auto& n : surface.patchNames) names += (names.empty() ? "" : ", ") + n;
-            throw InputError(a.surface, "--no-layers names patch '" + p + "', which the surface does not have (patches: " +
-                                            names + ")");
+            std::vector<std::string> like;
+            for (const auto& n : surface.patchNames)
+                if (lowerAscii(n) == lowerAscii(p)) like.push_back(n);
+            if (like.size() == 1) {
+                logInfo("--no-layers " + p + ": the patch '" + like[0] + "'");
+                p = like[0];
+            } else {
+                std::string names;
+                for (const auto& n : surface.patchNames) names += (names.empty() ? "" : ", ") + n;
+                throw InputError(a.surface, "--no-layers names patch '" + p +
+                                                "', which the surface does not have (patches: " + names + ")");
+            }
         }
+        noLayers.push_back(p);
+    }
 
     // 2. Side and farfield: an external farfield implies outward layers, and vice versa.
     FarfieldOptions far;
@@ -176,10 +194,10 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
     lo.thickness = a.thickness;
     lo.firstHeight = a.firstHeight;
     if (lo.firstHeight <= 0 && lo.thickness <= 0) {
-        lo.firstHeight = defaultFirstHeight(surface, a.noLayers, side);
+        lo.firstHeight = defaultFirstHeight(surface, noLayers, side);
     }
     lo.side = side;
-    lo.noLayers = a.noLayers;
+    lo.noLayers = noLayers;
     lo.collapseAngle = a.collapseAngle;
     lo.collapseRatio = a.collapseRatio;
     lo.collapseSkewness = a.collapseSkewness;
@@ -480,6 +498,10 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
 int runMesh(const MeshArgs& a)
 {
     const Stopwatch total;
+    // Outputs that could never be written are refused before any meshing.
+    requireWritable(a.output, meshFormatFor(a.output, a.format) == "foam");
+    if (!a.report.empty()) requireWritable(a.report, false);
+    if (!a.writeSurfaceTo.empty()) requireWritable(a.writeSurfaceTo, false);
     if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total);
     RepairHint hint;
     int rc = 0;

@@ -1562,7 +1562,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     }
     if (W.bandExits > 0)
         logWarning("layers: " + std::to_string(W.bandExits) +
-                   " marching paths left the distance band; their thickness was limited (enlarge the band)");
+                   " marching paths left the solved distance field; their thickness was limited (next to walls thinner "
+                   "than a few voxels, such as a trailing edge, a finer --voxel avoids it)");
     W.renumber();
     LayerStack st = assemble(W);
     st.iterations = it;

@@ -417,6 +417,26 @@ def check_cli(args):
              "0.01", "--growth", "1.2"], ok=(0, 2))
     print("eikomesh mesh with --thickness, --layers, --first-height and --growth: exit %d" % p.returncode)
     ok &= p.returncode == 2 and "--thickness" in p.stdout and not os.path.exists(out)
+    # an output that could never be written is refused before any meshing, naming the path (exit 1)
+    for out, why, extra in ((os.path.join(args.work, "no_such_dir", "x.vtu"), "does not exist", []),
+                            (args.work, "is a directory", ["--format", "vtu"]), (surf + "/", "is a file", [])):
+        p = run([args.eikomesh, "mesh", surf, "-o", out] + extra, ok=(0, 1))  # not -q: "reading" would show
+        refused = p.returncode == 1 and why in p.stdout and "eikomesh: reading" not in p.stdout
+        print("eikomesh mesh -o %s: exit %d, %s" % (out, p.returncode, "refused" if refused else "NOT refused"))
+        ok &= refused
+    # --no-layers as a user types it: spaces after the commas, another case; a patch it does not have is refused
+    flange = model(args, "flange.stl")
+    out = os.path.join(args.work, "flange.vtu")
+    all_layers = mesh_json(args, flange, out, "--layers", "1")["cells"]["prism"]
+    some = mesh_json(args, flange, out, "--layers", "1", "--no-layers", "Patch2, patch3")["cells"]["prism"]
+    p = run([args.eikomesh, "mesh", flange, "-o", out, "-q", "--no-layers", "patch9"], ok=(0, 1))
+    print("--no-layers 'Patch2, patch3': %d of %d prisms; --no-layers patch9: exit %d" % (some, all_layers, p.returncode))
+    ok &= 0 < some < all_layers and p.returncode == 1 and "patch1, patch2, patch3, patch4" in p.stdout
+    # a case directory with a dot in its name, asked for by its trailing '/'
+    case = os.path.join(args.work, "run_0.5") + "/"
+    p = run([args.eikomesh, "mesh", surf, "-o", case, "-q", "--layers", "2"], ok=(0, 1))
+    print("eikomesh mesh -o %s: exit %d" % (case, p.returncode))
+    ok &= p.returncode == 0 and os.path.isfile(os.path.join(case, "constant", "polyMesh", "owner"))
     return ok
 
 
