@@ -88,7 +88,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         std::ostringstream m;
         if (r.kept) {
             m << path << ": --remesh: every attempt (down to length " << r.targetLength
-              << ") made the surface cut through itself; meshing the surface as it was";
+              << ") made the surface cut through itself or left a flat face; meshing the surface as it was";
             logWarning(m.str());
         } else {
             remeshed = true;
@@ -98,7 +98,8 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
               << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
               << ", the two surfaces' points within " << r.maxDistance << " of the other (farthest at "
               << r.maxDistanceAt.transpose() << ")";
-            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself)";
+            if (r.capFlips) m << "; " << r.capFlips << " flat caps it left flipped (surface/Caps.h)";
+            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself or left a flat face)";
             logInfo(m.str());
         }
     }
@@ -112,6 +113,11 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         if (d.refused) m << "; " << d.refused << " shorter edges kept (a collapse there would fold or tear the surface)";
         if (d.undoneRounds) m << "; the last round was undone (it made the surface cut through itself)";
         logInfo(m.str());
+    }
+    if (options.flipCaps && options.defeature > 0) {
+        // A collapse can leave a flat cap (the remesher flips its own): the same exact repair as on the input.
+        if (const std::size_t flips = flipFlatCaps(s))
+            logInfo(path + ": flipped the long edge of " + std::to_string(flips) + " flat cap triangles the collapses left");
     }
     if (options.featureAngle > 0 && s.numPatches() <= 1) {
         const std::size_t n = splitPatchesByFeatureAngle(s, options.featureAngle);

@@ -1,6 +1,7 @@
 // eikomesh — isotropic remeshing through CGAL (see Remesh.h).
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Remesh.h"
+#include "surface/Caps.h"
 #include "surface/SurfaceCheck.h"
 
 #include "surface/SelfIntersection.h"
@@ -253,12 +254,21 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     std::size_t shells = 1;
     const std::vector<std::int32_t> shellOf = o.targetLength > 0 ? std::vector<std::int32_t>() : faceShells(s, &shells);
     if (!(o.targetLength > 0)) o.targetLength = autoRemeshLength(s);
+    // CGAL also leaves a flat cap now and then along a constrained crease (a cheese.off rotated and
+    // stretched 0.34 x 2.37 x 1.12: aspect 1051 -> 9.7e14), on which no prism can grow: flipped as on
+    // an input, and an attempt that still has a flat face is redone like one that cuts itself.
+    const bool flatBefore = worstTriangleAspect(s) > kFlatAspect;
     RemeshReport rep;
     double scale = 1;
     for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5, scale *= 0.5) {
         Surface trial = s;
         rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o);
         rep.attempts = attempt + 1;
+        if (rep.worstAspectAfter > kFlatAspect) {
+            rep.capFlips = flipFlatCaps(trial);
+            rep.worstAspectAfter = worstTriangleAspect(trial);
+        }
+        if (!flatBefore && rep.worstAspectAfter > kFlatAspect) continue;
         if (!cleanBefore || findSelfIntersections(trial).pairs.empty()) {
             s = std::move(trial);
             return rep;

@@ -35,6 +35,7 @@ struct RemeshReport {
     double targetLength = 0;   ///< the length used (halved after an attempt that self-intersected); per shell: the least
     bool perShell = false;     ///< automatic length on a surface of several shells: each shell at its own
     int attempts = 0;
+    std::size_t capFlips = 0;  ///< flat caps the remesher left, flipped away (surface/Caps.h)
     bool kept = false;         ///< every attempt made a clean surface cut itself: the input is left as it was
     double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face
     double maxDistance = 0;    ///< largest distance of a point of either surface from the other (vertex Hausdorff)
@@ -48,14 +49,19 @@ double autoRemeshLength(const Surface& surface);
 /// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first); with
 /// the automatic length (targetLength 0) each shell at its own autoRemeshLength.
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
-/// never comes back cutting itself: such an attempt is redone at half the length, twice, and then the
-/// surface is left unchanged (`kept`). Throws InputError(surface.source)
+/// never comes back cutting itself nor with a flat face (aspect over kFlatAspect, once the remesher's flat
+/// caps are flipped): such an attempt is redone at half the length, twice, and then the surface is left
+/// unchanged (`kept`). Throws InputError(surface.source)
 /// when the remesher cannot run on it (not a valid polygon mesh).
 RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});
 
 /// Largest distance of a point of `from` from the surface `to` (exact point-triangle distances over a
 /// CGAL AABB tree of `to`'s triangles); `where` receives that point. For how far a repair moved a surface.
 double farthestPointDistance(const Surface& from, const Surface& to, Vec3* where = nullptr);
+
+/// A face flatter than this (longest edge / shortest altitude) carries no prism: its corners' sines are
+/// at the layers' floor of ~1e-12 (layers/Layers.cpp refuses it).
+constexpr double kFlatAspect = 1e12;
 
 /// Longest edge over shortest altitude of face f (a triangle; quads as their worst half); +inf if flat.
 double triangleAspect(const Surface& surface, std::size_t f);

@@ -100,6 +100,31 @@ def model(args, name):
     return p
 
 
+# public_models.py --transform 181's map of cheese.off: rotation, per-axis scale, shift (x -> Q (S x) + T).
+CHEESE_181 = ([[-0.12506145203550711, -0.5959511040327959, 0.7932224875889881],
+               [0.5361111996971183, -0.7133207295631137, -0.4513959662368108],
+               [0.8348319679876228, 0.36880322446751845, 0.4087049875500346]],
+              [0.3373418759773774, 2.373300124575239, 1.120531734292835],
+              [-0.14072497076893525, -0.1307234879412899, -0.03790556725338609])
+
+
+def affine_off(src, dst, qst):
+    """The OFF surface src mapped by x -> Q (S x) + T, written to dst at full precision."""
+    q, sc, t = qst
+    w = open(src).read().split()
+    nv, nf = int(w[1]), int(w[2])
+    with open(dst, "w") as o:
+        o.write("OFF\n%d %d 0\n" % (nv, nf))
+        for k in range(nv):
+            x = [float(w[4 + 3 * k + i]) * sc[i] for i in range(3)]
+            o.write("%r %r %r\n" % tuple(sum(q[r][c] * x[c] for c in range(3)) + t[r] for r in range(3)))
+        i = 4 + 3 * nv
+        for _ in range(nf):
+            n = int(w[i])
+            o.write(" ".join(w[i:i + n + 1]) + "\n")
+            i += n + 1
+
+
 def extruded(args, out, fmt, external=False):
     """Prisms + tets without the layers stage: core_fill --extrude on an icosphere."""
     sphere = os.path.join(args.work, "sphere_l2.off")
@@ -172,6 +197,18 @@ def foam_layers(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s against the remeshed surface: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
+    # cheese.off rotated, stretched 0.34 x 2.37 x 1.12 and shifted (public_models.py --transform 181): CGAL's
+    # remesher left three flat caps along creases (aspect 9.7e14), on which the layers stage refused to grow
+    # ("degenerate wall face", exit 1); the remesher's caps are flipped now (surface/Remesh.h).
+    src = model(args, "cheese.off")
+    stretched = os.path.join(args.work, "cheese_stretched.off")
+    affine_off(src, stretched, CHEESE_181)
+    case = os.path.join(args.work, "layers_cheese_stretched")
+    meshed = case + "_surface.stl"
+    p = run([args.eikomesh, "mesh", stretched, "-o", case, "--layers", "3", "--json", "--write-surface", meshed])
+    print("cheese stretched: " + "; ".join(l for l in p.stdout.splitlines() if "--remesh" in l and "faces" in l))
+    ok &= check_mesh(case, "cheese.off stretched 0.34 x 2.37 x 1.12")
+    ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
