@@ -119,11 +119,12 @@ struct RepairHint {
 };
 
 /// The pipeline once. With `repair`, a mesh with cells past checkMesh's aspect ratio 1000 is not
-/// written: the function returns kRepairAndRetry and fills `repair`.
-int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
+/// written: the function returns kRepairAndRetry and fills `repair`. `repeat`: an earlier attempt ran
+/// (its time is reported, what it logged about the options is not logged again).
+int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, bool repeat)
 {
     std::vector<std::pair<std::string, double>> timings;
-    if (total.seconds() > 1e-3) timings.emplace_back("earlier attempts (surface repair)", total.seconds());
+    if (repeat) timings.emplace_back("earlier attempts (surface repair)", total.seconds());
     Stopwatch sw;
 
     // 1. Surface: read, weld, check, optional fixes and feature-angle patches.
@@ -159,7 +160,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total)
             for (const auto& n : surface.patchNames)
                 if (lowerAscii(n) == lowerAscii(p)) like.push_back(n);
             if (like.size() == 1) {
-                logInfo("--no-layers " + p + ": the patch '" + like[0] + "'");
+                if (!repeat) logInfo("--no-layers " + p + ": the patch '" + like[0] + "'");
                 p = like[0];
             } else {
                 std::string names;
@@ -502,11 +503,11 @@ int runMesh(const MeshArgs& a)
     requireWritable(a.output, meshFormatFor(a.output, a.format) == "foam");
     if (!a.report.empty()) requireWritable(a.report, false);
     if (!a.writeSurfaceTo.empty()) requireWritable(a.writeSurfaceTo, false);
-    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total);
+    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total, false);
     RepairHint hint;
     int rc = 0;
     try {
-        rc = runMeshOnce(a, &hint, total);
+        rc = runMeshOnce(a, &hint, total, false);
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
@@ -518,7 +519,7 @@ int runMesh(const MeshArgs& a)
         MeshArgs b = a;
         b.remesh = "auto";
         try {
-            return runMeshOnce(b, nullptr, total);
+            return runMeshOnce(b, nullptr, total, true);
         } catch (const std::runtime_error& again) {
             throw MeshingError(std::string(e.what()) + "; and from the surface remeshed: " + again.what());
         }
@@ -528,11 +529,11 @@ int runMesh(const MeshArgs& a)
     // then the surface as it was is meshed again and written, needles and all.
     auto attempt = [&](const MeshArgs& b, RepairHint* next) {
         try {
-            return runMeshOnce(b, next, total);
+            return runMeshOnce(b, next, total, true);
         } catch (const std::runtime_error& e) { // InputError, MeshingError
             logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
                        "); writing the mesh of the surface as it was");
-            return runMeshOnce(a, nullptr, total);
+            return runMeshOnce(a, nullptr, total, true);
         }
     };
     MeshArgs b = a;
