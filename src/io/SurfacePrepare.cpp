@@ -98,6 +98,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
               << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
               << ", the two surfaces' points within " << r.maxDistance << " of the other (farthest at "
               << r.maxDistanceAt.transpose() << ")";
+            if (r.preCollapsed) m << "; " << r.preCollapsed << " short edges collapsed first (a surface of slivers)";
             if (r.capFlips) m << "; " << r.capFlips << " flat caps it left flipped (surface/Caps.h)";
             if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself or left a flat face)";
             logInfo(m.str());

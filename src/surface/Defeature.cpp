@@ -96,7 +96,7 @@ std::size_t splitAtShortAltitudes(Surface& s, double minLength)
 }
 
 /// One round of short-edge collapses (see Defeature.h).
-DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, double maxTurn)
+DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, double maxTurn, bool keepFeatures)
 {
     DefeatureReport rep;
     const std::size_t np = s.numPoints(), nf = s.numFaces();
@@ -106,15 +106,20 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
     const auto edgeFaces = facesOfEdges(s);
     const double cosFeature = std::cos(featureAngle * M_PI / 180.0);
     std::vector<int> featureEdges(np, 0);
+    std::vector<std::vector<std::int32_t>> featureNb(keepFeatures ? np : 0); // the feature edges, kept up to date
     for (const auto& [key, fs] : edgeFaces) {
         if (fs[0] < 0 || fs[1] < 0) continue;
         const Vec3 n0 = s.faceAreaVector(fs[0]).normalized(), n1 = s.faceAreaVector(fs[1]).normalized();
         const bool feature = s.facePatch.size() == nf && s.facePatch[fs[0]] != s.facePatch[fs[1]];
         if (feature || n0.dot(n1) < cosFeature) {
-            ++featureEdges[static_cast<std::int32_t>(key >> 32)];
-            ++featureEdges[static_cast<std::int32_t>(key & 0xffffffffu)];
+            const auto u = static_cast<std::int32_t>(key >> 32), v = static_cast<std::int32_t>(key & 0xffffffffu);
+            ++featureEdges[u], ++featureEdges[v];
+            if (keepFeatures) featureNb[u].push_back(v), featureNb[v].push_back(u);
         }
     }
+    auto isFeatureEdge = [&](std::int32_t a, std::int32_t b) {
+        return std::find(featureNb[a].begin(), featureNb[a].end(), b) != featureNb[a].end();
+    };
     auto featureClass = [&](std::int32_t v) { return featureEdges[v] >= 3 ? 2 : featureEdges[v] >= 1 ? 1 : 0; };
 
     // --- faces around each point; quads freeze their points -----------------------------------------
@@ -161,7 +166,14 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
         if (common.size() != 2) return false;
         // where the merged point goes
         const int ca = featureClass(a), cb = featureClass(b);
-        const Vec3 to = ca > cb ? s.points[a] : cb > ca ? s.points[b] : Vec3(0.5 * (s.points[a] + s.points[b]));
+        Vec3 to = ca > cb ? s.points[a] : cb > ca ? s.points[b] : Vec3(0.5 * (s.points[a] + s.points[b]));
+        if (keepFeatures) {
+            // as a constrained remesher: corners stay, two creases never merge, a crease point slides
+            // onto its neighbour along the crease (an input point, so the crease keeps its shape)
+            if (ca == 2 && cb == 2) return false;
+            if (ca >= 1 && cb >= 1 && !isFeatureEdge(a, b)) return false;
+            if (ca == cb && ca == 1) to = s.points[a];
+        }
         // no remaining face turns by more than maxTurn or degenerates
         for (std::int32_t v : {a, b})
             for (std::int32_t f : around[v]) {
@@ -186,6 +198,18 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
         around[b].clear();
         gone[b] = 1;
         featureEdges[a] = std::max(featureEdges[a], featureEdges[b]);
+        if (keepFeatures) { // b's feature edges become a's; edge ab is gone
+            auto& A = featureNb[a];
+            A.erase(std::remove(A.begin(), A.end(), b), A.end());
+            for (std::int32_t x : featureNb[b]) {
+                if (x == a) continue;
+                auto& X = featureNb[x];
+                X.erase(std::remove(X.begin(), X.end(), b), X.end());
+                if (std::find(X.begin(), X.end(), a) == X.end()) X.push_back(a), A.push_back(x);
+            }
+            featureNb[b].clear();
+            featureEdges[a] = static_cast<int>(A.size());
+        }
         merged[a].push_back(b);
         for (std::int32_t m : merged[b]) merged[a].push_back(m);
         merged[b].clear();
@@ -250,7 +274,7 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
 
 } // namespace
 
-DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureAngle, double maxTurn)
+DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureAngle, double maxTurn, bool keepFeatures)
 {
     DefeatureReport rep;
     if (!(minLength > 0) || s.numFaces() < 5) return rep;
@@ -260,8 +284,8 @@ DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureA
     const bool cleanBefore = findSelfIntersections(s).pairs.empty();
     for (int round = 0; round < 4; ++round) {
         Surface before = s;
-        const std::size_t split = splitAtShortAltitudes(s, minLength);
-        const DefeatureReport r = collapseOnce(s, minLength, featureAngle, maxTurn);
+        const std::size_t split = keepFeatures ? 0 : splitAtShortAltitudes(s, minLength);
+        const DefeatureReport r = collapseOnce(s, minLength, featureAngle, maxTurn, keepFeatures);
         if ((split || r.collapsed) && cleanBefore && !findSelfIntersections(s).pairs.empty()) {
             s = std::move(before);
             rep.undoneRounds = 1;

@@ -36,7 +36,11 @@ struct DefeatureReport {
 /// opposite edge, as across a narrow bevel) first gets that edge split at the altitude's foot, so the
 /// corner-to-foot edge collapses too (Botsch & Kobbelt's cap case, by split and collapse). Up to four
 /// split-and-collapse rounds; a round after which a surface that did not cut itself does is undone. Points and faces are renumbered; patches are kept.
+///
+/// keepFeatures: collapse only what a feature-constrained remesher would (surface/Remesh.h uses it
+/// before CGAL on sliver surfaces): no strip splits, corners never merge nor move, an edge joining two
+/// feature points only when it is a feature edge itself, a crease point merged onto the other end.
 DefeatureReport collapseShortEdges(Surface& surface, double minLength, double featureAngle = 30.0,
-                                   double maxTurn = 60.0);
+                                   double maxTurn = 60.0, bool keepFeatures = false);
 
 } // namespace eiko

@@ -158,6 +158,10 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
     const double adx = a.x() - d.x(), ady = a.y() - d.y(), adz = a.z() - d.z();
     const double bdx = b.x() - d.x(), bdy = b.y() - d.y(), bdz = b.z() - d.z();
     const double cdx = c.x() - d.x(), cdy = c.y() - d.y(), cdz = c.z() - d.z();
+    // Four points on one axis-aligned plane (CAD faces): a difference is 0 only for equal coordinates, so
+    // this zero is exact, and it spares the exact arithmetic the filter below cannot avoid at det = 0.
+    if ((adz == 0 && bdz == 0 && cdz == 0) || (adx == 0 && bdx == 0 && cdx == 0) || (ady == 0 && bdy == 0 && cdy == 0))
+        return 0;
     const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
     const double cdxady = cdx * ady, adxcdy = adx * cdy;
     const double adxbdy = adx * bdy, bdxady = bdx * ady;

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Remesh.h"
 #include "surface/Caps.h"
+#include "surface/Defeature.h"
 #include "surface/SurfaceCheck.h"
 
 #include "surface/SelfIntersection.h"
@@ -92,6 +93,17 @@ double autoRemeshLength(const Surface& s)
 
 namespace {
 
+/// Points CGAL's first split pass would add: every edge longer than 4/3 L cut into pieces of at most 4/3 L.
+double pointsSplitsAdd(const Surface& s, double L)
+{
+    double n = 0;
+    for (const auto& F : s.faces)
+        for (int k = 0, m = Surface::arity(F); k < m; ++k)
+            if (F[k] < F[(k + 1) % m]) // each edge once (its other face has it the other way round)
+                n += std::max(0.0, std::ceil((s.points[F[k]] - s.points[F[(k + 1) % m]]).norm() / (4.0 / 3.0 * L)) - 1);
+    return n;
+}
+
 RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
 {
     RemeshReport rep;
@@ -100,24 +112,37 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
     rep.targetLength = options.targetLength > 0 ? options.targetLength : autoRemeshLength(s);
     if (!(rep.targetLength > 0) || s.numFaces() == 0) return rep;
 
+    // CGAL splits before it collapses: on a surface of slivers every long edge becomes long/L points that
+    // the collapses then merge back across the strips, superlinearly (NACA0012, 16k faces of 1-long strips:
+    // 26 s and 1 GB; a CAD cylinder of 4000 facets: 247 s and 3.6 GB). When the splits would more than
+    // double the points, the short edges are collapsed first as the remesher would (features kept,
+    // surface/Defeature.h), which leaves it the points it would keep anyway. The input stays the reference.
+    Surface collapsed;
+    const Surface* in = &s;
+    if (pointsSplitsAdd(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
+        collapsed = s;
+        rep.preCollapsed = collapseShortEdges(collapsed, 0.3 * rep.targetLength, options.featureAngle, 60.0, true).collapsed;
+        if (rep.preCollapsed) in = &collapsed;
+    }
+
     Mesh mesh;
     std::vector<VD> vs;
-    vs.reserve(s.numPoints());
-    for (const Vec3& p : s.points) vs.push_back(mesh.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+    vs.reserve(in->numPoints());
+    for (const Vec3& p : in->points) vs.push_back(mesh.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
     auto patch = mesh.add_property_map<FD, int>("f:patch", 0).first;
     auto addTri = [&](std::int32_t a, std::int32_t b, std::int32_t c, int pid) {
         const FD f = mesh.add_face(vs[a], vs[b], vs[c]);
         if (f == Mesh::null_face())
-            throw InputError(s.source, "cannot remesh: faces " + std::to_string(a) + "-" + std::to_string(b) + "-" +
+            throw InputError(in->source, "cannot remesh: faces " + std::to_string(a) + "-" + std::to_string(b) + "-" +
                                            std::to_string(c) + " do not form a manifold oriented surface");
         patch[f] = pid;
     };
-    for (std::size_t f = 0; f < s.numFaces(); ++f) {
-        const auto& F = s.faces[f];
-        const int pid = s.facePatch.size() == s.numFaces() ? s.facePatch[f] : 0;
+    for (std::size_t f = 0; f < in->numFaces(); ++f) {
+        const auto& F = in->faces[f];
+        const int pid = in->facePatch.size() == in->numFaces() ? in->facePatch[f] : 0;
         if (!Surface::isQuad(F)) {
             addTri(F[0], F[1], F[2], pid);
-        } else if ((s.points[F[0]] - s.points[F[2]]).squaredNorm() <= (s.points[F[1]] - s.points[F[3]]).squaredNorm()) {
+        } else if ((in->points[F[0]] - in->points[F[2]]).squaredNorm() <= (in->points[F[1]] - in->points[F[3]]).squaredNorm()) {
             addTri(F[0], F[1], F[2], pid), addTri(F[0], F[2], F[3], pid);
         } else {
             addTri(F[0], F[1], F[3], pid), addTri(F[1], F[2], F[3], pid);
@@ -225,7 +250,7 @@ RemeshReport remeshShells(Surface& s, const std::vector<std::int32_t>& shellOf, 
         o.targetLength = scale * autoRemeshLength(p);
         const RemeshReport r = remeshOnce(p, o);
         rep.facesBefore += r.facesBefore, rep.facesAfter += r.facesAfter;
-        rep.featureEdges += r.featureEdges, rep.corners += r.corners;
+        rep.featureEdges += r.featureEdges, rep.corners += r.corners, rep.preCollapsed += r.preCollapsed;
         rep.targetLength = std::min(rep.targetLength, r.targetLength);
         rep.worstAspectBefore = std::max(rep.worstAspectBefore, r.worstAspectBefore);
         rep.worstAspectAfter = std::max(rep.worstAspectAfter, r.worstAspectAfter);

@@ -35,6 +35,7 @@ struct RemeshReport {
     double targetLength = 0;   ///< the length used (halved after an attempt that self-intersected); per shell: the least
     bool perShell = false;     ///< automatic length on a surface of several shells: each shell at its own
     int attempts = 0;
+    std::size_t preCollapsed = 0; ///< short edges collapsed before CGAL ran (a surface of slivers)
     std::size_t capFlips = 0;  ///< flat caps the remesher left, flipped away (surface/Caps.h)
     bool kept = false;         ///< every attempt made a clean surface cut itself: the input is left as it was
     double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face

@@ -151,7 +151,14 @@ bool trianglesIntersect(const std::array<const Vec3*, 3>& tp, const std::array<c
         const Vec3& t2 = *tp[(i + 2) % 3];
         const Vec3& u1 = *up[(j + 1) % 3];
         const Vec3& u2 = *up[(j + 2) % 3];
-        return segTri(t1, t2, d, e, f) || segTri(u1, u2, a, b, c);
+        // Around a vertex of high valence (a CAD disc's fan: 4000 triangles) every pair's boxes overlap at
+        // it; the opposite edge's box against the other triangle's rejects nearly all of them first.
+        auto boxesMeet = [](const Vec3& p, const Vec3& q, const Vec3& x, const Vec3& y, const Vec3& z) {
+            return (p.cwiseMin(q).array() <= x.cwiseMax(y).cwiseMax(z).array()).all() &&
+                   (p.cwiseMax(q).array() >= x.cwiseMin(y).cwiseMin(z).array()).all();
+        };
+        return (boxesMeet(t1, t2, d, e, f) && segTri(t1, t2, d, e, f)) ||
+               (boxesMeet(u1, u2, a, b, c) && segTri(u1, u2, a, b, c));
     }
     // Disjoint index sets: reject by the planes first.
     const int sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);

@@ -160,3 +160,23 @@ TEST(Defeature, ABevelStripWithNoShortEdgeIsSplitAndCollapsedToASharpEdge)
     // The merged crease sits mid-bevel, so the two faces meeting there tilt by w/2 over their unit width.
     EXPECT_NEAR(s.signedVolume(), volumeBefore, w);
 }
+
+TEST(Defeature, KeepingFeaturesABevelStripStaysAndOnlyEdgesAlongItsCreasesGo)
+{
+    // The remesher's pre-pass (surface/Remesh.h) must not defeature: the 1e-3 bevel strip keeps both of
+    // its creases, and the corners and every point stay where they were (points move onto input points).
+    const double w = 1e-3;
+    Surface s = bevelledBox(w);
+    const Surface input = s;
+    const double volumeBefore = s.signedVolume();
+    const DefeatureReport r = collapseShortEdges(s, 3 * w, 30.0, 60.0, true);
+    expectSound(s);
+    EXPECT_EQ(r.split, 0u);
+    for (const Vec3& p : s.points) {
+        bool onInput = false;
+        for (const Vec3& q : input.points) onInput |= p == q;
+        EXPECT_TRUE(onInput) << p.transpose();
+    }
+    EXPECT_NEAR(s.signedVolume(), volumeBefore, 1e-12 * volumeBefore); // planar faces, the bevel kept
+    EXPECT_GT(worstTriangleAspect(s), 100.0); // the strip is still there, as thin as before
+}

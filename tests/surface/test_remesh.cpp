@@ -46,6 +46,30 @@ Surface sliveredBox(int n)
     return s;
 }
 
+/// A CAD export's cylinder (radius r, height h, along z): n facets, each one triangle pair spanning the
+/// height, and caps fanned from their centres (valence n there); aspect ~ n h / (2 pi r) on the sides.
+Surface facetedCylinder(int n, double r, double h)
+{
+    Surface s;
+    s.source = "faceted cylinder";
+    for (int z = 0; z < 2; ++z)
+        for (int k = 0; k < n; ++k)
+            s.points.emplace_back(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), z * h);
+    s.points.emplace_back(0, 0, 0);
+    s.points.emplace_back(0, 0, h);
+    const auto c0 = static_cast<std::int32_t>(2 * n), c1 = c0 + 1;
+    for (std::int32_t k = 0; k < n; ++k) {
+        const std::int32_t j = (k + 1) % n;
+        s.faces.push_back({k, j, n + j, -1});
+        s.faces.push_back({k, n + j, n + k, -1});
+        s.faces.push_back({c0, j, k, -1});
+        s.faces.push_back({c1, n + k, n + j, -1});
+    }
+    s.patchNames = {"wall"};
+    s.facePatch.assign(s.faces.size(), 0);
+    return s;
+}
+
 using test::expectSound;
 
 } // namespace
@@ -147,4 +171,33 @@ TEST(Remesh, AThinSlabNeverComesBackCuttingItself)
         if (r.kept) EXPECT_EQ(s.numFaces(), before);
         EXPECT_GE(r.attempts, 1);
     }
+}
+
+TEST(Remesh, ACadCylinderOfSliversIsCollapsedFirstAndStaysOnItsFacets)
+{
+    // CGAL splits every 1-long facet edge into ~1/L points before collapsing them back across the facets;
+    // the short rim edges are collapsed first instead (249 s and 3.6 GB at n = 4000 before, 7 s now).
+    const int n = 400;
+    const double r = 0.1, h = 1.0;
+    Surface s = facetedCylinder(n, r, h);
+    expectSound(s);
+    ASSERT_GT(worstTriangleAspect(s), 50.0);
+    const RemeshReport rep = remeshIsotropic(s);
+    expectSound(s);
+    EXPECT_GT(rep.preCollapsed, 0u); // the premise: the splits would have outnumbered the points
+    EXPECT_LT(rep.worstAspectAfter, 10.0);
+    const double L = rep.targetLength;
+    // Every point inside the cylinder, and none farther from it (nor any input point farther from the
+    // result) than the sagitta of a rim edge of 4/3 L (CGAL alone: 0.00223 here, as with the collapses first).
+    const double sagitta = std::pow(4.0 / 3.0 * L * 1.01, 2) / (8 * r); // the slack of the box test above
+    for (const Vec3& p : s.points) {
+        const double rad = std::hypot(p.x(), p.y());
+        const bool cap = std::abs(p.z()) < 1e-12 || std::abs(p.z() - h) < 1e-12;
+        EXPECT_LE(rad, r * (1 + 1e-12));
+        EXPECT_GE(p.z(), -1e-12);
+        EXPECT_LE(p.z(), h + 1e-12);
+        if (!cap) EXPECT_GE(rad, r - sagitta) << p.transpose();
+    }
+    EXPECT_LT(rep.maxDistance, sagitta);
+    EXPECT_NEAR(s.signedVolume(), M_PI * r * r * h, 0.05 * M_PI * r * r * h);
 }
