@@ -119,7 +119,7 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
     // surface/Defeature.h), which leaves it the points it would keep anyway. The input stays the reference.
     Surface collapsed;
     const Surface* in = &s;
-    if (pointsSplitsAdd(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
+    if (options.collapseFirst && pointsSplitsAdd(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
         collapsed = s;
         rep.preCollapsed = collapseShortEdges(collapsed, 0.3 * rep.targetLength, options.featureAngle, 60.0, true).collapsed;
         if (rep.preCollapsed) in = &collapsed;

@@ -27,6 +27,7 @@ struct RemeshOptions {
     double targetLength = 0;   ///< edge length L; 0 = autoRemeshLength(surface)
     double featureAngle = 30;  ///< dihedral (degrees) above which an edge is kept as a crease
     unsigned iterations = 5;   ///< split/collapse/flip/relax/project rounds
+    bool collapseFirst = true; ///< on a surface of slivers, collapse the short edges before CGAL (false: CGAL alone)
 };
 
 struct RemeshReport {

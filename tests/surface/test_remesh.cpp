@@ -46,30 +46,6 @@ Surface sliveredBox(int n)
     return s;
 }
 
-/// A CAD export's cylinder (radius r, height h, along z): n facets, each one triangle pair spanning the
-/// height, and caps fanned from their centres (valence n there); aspect ~ n h / (2 pi r) on the sides.
-Surface facetedCylinder(int n, double r, double h)
-{
-    Surface s;
-    s.source = "faceted cylinder";
-    for (int z = 0; z < 2; ++z)
-        for (int k = 0; k < n; ++k)
-            s.points.emplace_back(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), z * h);
-    s.points.emplace_back(0, 0, 0);
-    s.points.emplace_back(0, 0, h);
-    const auto c0 = static_cast<std::int32_t>(2 * n), c1 = c0 + 1;
-    for (std::int32_t k = 0; k < n; ++k) {
-        const std::int32_t j = (k + 1) % n;
-        s.faces.push_back({k, j, n + j, -1});
-        s.faces.push_back({k, n + j, n + k, -1});
-        s.faces.push_back({c0, j, k, -1});
-        s.faces.push_back({c1, n + k, n + j, -1});
-    }
-    s.patchNames = {"wall"};
-    s.facePatch.assign(s.faces.size(), 0);
-    return s;
-}
-
 using test::expectSound;
 
 } // namespace
