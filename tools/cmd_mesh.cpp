@@ -219,6 +219,13 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     FieldStats fstats;
     double voxel = a.voxel > 0 ? a.voxel : srep.suggestedVoxel;
     if (!(voxel > 0)) voxel = diag / 256;
+    if (!(a.voxel > 0) && lo.layers > 0 && T > kMaxBandDepth * voxel) {
+        const double coarse = T / kMaxBandDepth;
+        logWarning("the layers' total thickness " + fmt(T) + " is " + fmt(T / diag, 3) + " of the surface's diagonal (" +
+                   fmt(T / voxel, 3) + " voxels of " + fmt(voxel) + "): the distance field is solved at voxel " +
+                   fmt(coarse) + ", as a band that deep grows with its cube (--voxel sets it)");
+        voxel = coarse;
+    }
     if (lo.layers > 0) {
         sw.reset();
         FieldOptions fo;

@@ -100,6 +100,11 @@ public:
 /// further (trilinear cell corner, then the central difference).
 constexpr double kBandMarginVoxels = 3.0;
 
+/// Deepest band, in voxels, the CLI solves at the surface's own voxel: a layer stack thicker than this
+/// (over 16-32 % of the diagonal at diag/400-diag/200) makes the band grow with the cube of its depth, so
+/// the voxel is coarsened to thickness / kMaxBandDepth instead (unless --voxel is given).
+constexpr double kMaxBandDepth = 64.0;
+
 /// Rough active-voxel count for these options (area·thickness/h³), to refuse absurd requests
 /// before any work (the CLI's argument check).
 double estimateActiveVoxels(const Surface& surface, const FieldOptions& options);

@@ -275,9 +275,19 @@ double estimateBandVoxels(const Surface& surface, double voxel, double band, Sid
 {
     double area = 0;
     for (std::size_t f = 0; f < surface.numFaces(); ++f) area += surface.faceArea(f);
-    const double w = band / voxel;
-    const double thick = (side == Side::Both ? 2.0 * w : w) + 6.0;
-    return area / (voxel * voxel) * thick;
+    const double b = band + 6.0 * voxel;
+    // Outside, the band's volume is at most that of a sphere of the same area grown by b (Steiner:
+    // A b + 4 pi R b^2 + 4/3 pi b^3), and at most the bounding box grown by b: a band deeper than the
+    // body grows with its cube, not with the area. Inside, at most the enclosed volume.
+    Vec3 lo, hi;
+    surface.bounds(lo, hi);
+    const Vec3 L = hi - lo;
+    const double R = std::sqrt(area / (4.0 * M_PI));
+    const double out = std::min(area * b + 4.0 * M_PI * R * b * b + 4.0 / 3.0 * M_PI * b * b * b,
+                                (L.x() + 2 * b) * (L.y() + 2 * b) * (L.z() + 2 * b));
+    const double in = std::min(area * b, std::fabs(surface.signedVolume()) + area * 6.0 * voxel);
+    const double v = side == Side::Out ? out : side == Side::In ? in : out + in;
+    return v / (voxel * voxel * voxel);
 }
 
 } // namespace eiko::field

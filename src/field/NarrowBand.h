@@ -59,8 +59,10 @@ BandLayout extendBand(openvdb::FloatGrid& grid, float cut, Side side);
 /// leaves left without active voxels into tiles of the right sign.
 void pruneBand(openvdb::FloatGrid& grid, float cut, Side side);
 
-/// Rough count of active voxels for a band of `band` world units at `voxel`: area·(2·band/h + 6)/h²
-/// (one side: band/h + 6). Used to refuse absurd requests before any work.
+/// Rough count of active voxels for a band of `band` world units at `voxel`: area·(band/h + 6)/h² per
+/// side while the band is thin; a band deeper than the body, by the volume it can hold (outside: a sphere of
+/// the same area, or the bounding box, grown by it; inside: the enclosed volume). Used to refuse absurd
+/// requests before any work.
 double estimateBandVoxels(const Surface& surface, double voxel, double band, Side side);
 
 } // namespace eiko::field

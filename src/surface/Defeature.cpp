@@ -120,7 +120,14 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
     auto isFeatureEdge = [&](std::int32_t a, std::int32_t b) {
         return std::find(featureNb[a].begin(), featureNb[a].end(), b) != featureNb[a].end();
     };
-    auto featureClass = [&](std::int32_t v) { return featureEdges[v] >= 3 ? 2 : featureEdges[v] >= 1 ? 1 : 0; };
+    auto featureClass = [&](std::int32_t v) {
+        if (keepFeatures && featureNb[v].size() == 2) { // a crease turning sharply is a corner (as in Remesh.cpp)
+            const Vec3 u = (s.points[v] - s.points[featureNb[v][0]]).normalized(),
+                       w = (s.points[featureNb[v][1]] - s.points[v]).normalized();
+            if (u.dot(w) < cosFeature) return 2;
+        }
+        return featureEdges[v] >= 3 ? 2 : featureEdges[v] >= 1 ? 1 : 0;
+    };
 
     // --- faces around each point; quads freeze their points -----------------------------------------
     std::vector<std::vector<std::int32_t>> around(np);
@@ -206,6 +213,7 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
                 auto& X = featureNb[x];
                 X.erase(std::remove(X.begin(), X.end(), b), X.end());
                 if (std::find(X.begin(), X.end(), a) == X.end()) X.push_back(a), A.push_back(x);
+                featureEdges[x] = static_cast<int>(X.size());
             }
             featureNb[b].clear();
             featureEdges[a] = static_cast<int>(A.size());

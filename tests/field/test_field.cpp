@@ -289,6 +289,25 @@ TEST(FieldBand, AVoxelBeyondMemoryIsRefusedUpFront)
     }
 }
 
+TEST(FieldBand, TheEstimateHoldsForABandDeeperThanTheBody)
+{
+    // A unit sphere with a band 4 deep outside (40 voxels): the active voxels fill a shell of volume
+    // 4/3 pi (5^3 - 1), about 26 times what area x depth says; the memory check must not be fooled.
+    const Surface s = icosphere(1.0, 3);
+    const FieldOptions o = opts(0.1, 4.0, Side::Out);
+    const double estimate = estimateActiveVoxels(s, o);
+    const double active = static_cast<double>(computeDistanceField(s, o).stats().activeVoxels);
+    EXPECT_GT(estimate, 0.8 * active);
+    EXPECT_LT(estimate, 3.0 * active);
+    // thin bands are still area x depth, inside and outside
+    for (Side side : {Side::In, Side::Out}) {
+        const FieldOptions thin = opts(0.05, 0.2, side);
+        const double e = estimateActiveVoxels(s, thin), a = static_cast<double>(computeDistanceField(s, thin).stats().activeVoxels);
+        EXPECT_GT(e, 0.8 * a) << sideName(side);
+        EXPECT_LT(e, 3.0 * a) << sideName(side);
+    }
+}
+
 TEST(FieldBand, CoversRequestedDistanceEverywhere)
 {
     struct Case { const char* name; Surface s; Exact exact; Side side; double D; Vec3 lo, hi; };

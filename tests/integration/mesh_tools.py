@@ -441,6 +441,15 @@ def check_cli(args):
     ok &= bool(broken("flipped-prism", flip))
     ok &= bool(broken("duplicated-cell", duplicate))
     ok &= bool(broken("boundary-hole", hole))
+    # a layer stack deeper than 64 voxels of the surface's own (10 layers growing 1.5 from 0.01 on a unit
+    # sphere: 1.13, a third of its diagonal) is solved at a coarser voxel; before, outside, the band grew
+    # with its cube (a CAD part with 4.8 of layers: killed after 9 minutes at 2 GB and growing)
+    deep = os.path.join(args.work, "deep_layers")
+    p = run([args.eikomesh, "mesh", surf, "-o", deep, "--side", "out", "--farfield", "box", "--layers", "10",
+             "--growth", "1.5", "--first-height", "0.01", "--json"])
+    said = [l for l in p.stdout.splitlines() if "the distance field is solved at voxel" in l]
+    print("deep layers: " + (said[0] if said else "no coarser voxel said"))
+    ok &= bool(said) and check_mesh(deep, "10 layers 1.13 deep outside a sphere")
     # options asking for more than the machine holds: a usage error before any allocation, no file
     for extra in (["--max-size", "1e-9"], ["--voxel", "1e-6"], ["--max-size", "1e-9", "--side", "out", "--farfield", "box"]):
         out = os.path.join(args.work, "too_big.vtu")
