@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 namespace eiko {
 namespace {
@@ -93,14 +94,21 @@ double autoRemeshLength(const Surface& s)
 
 namespace {
 
-/// Points CGAL's first split pass would add: every edge longer than 4/3 L cut into pieces of at most 4/3 L.
-double pointsSplitsAdd(const Surface& s, double L)
+/// Points CGAL's first split pass would add on the edges of slivers (faces of aspect over 100): every
+/// such edge longer than 4/3 L cut into pieces of at most 4/3 L. On well-shaped faces they stay.
+double pointsSplitsAddOnSlivers(const Surface& s, double L)
 {
+    std::unordered_set<std::uint64_t> seen;
     double n = 0;
-    for (const auto& F : s.faces)
-        for (int k = 0, m = Surface::arity(F); k < m; ++k)
-            if (F[k] < F[(k + 1) % m]) // each edge once (its other face has it the other way round)
-                n += std::max(0.0, std::ceil((s.points[F[k]] - s.points[F[(k + 1) % m]]).norm() / (4.0 / 3.0 * L)) - 1);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!(triangleAspect(s, f) > 100)) continue;
+        const auto& F = s.faces[f];
+        for (int k = 0, m = Surface::arity(F); k < m; ++k) {
+            const std::int32_t a = std::min(F[k], F[(k + 1) % m]), b = std::max(F[k], F[(k + 1) % m]);
+            if (!seen.insert(static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b)).second) continue;
+            n += std::max(0.0, std::ceil((s.points[a] - s.points[b]).norm() / (4.0 / 3.0 * L)) - 1);
+        }
+    }
     return n;
 }
 
@@ -114,12 +122,12 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
 
     // CGAL splits before it collapses: on a surface of slivers every long edge becomes long/L points that
     // the collapses then merge back across the strips, superlinearly (NACA0012, 16k faces of 1-long strips:
-    // 26 s and 1 GB; a CAD cylinder of 4000 facets: 247 s and 3.6 GB). When the splits would more than
-    // double the points, the short edges are collapsed first as the remesher would (features kept,
+    // 26 s and 1 GB; a CAD cylinder of 4000 facets: 247 s and 3.6 GB). When the splits on slivers would
+    // more than double the points, the short edges are collapsed first as the remesher would (features kept,
     // surface/Defeature.h), which leaves it the points it would keep anyway. The input stays the reference.
     Surface collapsed;
     const Surface* in = &s;
-    if (options.collapseFirst && pointsSplitsAdd(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
+    if (options.collapseFirst && pointsSplitsAddOnSlivers(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
         collapsed = s;
         rep.preCollapsed = collapseShortEdges(collapsed, 0.3 * rep.targetLength, options.featureAngle, 60.0, true).collapsed;
         if (rep.preCollapsed) in = &collapsed;
