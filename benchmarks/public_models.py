@@ -83,7 +83,7 @@ def main():
     ap.add_argument('--timeout', type=float, default=600)
     ap.add_argument('--extra', default='')
     ap.add_argument('--only', default='')
-    ap.add_argument('--skip', default='', help='models to leave out, e.g. NACA0012.obj (TetGen needs ~9 min)')
+    ap.add_argument('--skip', default='', help='models to leave out, e.g. bunny00.off,cubeandring_netgen.stl (the largest)')
     ap.add_argument('--random-options', type=int, default=None, metavar='SEED', help='draw options per model')
     ap.add_argument('--transform', type=int, default=None, metavar='SEED', help='mesh a randomly mapped copy')
     a = ap.parse_args()
