@@ -545,16 +545,20 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     }
     if (!split && (seeds.empty() || out.status != 0)) out = runTetgen(switches, plainPlc(), bg);
     out.bind();
+    // A retry that succeeded replaces the failed run; `seeded`: it was given the interior seeds.
+    auto adopt = [&](TetOutput&& retry, bool seeded, const std::string& how) {
+        if (retry.status != 0) return;
+        logInfo("core fill: TetGen failed (" + reason(out.status) + ")" + how);
+        out = std::move(retry);
+        out.bind();
+        seededOut = seeded;
+    };
     if (geometric(out.status)) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
         // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
         // intersection check already passed, so retry with a tolerance near round-off first.
-        TetOutput retry = runTetgen(switches + "T1e-15", plainPlc(), bg);
-        if (retry.status == 0) {
-            logInfo("core fill: TetGen failed (" + reason(out.status) + ") with its default tolerance; succeeded with -T1e-15");
-            out = std::move(retry);
-            out.bind();
-        }
+        adopt(runTetgen(switches + "T1e-15", plainPlc(), bg), seededOut,
+              " with its default tolerance; succeeded with -T1e-15");
     }
     if (out.status < 0 && bg && !split) {
         // TetGen 1.5 can abort locating points in the background mesh of -m (an assertion in scoutpoint
@@ -564,27 +568,16 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         noMetric.erase(std::remove(noMetric.begin(), noMetric.end(), 'm'), noMetric.end());
         tetgenio seeded;
         fillPlc(seeded, !seeds.empty());
-        TetOutput retry = runTetgen(noMetric, seeded, nullptr);
-        if (retry.status == 0) {
-            logInfo("core fill: TetGen failed (" + reason(out.status) + ") with the background size mesh (-m); succeeded without it");
-            out = std::move(retry);
-            out.bind();
-            seededOut = !seeds.empty();
-        }
+        adopt(runTetgen(noMetric, seeded, nullptr), !seeds.empty(),
+              " with the background size mesh (-m); succeeded without it");
     }
     if (out.status < 0 && !split) {
         // TetGen's Delaunay aborts on some exactly symmetric point sets (runTetgenJittered says which):
         // every point moved by up to 1e-9 of the core's size for the run, the PLC's put back after.
         tetgenio jittered;
         fillPlc(jittered, !seeds.empty());
-        TetOutput retry = runTetgenJittered(switches, jittered, bg, 1e-9 * coreDiag, static_cast<int>(pts.size()));
-        if (retry.status == 0) {
-            logInfo("core fill: TetGen failed (" + reason(out.status) +
-                    "); succeeded with the points moved by up to 1e-9 of the core's size, the surface's put back");
-            out = std::move(retry);
-            out.bind();
-            seededOut = !seeds.empty();
-        }
+        adopt(runTetgenJittered(switches, jittered, bg, 1e-9 * coreDiag, static_cast<int>(pts.size())), !seeds.empty(),
+              "; succeeded with the points moved by up to 1e-9 of the core's size, the surface's put back");
     }
     if (out.status != 0) {
         const int code = out.status;
