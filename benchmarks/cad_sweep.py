@@ -6,7 +6,7 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
-                               [--random-options]
+                               [--random-options] [--graded]
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -46,8 +46,10 @@ def primitive(rng, tag, centre, scale):
     return "Wedge(%d) = {%g,%g,%g, %g,%g,%g};" % (tag, x - a / 2, y - b / 2, z - c / 2, a, b, c)
 
 
-def shape(seed, finishing=True, size=None):
-    """A random solid: a base box or cylinder, 2-4 boolean operations, sometimes a fillet or a chamfer."""
+def shape(seed, finishing=True, size=None, graded=False):
+    """A random solid: a base box or cylinder, 2-4 boolean operations, sometimes a fillet or a chamfer.
+    graded: the surface mesh refined towards a random point (size h0 + k r^2, h0 down to 0.003 of a shape
+    ~2.5 across), as CFD surfaces are next to a feature of interest: triangles 20-80x apart in size."""
     rng = random.Random(seed)
     finish = rng.choice(["", "", "fillet", "chamfer"])
     finish = finish if finishing else ""  # drawn either way: the same solid without its finish
@@ -75,7 +77,15 @@ def shape(seed, finishing=True, size=None):
             lines.append("s() = Abs(Boundary{ Volume{cur(0)}; }); cur() = Chamfer{cur(0)}{pick()}{s()}{%g};" % r)
     h = rng.choice([0.06, 0.1, 0.15])
     lines.append("Mesh.CharacteristicLengthMax = %g;" % (size or h))
-    lines.append("Mesh.MeshSizeFromCurvature = 12;")
+    if graded:  # its own generator: the solid of a seed is the same graded or not
+        g = random.Random("graded %d" % seed)
+        c = (g.uniform(-1, 1), g.uniform(-0.6, 0.6), g.uniform(-0.5, 0.5))
+        lines.append('Field[1] = MathEval; Field[1].F = "Min(%g, %g + %g*((x-(%g))^2+(y-(%g))^2+(z-(%g))^2))";'
+                     % (((size or h) * 2, g.uniform(0.003, 0.02), g.uniform(0.2, 1.0)) + c))
+        lines.append("Background Field = 1;")
+        lines.append("Mesh.MeshSizeExtendFromBoundary = 0; Mesh.MeshSizeFromPoints = 0;")
+    else:
+        lines.append("Mesh.MeshSizeFromCurvature = 12;")
     return "\n".join(lines) + "\n", ops + ([finish] if finish else [])
 
 
@@ -124,6 +134,7 @@ def main():
     ap.add_argument("--only", default="")
     ap.add_argument("--size", type=float, default=None, help="gmsh element size for every shape (coarse: slivers)")
     ap.add_argument("--random-options", action="store_true", help="draw layer and core options per run")
+    ap.add_argument("--graded", action="store_true", help="surface mesh refined towards a random point per shape")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -141,7 +152,7 @@ def main():
         for finishing in (True, False):  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
-            geo, ops = shape(seed, finishing, a.size)
+            geo, ops = shape(seed, finishing, a.size, a.graded)
             with open(g, "w") as o:
                 o.write(geo)
             p = subprocess.run([a.gmsh, "-2", g, "-format", "stl", "-o", stl], capture_output=True, text=True)

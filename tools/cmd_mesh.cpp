@@ -219,10 +219,14 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     FieldStats fstats;
     double voxel = a.voxel > 0 ? a.voxel : srep.suggestedVoxel;
     if (!(voxel > 0)) voxel = diag / 256;
-    if (!(a.voxel > 0) && lo.layers > 0 && T > kMaxBandDepth * voxel) {
-        const double coarse = T / kMaxBandDepth;
-        logWarning("the layers' total thickness " + fmt(T) + " is " + fmt(T / diag, 3) + " of the surface's diagonal (" +
-                   fmt(T / voxel, 3) + " voxels of " + fmt(voxel) + "): the distance field is solved at voxel " +
+    // Inside, a band deeper than usefulBandDepth holds nothing, and coarsening the voxel for it would only
+    // blur the field where the layers collide (a pipe 1 across asked for 495 of layers: voxel 7.7 before).
+    const double depth = usefulBandDepth(surface, side, T);
+    if (!(a.voxel > 0) && lo.layers > 0 && depth > kMaxBandDepth * voxel) {
+        const double coarse = depth / kMaxBandDepth;
+        logWarning("the layers' total thickness " + fmt(T) + " is " + fmt(T / diag, 3) + " times the surface's diagonal" +
+                   (depth < T ? ", its band " + fmt(depth) + " deep inside" : std::string()) + " (" +
+                   fmt(depth / voxel, 3) + " voxels of " + fmt(voxel) + "): the distance field is solved at voxel " +
                    fmt(coarse) + ", as a band that deep grows with its cube (--voxel sets it)");
         voxel = coarse;
     }
@@ -230,7 +234,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         sw.reset();
         FieldOptions fo;
         fo.voxel = voxel;
-        fo.band = T + 3 * voxel;
+        fo.band = depth + kBandMarginVoxels * voxel;
         fo.side = side;
         fo.threads = a.threads;
         logInfo("distance field: voxel " + fmt(voxel) + ", band " + fmt(fo.band) + " (" + sideName(side) + ")");

@@ -191,6 +191,14 @@ void DistanceField::writeVdb(const std::string& path) const
     }
 }
 
+double usefulBandDepth(const Surface& surface, Side side, double T)
+{
+    if (side != Side::In || surface.points.empty()) return T;
+    Vec3 lo, hi;
+    surface.bounds(lo, hi);
+    return std::min(T, 0.5 * (hi - lo).minCoeff());
+}
+
 double estimateActiveVoxels(const Surface& surface, const FieldOptions& o)
 {
     if (!(o.voxel > 0) || !(o.band > 0)) return 0;

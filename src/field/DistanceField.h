@@ -105,6 +105,11 @@ constexpr double kBandMarginVoxels = 3.0;
 /// the voxel is coarsened to thickness / kMaxBandDepth instead (unless --voxel is given).
 constexpr double kMaxBandDepth = 64.0;
 
+/// How deep a band for layers of total thickness T can hold anything: inside, no point is further from
+/// the wall than half the bounding box's smallest side (the largest inscribed ball fits in the box), so
+/// min(T, that); outside or on both sides, T.
+double usefulBandDepth(const Surface& surface, Side side, double T);
+
 /// Rough active-voxel count for these options (area·thickness/h³), to refuse absurd requests
 /// before any work (the CLI's argument check).
 double estimateActiveVoxels(const Surface& surface, const FieldOptions& options);

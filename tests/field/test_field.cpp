@@ -308,6 +308,23 @@ TEST(FieldBand, TheEstimateHoldsForABandDeeperThanTheBody)
     }
 }
 
+TEST(FieldBand, AnInsideBandDeeperThanTheBodyIsCutToWhatTheBodyHolds)
+{
+    // A box 1.4 x 0.9 x 0.6 holds no point further than 0.3 from its walls: inside, a band for 5 of
+    // layers needs 0.3 (the CLI coarsens the voxel for that depth, not for 5); outside it needs 5.
+    const Vec3 half(0.7, 0.45, 0.3);
+    const Surface s = box(half, 2);
+    EXPECT_NEAR(usefulBandDepth(s, Side::In, 5.0), 0.3, 1e-12);
+    EXPECT_DOUBLE_EQ(usefulBandDepth(s, Side::In, 0.1), 0.1);
+    EXPECT_DOUBLE_EQ(usefulBandDepth(s, Side::Out, 5.0), 5.0);
+    EXPECT_DOUBLE_EQ(usefulBandDepth(s, Side::Both, 5.0), 5.0);
+    // and that band holds every inside voxel: the field's deepest value is the box's inradius
+    const FieldOptions o = opts(0.03, usefulBandDepth(s, Side::In, 5.0) + kBandMarginVoxels * 0.03, Side::In);
+    double deepest = 0;
+    computeDistanceField(s, o).forEachActiveVoxel([&](int, int, int, double phi) { deepest = std::max(deepest, -phi); });
+    EXPECT_NEAR(deepest, 0.3, 0.03);
+}
+
 TEST(FieldBand, CoversRequestedDistanceEverywhere)
 {
     struct Case { const char* name; Surface s; Exact exact; Side side; double D; Vec3 lo, hi; };
