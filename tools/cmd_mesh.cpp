@@ -517,34 +517,38 @@ int runMesh(const MeshArgs& a)
     if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total, false);
     RepairHint hint;
     int rc = 0;
+    MeshArgs meshable = a; // the last surface a mesh was made from: what a failed repair falls back to
     try {
         rc = runMeshOnce(a, &hint, total, false);
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
         // The layers or the core failed on the surface as it is (TetGen rejecting a PLC of needle-thin
-        // triangles, say): the remeshed surface is one more chance before the error stands.
+        // triangles, say): the remeshed surface is one more chance before the error stands, and its mesh
+        // goes through the same repairs (double-torus-example.off, quads the layers fold on: remeshed,
+        // then two core needles at aspect ratio 5740 next to a bevel, written as they were before).
         if (hint.remeshed) throw;
         logWarning(std::string(e.what()) + ": meshing again from the surface remeshed (--remesh auto; --remesh off "
                    "keeps the surface as it is)");
-        MeshArgs b = a;
-        b.remesh = "auto";
+        meshable.remesh = "auto";
+        RepairHint second;
         try {
-            return runMeshOnce(b, nullptr, total, true);
+            rc = runMeshOnce(meshable, &second, total, true);
         } catch (const std::runtime_error& again) {
             throw MeshingError(std::string(e.what()) + "; and from the surface remeshed: " + again.what());
         }
+        hint = second;
     }
     if (rc != kRepairAndRetry) return rc;
     // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
-    // then the surface as it was is meshed again and written, needles and all.
+    // then the surface it was made from is meshed again and written, needles and all.
     auto attempt = [&](const MeshArgs& b, RepairHint* next) {
         try {
             return runMeshOnce(b, next, total, true);
         } catch (const std::runtime_error& e) { // InputError, MeshingError
             logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
                        "); writing the mesh of the surface as it was");
-            return runMeshOnce(a, nullptr, total, true);
+            return runMeshOnce(meshable, nullptr, total, true);
         }
     };
     MeshArgs b = a;

@@ -5,6 +5,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "io/SurfaceReaders.h"
 
+#include "surface/Polygon.h"
 #include "surface/SurfaceCheck.h" // printableUtf8
 
 #include "common/Error.h"
@@ -126,18 +127,16 @@ private:
     std::size_t lineNo_ = 0;
 };
 
-/// Appends polygon `poly` (point indices) as one triangle, one quad, or a fan of triangles.
+/// Appends polygon `poly` (point indices, all read already) as a triangle, a convex quad, or the
+/// triangles of its ear clipping (surface/Polygon.h).
 void addPolygon(Surface& s, const std::vector<std::int32_t>& poly, std::int32_t patch)
 {
-    if (poly.size() == 3 || poly.size() == 4) {
-        s.faces.push_back({poly[0], poly[1], poly[2], poly.size() == 4 ? poly[3] : -1});
-        s.facePatch.push_back(patch);
-        return;
+    if (poly.size() == 3) {
+        s.faces.push_back({poly[0], poly[1], poly[2], -1});
+    } else {
+        appendPolygonFaces(s.points, poly, s.faces);
     }
-    for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
-        s.faces.push_back({poly[0], poly[i], poly[i + 1], -1});
-        s.facePatch.push_back(patch);
-    }
+    s.facePatch.resize(s.faces.size(), patch);
 }
 
 /// Patch index for `name`, created on first use.

@@ -19,6 +19,7 @@ import subprocess
 import sys
 
 SKIP = 77
+TEST_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")  # small fixtures in the repo
 FOAM_BASHRC = ["/usr/share/openfoam/etc/bashrc", "/usr/lib/openfoam/openfoam/etc/bashrc"]
 
 
@@ -208,6 +209,38 @@ def foam_layers(args):
     p = run([args.eikomesh, "mesh", stretched, "-o", case, "--layers", "3", "--json", "--write-surface", meshed])
     print("cheese stretched: " + "; ".join(l for l in p.stdout.splitlines() if "--remesh" in l and "faces" in l))
     ok &= check_mesh(case, "cheese.off stretched 0.34 x 2.37 x 1.12")
+    ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
+    # double-torus-example.off (libcgal-demo, tests/data): quads and pentagons with reflex corners. Read as a fan,
+    # a pentagon folded over itself and a quad's hexahedra had a negative Jacobian: the layers failed, the mesh
+    # was made from the surface remeshed, and that mesh kept two core needles (aspect ratio 5740). Now the
+    # polygons are ear-clipped and non-convex quads split (surface/Polygon.h): meshed as given.
+    torus = os.path.join(TEST_DATA, "double-torus-example.off")
+    case = os.path.join(args.work, "layers_double_torus")
+    p = run([args.eikomesh, "mesh", torus, "-o", case, "--json"])
+    remeshed = [l for l in p.stdout.splitlines() if "--remesh" in l or "--defeature" in l]
+    print("double torus: " + ("; ".join(remeshed) if remeshed else "meshed as given"))
+    ok &= not remeshed and check_mesh(case, "double-torus-example.off as given")
+    # The folded fan as triangles in the file: the layers fail on the fold, the surface is remeshed, and the
+    # mesh of the remeshed surface goes through the checkMesh repairs too (its needles: defeatured).
+    w = open(torus).read().split()
+    nv, nf = int(w[1]), int(w[2])
+    faces, i = [], 4 + 3 * nv
+    for _ in range(nf):
+        n = int(w[i])
+        v = w[i + 1:i + 1 + n]
+        faces += [[v[0], v[k], v[k + 1]] for k in range(1, n - 1)] if n == 5 else [v]
+        i += n + 1
+    fan = os.path.join(args.work, "double_torus_fan.off")
+    with open(fan, "w") as o:
+        o.write("OFF\n%d %d 0\n" % (nv, len(faces)))
+        o.write("".join(" ".join(w[4 + 3 * k:7 + 3 * k]) + "\n" for k in range(nv)))
+        o.write("".join("%d %s\n" % (len(f), " ".join(f)) for f in faces))
+    case = os.path.join(args.work, "layers_double_torus_fan")
+    meshed = case + "_surface.stl"
+    p = run([args.eikomesh, "mesh", fan, "-o", case, "--json", "--write-surface", meshed])
+    repaired = any("--defeature" in l and "collapsed" in l for l in p.stdout.splitlines())
+    print("double torus, folded fan: " + ("remeshed, then defeatured" if repaired else "NOT repaired after the remesh"))
+    ok &= repaired and check_mesh(case, "double torus with a folded fan (remeshed, then defeatured)")
     ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
