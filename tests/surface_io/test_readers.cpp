@@ -103,7 +103,8 @@ TEST(SurfaceIO, StlRoundTripKeepsPatchesAsSolids)
 TEST(SurfaceIO, OffRoundTripIsExact)
 {
     Surface c = quadCube();
-    c.points[5] = Vec3(0.1, 1.0 / 3.0, std::nextafter(1.0, 2.0)); // needs all 17 digits
+    // needs all 17 digits; its quads stay convex (a non-convex one is read as two triangles, surface/Polygon.h)
+    c.points[5] = Vec3(1.0 - 0.1 / 3.0, 0.1 / 3.0, std::nextafter(1.0, 2.0));
     const std::string p = (tmpDir() / "cube.off").string();
     writeSurface(c, p);
     const Surface s = readSurface(p);
