@@ -37,7 +37,7 @@ struct MeshArgs {
     std::string remesh = "needed";
     std::size_t subdomainFaces = CoreOptions{}.subdomainFaces;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
-    bool scaleLayers = false;
+    bool scaleLayers = false, splitQuads = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
 };
 
@@ -113,6 +113,7 @@ Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
+    std::size_t quads = 0;      ///< quads in the surface as meshed
     double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
     double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
     std::string where;
@@ -133,12 +134,13 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
     prep.defeature = a.defeature;
+    prep.splitQuads = a.splitQuads;
     prep.remeshSlivers = a.remesh == "needed";
     prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
-    if (repair) repair->remeshed = srep.remeshed; // known before a later stage can fail
+    if (repair) repair->remeshed = srep.remeshed, repair->quads = surface.numQuads(); // known before a later stage can fail
     if (!a.writeSurfaceTo.empty()) {
         writeSurface(surface, a.writeSurfaceTo);
         logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
@@ -523,21 +525,40 @@ int runMesh(const MeshArgs& a)
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
-        // The layers or the core failed on the surface as it is (TetGen rejecting a PLC of needle-thin
-        // triangles, say): the remeshed surface is one more chance before the error stands, and its mesh
-        // goes through the same repairs (double-torus-example.off, quads the layers fold on: remeshed,
-        // then two core needles at aspect ratio 5740 next to a bevel, written as they were before).
+        // The layers or the core failed on the surface as it is. A quad surface gets its quads split first
+        // (the same surface; the layers can end on triangles), then the remeshed surface is one more chance
+        // (TetGen rejecting a PLC of needle-thin triangles, say) before the error stands. The mesh made goes
+        // through the same repairs (double-torus-example.off's folded fan: remeshed, then two core needles at
+        // aspect ratio 5740 next to a bevel, which were written as they were).
         if (hint.remeshed) throw;
-        logWarning(std::string(e.what()) + ": meshing again from the surface remeshed (--remesh auto; --remesh off "
-                   "keeps the surface as it is)");
-        meshable.remesh = "auto";
-        RepairHint second;
-        try {
-            rc = runMeshOnce(meshable, &second, total, true);
-        } catch (const std::runtime_error& again) {
-            throw MeshingError(std::string(e.what()) + "; and from the surface remeshed: " + again.what());
+        std::string failed = e.what();
+        bool made = false;
+        if (hint.quads > 0 && !a.splitQuads) {
+            logWarning(failed + ": meshing again with the surface's " + std::to_string(hint.quads) +
+                       " quads split into triangles (--split-quads)");
+            meshable.splitQuads = true;
+            RepairHint second;
+            try {
+                rc = runMeshOnce(meshable, &second, total, true);
+                hint = second;
+                made = true;
+            } catch (const MeshingError& again) {
+                if (second.remeshed) throw MeshingError(failed + "; with the quads split: " + again.what());
+                failed += std::string("; with the quads split: ") + again.what();
+            }
         }
-        hint = second;
+        if (!made) {
+            logWarning(failed + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps the surface "
+                       "as it is)");
+            meshable.remesh = "auto";
+            RepairHint second;
+            try {
+                rc = runMeshOnce(meshable, &second, total, true);
+            } catch (const std::runtime_error& again) {
+                throw MeshingError(failed + "; and from the surface remeshed: " + again.what());
+            }
+            hint = second;
+        }
     }
     if (rc != kRepairAndRetry) return rc;
     // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
@@ -551,7 +572,7 @@ int runMesh(const MeshArgs& a)
             return runMeshOnce(meshable, nullptr, total, true);
         }
     };
-    MeshArgs b = a;
+    MeshArgs b = meshable;
     if (hint.remeshLength > 0) {
         std::ostringstream len;
         len << std::setprecision(17) << hint.remeshLength;
@@ -617,6 +638,9 @@ void registerMesh(CLI::App& app)
                     "thin, then end, the layers where OpenFOAM's face skewness of a layer face is above this (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    cmd->add_flag("--split-quads", a->splitQuads,
+                  "mesh the surface's quads as two triangles each (prism layers instead of hexahedra; done anyway "
+                  "when the layers or the core fail on the quads)");
     cmd->add_flag("--scale-layers", a->scaleLayers,
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
     cmd->add_option("--voxel", a->voxel, "distance-field voxel size (default: from the surface)")

@@ -3,6 +3,7 @@
 #include "surface/SurfaceCheck.h"
 #include "surface/Caps.h"
 #include "surface/Defeature.h"
+#include "surface/Polygon.h"
 #include "surface/Remesh.h"
 
 #include "common/Error.h"
@@ -35,6 +36,10 @@ std::string fatalProblems(const SurfaceReport& r)
 Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report)
 {
     Surface s = readSurface(path, options.read);
+    if (options.splitQuads) {
+        const std::size_t n = splitQuads(s);
+        if (n) logInfo(path + ": split " + std::to_string(n) + " quads into triangles (--split-quads)");
+    }
     CheckOptions check;
     check.selfIntersections = options.checkSelfIntersections;
     if (options.featureAngle > 0) check.featureAngle = options.featureAngle;

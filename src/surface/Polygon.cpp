@@ -100,4 +100,29 @@ void appendPolygonFaces(const std::vector<Vec3>& P, const std::vector<std::int32
     fan(rest);
 }
 
+std::size_t splitQuads(Surface& s)
+{
+    const std::size_t quads = s.numQuads();
+    if (quads == 0) return 0;
+    std::vector<Surface::Face> faces;
+    std::vector<std::int32_t> patch;
+    faces.reserve(s.faces.size() + quads);
+    patch.reserve(s.faces.size() + quads);
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        const Surface::Face& q = s.faces[f];
+        const std::int32_t p = s.facePatch.empty() ? 0 : s.facePatch[f];
+        if (!Surface::isQuad(q)) {
+            faces.push_back(q), patch.push_back(p);
+            continue;
+        }
+        const bool d02 = (s.points[q[0]] - s.points[q[2]]).squaredNorm() <= (s.points[q[1]] - s.points[q[3]]).squaredNorm();
+        if (d02) faces.push_back({q[0], q[1], q[2], -1}), faces.push_back({q[0], q[2], q[3], -1});
+        else faces.push_back({q[1], q[2], q[3], -1}), faces.push_back({q[1], q[3], q[0], -1});
+        patch.push_back(p), patch.push_back(p);
+    }
+    s.faces = std::move(faces);
+    if (!s.facePatch.empty()) s.facePatch = std::move(patch);
+    return quads;
+}
+
 } // namespace eiko

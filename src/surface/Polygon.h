@@ -25,4 +25,11 @@ namespace eiko {
 /// self-overlapping) is finished as a fan: the surface checks report what it is.
 void appendPolygonFaces(const std::vector<Vec3>& points, const std::vector<std::int32_t>& poly, std::vector<Surface::Face>& out);
 
+/// Every quad of `surface` as two triangles on its shorter diagonal (the better-shaped pair; for a planar
+/// quad the same surface), patches kept, points unchanged. Returns the number of quads split. Why: the
+/// layers end by collapsing a node's column, which a hexahedron cannot take, so across sharp edges of a
+/// quad surface they fold where a prism stack would end (9 of 10 quad-dominant gmsh surfaces of the CAD
+/// sweep failed in the layers or the core as quads, all were meshed at the first try split).
+std::size_t splitQuads(Surface& surface);
+
 } // namespace eiko

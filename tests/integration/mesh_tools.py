@@ -564,6 +564,41 @@ CAD = {  # gmsh OpenCASCADE shapes made at test time: geometry no sample file ha
 }
 
 
+# A cylinder less a sphere, a cylinder, a cone and a wedge (shape 3 of cad_sweep.py --seed 22), as quads.
+QUAD_GEO = """SetFactory("OpenCASCADE");
+Cylinder(1) = {-1,0,0, 2,0,0, 0.6};
+Sphere(10) = {0.255931,-0.376132,0.206254, 0.101987};
+BooleanDifference{ Volume{1}; Delete; }{ Volume{10}; Delete; }
+Cylinder(11) = {0.394222,-0.950669,-0.0289541, 0.952535,0.952535,0, 0.247144};
+BooleanDifference{ Volume{1}; Delete; }{ Volume{11}; Delete; }
+Cone(12) = {-0.238073,-0.020443,0.150864, 1.24608,0,0, 0.395156,0.14697};
+BooleanDifference{ Volume{1}; Delete; }{ Volume{12}; Delete; }
+Wedge(13) = {-0.671171,0.327682,-0.594178, 0.40017,0.243798,0.732374};
+BooleanDifference{ Volume{1}; Delete; }{ Volume{13}; Delete; }
+Mesh.RecombineAll = 1; Mesh.Algorithm = 6; Mesh.MeshSizeFromCurvature = 12; Mesh.CharacteristicLengthMax = 0.1;
+"""
+
+
+def msh22_to_obj(msh, obj):
+    """The triangles and quads of a Gmsh 2.2 ascii mesh as an OBJ surface; returns the number of quads."""
+    lines = open(msh).read().split("\n")
+    i = lines.index("$Nodes")
+    ids, pts = {}, []
+    for k in range(int(lines[i + 1])):
+        w = lines[i + 2 + k].split()
+        ids[w[0]] = len(pts) + 1
+        pts.append(w[1:4])
+    i = lines.index("$Elements")
+    faces = []
+    for k in range(int(lines[i + 1])):
+        w = lines[i + 2 + k].split()
+        if w[1] in ("2", "3"):
+            faces.append([ids[v] for v in w[3 + int(w[2]):]])
+    with open(obj, "w") as o:
+        o.write("".join("v %s\n" % " ".join(p) for p in pts) + "".join("f %s\n" % " ".join(map(str, f)) for f in faces))
+    return sum(len(f) == 4 for f in faces)
+
+
 def foam_cad(args):
     """Shapes built by gmsh (OpenCASCADE) here, meshed with the defaults: checkMesh and eikomesh check.
     gmsh's STL orients each CAD face on its own, so --fix-orientation; a shell inside another is a cavity."""
@@ -586,6 +621,21 @@ def foam_cad(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
+    # A quad-dominant surface (gmsh's recombined mesh of a cylinder with four cuts, as OBJ quads): hexahedra
+    # cannot end the layers at its sharp edges, so the layers or the core fail on the quads; the retry splits
+    # them (the same surface) instead of remeshing it.
+    g = os.path.join(args.work, "quads.geo")
+    with open(g, "w") as o:
+        o.write(QUAD_GEO)
+    msh = os.path.join(args.work, "quads.msh")
+    run([gmsh, "-2", g, "-format", "msh22", "-o", msh])
+    obj = os.path.join(args.work, "quads.obj")
+    quads = msh22_to_obj(msh, obj)
+    case = os.path.join(args.work, "cad_quads")
+    p = run([args.eikomesh, "mesh", obj, "-o", case, "--fix-orientation", "--json"])
+    said = [l for l in p.stdout.splitlines() if "quads split" in l or "remeshed" in l]
+    print("%d quads: %s" % (quads, "; ".join(l[:200] for l in said) or "meshed as they are"))
+    ok &= quads > 1000 and not any("remeshed" in l for l in said) and check_mesh(case, "a quad-dominant surface")
     # without the repairs (the surface as it is, layer faces never thinned for skewness) faces past
     # skewness 4 stay: checkMesh fails the mesh on its skewness, and so must `eikomesh check`, with
     # checkMesh's own maximum (and aspect ratio)

@@ -100,3 +100,30 @@ TEST(Polygon, ALargeConvexCapIsLinearAndExact)
     for (int i = 0; i < n; ++i) p.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0.5);
     EXPECT_EQ(checkedFaces(p, 0.0).size(), std::size_t(n - 2));
 }
+
+TEST(Polygon, SplitQuadsKeepsTheSurfaceItsPatchesAndTakesTheShorterDiagonal)
+{
+    Surface s; // a unit cube of quads
+    for (int i = 0; i < 8; ++i) s.points.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+    s.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    s.facePatch = {0, 1, 1, 1, 1, 1};
+    s.patchNames = {"bottom", "rest"};
+    const Surface before = s;
+    EXPECT_EQ(splitQuads(s), 6u);
+    EXPECT_EQ(s.numQuads(), 0u);
+    EXPECT_EQ(s.numTriangles(), 12u);
+    EXPECT_EQ(s.points, before.points);
+    EXPECT_EQ(std::count(s.facePatch.begin(), s.facePatch.end(), 0), 2);
+    EXPECT_NEAR(s.signedVolume(), 1.0, 1e-15); // same orientation, same faces
+    EXPECT_EQ(splitQuads(s), 0u);
+    // a rhombus: the short diagonal 1-3 gives two fat triangles, the long one two slivers
+    Surface r;
+    r.points = {{0, 0, 0}, {1, 0.1, 0}, {2, 0, 0}, {1, -0.1, 0}};
+    r.faces = {{0, 3, 2, 1}};
+    splitQuads(r);
+    ASSERT_EQ(r.faces.size(), 2u);
+    for (const auto& f : r.faces) {
+        const bool has1 = f[0] == 1 || f[1] == 1 || f[2] == 1, has3 = f[0] == 3 || f[1] == 3 || f[2] == 3;
+        EXPECT_TRUE(has1 && has3);
+    }
+}
