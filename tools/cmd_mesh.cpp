@@ -542,7 +542,9 @@ int runMesh(const MeshArgs& a)
                 rc = runMeshOnce(meshable, &second, total, true);
                 hint = second;
                 made = true;
-            } catch (const MeshingError& again) {
+            } catch (const ResourceError&) {
+                throw;
+            } catch (const std::runtime_error& again) { // MeshingError, or InputError on the split surface
                 if (second.remeshed) throw MeshingError(failed + "; with the quads split: " + again.what());
                 failed += std::string("; with the quads split: ") + again.what();
             }
@@ -554,6 +556,8 @@ int runMesh(const MeshArgs& a)
             RepairHint second;
             try {
                 rc = runMeshOnce(meshable, &second, total, true);
+            } catch (const ResourceError&) {
+                throw;
             } catch (const std::runtime_error& again) {
                 throw MeshingError(failed + "; and from the surface remeshed: " + again.what());
             }
