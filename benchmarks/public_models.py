@@ -97,7 +97,7 @@ def main():
           '| time (s), TetGen share | eikomesh check | checkMesh |')
     print('|---|---:|---:|---:|---:|---|---|---|---|')
     for m in models:
-        name = os.path.splitext(os.path.basename(m))[0]
+        name = os.path.splitext(os.path.basename(m))[0].replace('.', '_')  # a case directory has no extension
         case = os.path.join(work, name)
         shutil.rmtree(case, ignore_errors=True)
         t0 = time.time()
