@@ -6,7 +6,7 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
-                               [--random-options] [--graded]
+                               [--random-options] [--graded] [--quads]
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -18,6 +18,8 @@ here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
 sys.path.insert(0, here)
 from public_models import checkmesh  # noqa: E402
+sys.path.insert(0, os.path.join(root, "tests", "integration"))
+from mesh_tools import msh22_to_obj  # noqa: E402
 
 
 def primitive(rng, tag, centre, scale):
@@ -135,6 +137,7 @@ def main():
     ap.add_argument("--size", type=float, default=None, help="gmsh element size for every shape (coarse: slivers)")
     ap.add_argument("--random-options", action="store_true", help="draw layer and core options per run")
     ap.add_argument("--graded", action="store_true", help="surface mesh refined towards a random point per shape")
+    ap.add_argument("--quads", action="store_true", help="gmsh's recombined (quad-dominant) surface, as OBJ")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -148,20 +151,24 @@ def main():
         if only and i not in only:
             continue
         g = os.path.join(a.work, "s%02d.geo" % i)
-        stl = os.path.join(a.work, "s%02d.stl" % i)
+        stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads else "stl"))
         for finishing in (True, False):  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
             geo, ops = shape(seed, finishing, a.size, a.graded)
             with open(g, "w") as o:
-                o.write(geo)
-            p = subprocess.run([a.gmsh, "-2", g, "-format", "stl", "-o", stl], capture_output=True, text=True)
-            if p.returncode == 0 and os.path.exists(stl) and "Error" not in p.stdout + p.stderr:
+                o.write(geo + ("Mesh.RecombineAll = 1; Mesh.Algorithm = 6;\n" if a.quads else ""))
+            out = stl[:-3] + "msh" if a.quads else stl
+            p = subprocess.run([a.gmsh, "-2", g, "-format", "msh22" if a.quads else "stl", "-o", out],
+                               capture_output=True, text=True)
+            if p.returncode == 0 and os.path.exists(out) and "Error" not in p.stdout + p.stderr:
+                if a.quads:
+                    msh22_to_obj(out, stl)
                 break
         else:
             print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
             continue
-        tris = sum(1 for l in open(stl) if l.lstrip().startswith("facet"))
+        tris = sum(1 for l in open(stl) if l.lstrip().startswith("facet" if not a.quads else "f "))
         for side in a.sides.split(","):
             side_args = ["--side", "out", "--farfield", "box"] if side == "out" else []
             label = " ".join(ops)

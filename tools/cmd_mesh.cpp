@@ -37,7 +37,7 @@ struct MeshArgs {
     std::string remesh = "needed";
     std::size_t subdomainFaces = CoreOptions{}.subdomainFaces;
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
-    bool scaleLayers = false, splitQuads = false;
+    bool scaleLayers = false, keepQuads = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
 };
 
@@ -134,7 +134,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     prep.featureAngle = a.featureAngle;
     prep.checkSelfIntersections = !a.noSelfIntersections;
     prep.defeature = a.defeature;
-    prep.splitQuads = a.splitQuads;
+    prep.splitQuads = !a.keepQuads;
     prep.remeshSlivers = a.remesh == "needed";
     prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     SurfaceReport srep;
@@ -392,6 +392,32 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
                 return kRepairAndRetry;
             }
         }
+        if (fc.skewFaces && repair && fc.maxSkewnessFaceSize >= 3) {
+            // The worst face far smaller than the surface's triangles: a cluster of tiny wall faces (a CAD
+            // sliver face gmsh meshed at 1/500 of its neighbours' size) under cells the size of the core's,
+            // whose centres line misses the tiny face (a recombined CAD surface, cad_sweep --quads s01:
+            // 107 faces past 4, worst 7.56). Remeshed, then collapsed at twice that face's size, as the needles.
+            double longest = 0;
+            for (int i = 0; i < fc.maxSkewnessFaceSize; ++i)
+                longest = std::max(longest, (fc.maxSkewnessFace[i] - fc.maxSkewnessFace[(i + 1) % fc.maxSkewnessFaceSize]).norm());
+            std::vector<double> edges;
+            const std::size_t stride = std::max<std::size_t>(1, surface.numFaces() / 100000);
+            for (std::size_t f = 0; f < surface.numFaces(); f += stride) {
+                const auto& fa = surface.faces[f];
+                const int n = Surface::arity(fa);
+                for (int i = 0; i < n; ++i) edges.push_back((surface.points[fa[i]] - surface.points[fa[(i + 1) % n]]).norm());
+            }
+            std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+            const double median = edges.empty() ? 0.0 : edges[edges.size() / 2];
+            if (longest < 0.1 * median) {
+                repair->remeshed = srep.remeshed;
+                repair->defeatureLength = std::min(2 * longest, 0.005 * diag);
+                repair->where = std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4, worst " + fmt(fc.maxSkewness, 4) +
+                                " at " + formatPoint(fc.maxSkewnessAt) + " on a face " + fmt(longest, 3) +
+                                " across (the surface's edges: " + fmt(median, 3) + ")";
+                return kRepairAndRetry;
+            }
+        }
         if (fc.skewFaces)
             logWarning(std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4 (worst " + fmt(fc.maxSkewness, 4) +
                        " at " + formatPoint(fc.maxSkewnessAt) + "): checkMesh will fail the mesh");
@@ -525,7 +551,7 @@ int runMesh(const MeshArgs& a)
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
-        // The layers or the core failed on the surface as it is. A quad surface gets its quads split first
+        // The layers or the core failed on the surface as it is. Quads kept (--keep-quads) are split first
         // (the same surface; the layers can end on triangles), then the remeshed surface is one more chance
         // (TetGen rejecting a PLC of needle-thin triangles, say) before the error stands. The mesh made goes
         // through the same repairs (double-torus-example.off's folded fan: remeshed, then two core needles at
@@ -533,10 +559,10 @@ int runMesh(const MeshArgs& a)
         if (hint.remeshed) throw;
         std::string failed = e.what();
         bool made = false;
-        if (hint.quads > 0 && !a.splitQuads) {
+        if (hint.quads > 0) {
             logWarning(failed + ": meshing again with the surface's " + std::to_string(hint.quads) +
-                       " quads split into triangles (--split-quads)");
-            meshable.splitQuads = true;
+                       " quads split into triangles (as without --keep-quads)");
+            meshable.keepQuads = false;
             RepairHint second;
             try {
                 rc = runMeshOnce(meshable, &second, total, true);
@@ -642,9 +668,9 @@ void registerMesh(CLI::App& app)
                     "thin, then end, the layers where OpenFOAM's face skewness of a layer face is above this (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    cmd->add_flag("--split-quads", a->splitQuads,
-                  "mesh the surface's quads as two triangles each (prism layers instead of hexahedra; done anyway "
-                  "when the layers or the core fail on the quads)");
+    cmd->add_flag("--keep-quads", a->keepQuads,
+                  "keep the surface's quads: hexahedral layers over them (by default each quad is split into two "
+                  "triangles on its shorter diagonal; split anyway when the layers or the core fail on them)");
     cmd->add_flag("--scale-layers", a->scaleLayers,
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
     cmd->add_option("--voxel", a->voxel, "distance-field voxel size (default: from the surface)")

@@ -38,7 +38,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     Surface s = readSurface(path, options.read);
     if (options.splitQuads) {
         const std::size_t n = splitQuads(s);
-        if (n) logInfo(path + ": split " + std::to_string(n) + " quads into triangles (--split-quads)");
+        if (n) logInfo(path + ": split " + std::to_string(n) + " quads into triangles (--keep-quads keeps them)");
     }
     CheckOptions check;
     check.selfIntersections = options.checkSelfIntersections;

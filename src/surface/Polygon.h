@@ -29,7 +29,8 @@ void appendPolygonFaces(const std::vector<Vec3>& points, const std::vector<std::
 /// quad the same surface), patches kept, points unchanged. Returns the number of quads split. Why: the
 /// layers end by collapsing a node's column, which a hexahedron cannot take, so across sharp edges of a
 /// quad surface they fold where a prism stack would end (9 of 10 quad-dominant gmsh surfaces of the CAD
-/// sweep failed in the layers or the core as quads, all were meshed at the first try split).
+/// sweep failed in the layers or the core as quads, all were meshed at the first try split; another made
+/// hexahedra 1.6e-7 thick whose face pyramids checkMesh found inverted). The CLI splits by default.
 std::size_t splitQuads(Surface& surface);
 
 } // namespace eiko

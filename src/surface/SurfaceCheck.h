@@ -75,7 +75,7 @@ struct PrepareOptions {
     double featureAngle = -1;      ///< >0: split into patches by feature angle when the file has <= 1 patch
     bool checkSelfIntersections = true;
     bool flipCaps = true;          ///< flip the long edge of flat cap triangles (surface/Caps.h)
-    bool splitQuads = false;       ///< quads as two triangles each (surface/Polygon.h splitQuads)
+    bool splitQuads = false;       ///< quads as two triangles each (surface/Polygon.h splitQuads; the CLI's default)
     double defeature = 0;          ///< >0: collapse edges shorter than this (surface/Defeature.h)
     double remesh = -1;            ///< <0 off, 0 auto length, >0 target edge length (surface/Remesh.h)
     /// With remesh < 0: remesh at the auto length anyway when the surface has sliver triangles (kSliverAspect),

@@ -621,9 +621,9 @@ def foam_cad(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
-    # A quad-dominant surface (gmsh's recombined mesh of a cylinder with four cuts, as OBJ quads): hexahedra
-    # cannot end the layers at its sharp edges, so the layers or the core fail on the quads; the retry splits
-    # them (the same surface) instead of remeshing it.
+    # A quad-dominant surface (gmsh's recombined mesh of a cylinder with four cuts, as OBJ quads). Hexahedra
+    # cannot end the layers at its sharp edges: by default the quads are split (the same surface); with
+    # --keep-quads the layers or the core fail on them and the retry splits them, rather than remeshing.
     g = os.path.join(args.work, "quads.geo")
     with open(g, "w") as o:
         o.write(QUAD_GEO)
@@ -631,11 +631,13 @@ def foam_cad(args):
     run([gmsh, "-2", g, "-format", "msh22", "-o", msh])
     obj = os.path.join(args.work, "quads.obj")
     quads = msh22_to_obj(msh, obj)
-    case = os.path.join(args.work, "cad_quads")
-    p = run([args.eikomesh, "mesh", obj, "-o", case, "--fix-orientation", "--json"])
-    said = [l for l in p.stdout.splitlines() if "quads split" in l or "remeshed" in l]
-    print("%d quads: %s" % (quads, "; ".join(l[:200] for l in said) or "meshed as they are"))
-    ok &= quads > 1000 and not any("remeshed" in l for l in said) and check_mesh(case, "a quad-dominant surface")
+    for extra in ([], ["--keep-quads"]):
+        case = os.path.join(args.work, "cad_quads" + "".join(extra).replace("-", "_"))
+        p = run([args.eikomesh, "mesh", obj, "-o", case, "--fix-orientation", "--json"] + extra)
+        said = [l for l in p.stdout.splitlines() if "quads" in l and "split" in l or "remeshed" in l]
+        print("%d quads %s: %s" % (quads, " ".join(extra), "; ".join(l[:160] for l in said) or "meshed as they are"))
+        ok &= quads > 1000 and any("split" in l for l in said) and not any("remeshed" in l for l in said)
+        ok &= check_mesh(case, "a quad-dominant surface " + " ".join(extra))
     # without the repairs (the surface as it is, layer faces never thinned for skewness) faces past
     # skewness 4 stay: checkMesh fails the mesh on its skewness, and so must `eikomesh check`, with
     # checkMesh's own maximum (and aspect ratio)
