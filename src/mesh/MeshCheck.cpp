@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace eiko {
 
@@ -231,8 +232,72 @@ std::string MeshCheckReport::text(bool verdict) const
     return o.str();
 }
 
-MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& options)
+namespace {
+
+struct PointHash {
+    std::size_t operator()(const Vec3& p) const
+    {
+        std::uint64_t h = 1469598103934665603ull, x[3];
+        std::memcpy(x, p.data(), sizeof x);
+        for (auto w : x) h = (h ^ w) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+
+/// The surface with each quad replaced by the two triangles of it the mesh's boundary holds (on either
+/// diagonal), where it holds them. A warped quad has no area or enclosed volume of its own, only its
+/// triangulation's: `eikomesh mesh` splits quads on the shorter diagonal by default, and the input's quads
+/// would otherwise neither match face for face nor balance the volume (0.2 % off on a recombined gmsh surface).
+Surface quadsAsMeshed(const Surface& S, const HybridMesh& mesh)
 {
+    std::unordered_map<Vec3, std::int32_t, PointHash> sid;
+    for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
+    std::unordered_set<FaceKey, FaceKeyHash> tris; // boundary triangles, in surface point ids
+    for (const auto& F : mesh.boundaryFaces) {
+        if (Surface::isQuad(F)) continue;
+        std::int32_t t[3];
+        bool found = true;
+        for (int i = 0; i < 3 && found; ++i) {
+            const bool inRange = F[i] >= 0 && std::size_t(F[i]) < mesh.points.size();
+            auto it = inRange ? sid.find(mesh.points[F[i]]) : sid.end();
+            found = it != sid.end();
+            if (found) t[i] = it->second;
+        }
+        if (found) tris.insert(faceKey(t, 3));
+    }
+    Surface out = S;
+    out.faces.clear();
+    out.facePatch.clear();
+    for (std::size_t f = 0; f < S.numFaces(); ++f) {
+        const auto& q = S.faces[f];
+        const std::int32_t patch = S.facePatch.empty() ? 0 : S.facePatch[f];
+        bool split = false;
+        if (Surface::isQuad(q))
+            for (int d = 0; d < 2 && !split; ++d) {
+                const std::int32_t a[3] = {q[d], q[d + 1], q[d + 2]}, b[3] = {q[d], q[d + 2], q[(d + 3) % 4]};
+                if (tris.count(faceKey(a, 3)) && tris.count(faceKey(b, 3))) {
+                    out.faces.push_back({a[0], a[1], a[2], -1});
+                    out.faces.push_back({b[0], b[1], b[2], -1});
+                    out.facePatch.push_back(patch), out.facePatch.push_back(patch);
+                    split = true;
+                }
+            }
+        if (!split) out.faces.push_back(q), out.facePatch.push_back(patch);
+    }
+    if (S.facePatch.empty()) out.facePatch.clear();
+    return out;
+}
+
+} // namespace
+
+MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& given)
+{
+    MeshCheckOptions options = given;
+    Surface asMeshed;
+    if (options.surface && options.surface->numQuads() > 0) {
+        asMeshed = quadsAsMeshed(*options.surface, mesh);
+        options.surface = &asMeshed;
+    }
     MeshCheckReport r;
     const auto& P = mesh.points;
     const auto np = static_cast<std::int64_t>(P.size());
@@ -436,16 +501,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& option
     // --- boundary (without the far field) == input surface ------------------------------------------
     if (options.surface) {
         const Surface& S = *options.surface;
-        struct VecHash {
-            std::size_t operator()(const Vec3& p) const
-            {
-                std::uint64_t h = 1469598103934665603ull, x[3];
-                std::memcpy(x, p.data(), sizeof x);
-                for (auto w : x) h = (h ^ w) * 1099511628211ull;
-                return static_cast<std::size_t>(h);
-            }
-        };
-        std::unordered_map<Vec3, std::int32_t, VecHash> sid;
+        std::unordered_map<Vec3, std::int32_t, PointHash> sid;
         for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
         std::unordered_map<FaceKey, int, FaceKeyHash> sfaces;
         for (const auto& F : S.faces) ++sfaces[sortedKey(F.data(), Surface::arity(F))];

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "core/Core.h"
 #include "mesh/MeshCheck.h"
+#include "surface/Polygon.h"
 #include "mesh/MeshFixtures.h"
 
 #include <gtest/gtest.h>
@@ -186,6 +187,24 @@ TEST(MeshCheck, SurfaceComparisonAcceptsARetriangulatedPatch)
     const MeshCheckReport bad = checkMesh(m, o);
     EXPECT_FALSE(bad.ok());
     EXPECT_GT(bad.surfaceMismatch.count, 0u);
+}
+
+// Warped quads have no area or volume of their own, only their triangulation's: a mesh of the quads split
+// (on either diagonal, as `eikomesh mesh` does by default) is checked against the quad surface as split.
+TEST(MeshCheck, WarpedQuadsAreComparedAsTheMeshSplitThem)
+{
+    Surface quads = test::quadCube(3);
+    for (auto& p : quads.points) p *= 1.0 + 0.06 * std::sin(7 * p.x() + 3 * p.y() + 5 * p.z()); // no quad planar
+    Surface tris = quads;
+    ASSERT_EQ(splitQuads(tris), quads.numFaces());
+    ASSERT_GT(std::abs(tris.signedVolume() - quads.signedVolume()), 1e-6 * tris.signedVolume()); // the split matters
+    const HybridMesh m = buildHybridMesh(tris, noLayers(tris, false), CoreOptions{});
+    MeshCheckOptions o;
+    o.surface = &quads;
+    const MeshCheckReport r = checkMesh(m, o);
+    EXPECT_TRUE(r.ok()) << r.text();
+    EXPECT_LT(r.volumeError, 1e-12);
+    EXPECT_EQ(r.surfaceMismatch.count, 0u);
 }
 
 TEST(MeshCheck, JsonAndTextNameTheFailures)
