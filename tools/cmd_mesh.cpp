@@ -400,15 +400,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
             double longest = 0;
             for (int i = 0; i < fc.maxSkewnessFaceSize; ++i)
                 longest = std::max(longest, (fc.maxSkewnessFace[i] - fc.maxSkewnessFace[(i + 1) % fc.maxSkewnessFaceSize]).norm());
-            std::vector<double> edges;
-            const std::size_t stride = std::max<std::size_t>(1, surface.numFaces() / 100000);
-            for (std::size_t f = 0; f < surface.numFaces(); f += stride) {
-                const auto& fa = surface.faces[f];
-                const int n = Surface::arity(fa);
-                for (int i = 0; i < n; ++i) edges.push_back((surface.points[fa[i]] - surface.points[fa[(i + 1) % n]]).norm());
-            }
-            std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
-            const double median = edges.empty() ? 0.0 : edges[edges.size() / 2];
+            const double median = srep.medianEdge; // srep: the surface as meshed
             if (longest < 0.1 * median) {
                 repair->remeshed = srep.remeshed;
                 repair->defeatureLength = std::min(2 * longest, 0.005 * diag);

@@ -244,26 +244,41 @@ struct PointHash {
     }
 };
 
+/// Surface point ids by exact position: how the mesh's boundary faces are matched to the surface's.
+class SurfaceIds {
+public:
+    explicit SurfaceIds(const Surface& S)
+    {
+        for (std::size_t i = 0; i < S.numPoints(); ++i) id_.emplace(S.points[i], static_cast<std::int32_t>(i));
+    }
+    /// The surface ids of the n points of mesh face F in `out`; false when one is out of range or no
+    /// surface point.
+    bool of(const HybridMesh& mesh, const std::int32_t* F, int n, std::int32_t* out) const
+    {
+        for (int i = 0; i < n; ++i) {
+            if (F[i] < 0 || std::size_t(F[i]) >= mesh.points.size()) return false;
+            auto it = id_.find(mesh.points[F[i]]);
+            if (it == id_.end()) return false;
+            out[i] = it->second;
+        }
+        return true;
+    }
+
+private:
+    std::unordered_map<Vec3, std::int32_t, PointHash> id_;
+};
+
 /// The surface with each quad replaced by the two triangles of it the mesh's boundary holds (on either
 /// diagonal), where it holds them. A warped quad has no area or enclosed volume of its own, only its
 /// triangulation's: `eikomesh mesh` splits quads on the shorter diagonal by default, and the input's quads
 /// would otherwise neither match face for face nor balance the volume (0.2 % off on a recombined gmsh surface).
 Surface quadsAsMeshed(const Surface& S, const HybridMesh& mesh)
 {
-    std::unordered_map<Vec3, std::int32_t, PointHash> sid;
-    for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
+    const SurfaceIds ids(S);
     std::unordered_set<FaceKey, FaceKeyHash> tris; // boundary triangles, in surface point ids
     for (const auto& F : mesh.boundaryFaces) {
-        if (Surface::isQuad(F)) continue;
         std::int32_t t[3];
-        bool found = true;
-        for (int i = 0; i < 3 && found; ++i) {
-            const bool inRange = F[i] >= 0 && std::size_t(F[i]) < mesh.points.size();
-            auto it = inRange ? sid.find(mesh.points[F[i]]) : sid.end();
-            found = it != sid.end();
-            if (found) t[i] = it->second;
-        }
-        if (found) tris.insert(faceKey(t, 3));
+        if (!Surface::isQuad(F) && ids.of(mesh, F.data(), 3, t)) tris.insert(faceKey(t, 3));
     }
     Surface out = S;
     out.faces.clear();
@@ -501,8 +516,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& given)
     // --- boundary (without the far field) == input surface ------------------------------------------
     if (options.surface) {
         const Surface& S = *options.surface;
-        std::unordered_map<Vec3, std::int32_t, PointHash> sid;
-        for (std::size_t i = 0; i < S.numPoints(); ++i) sid.emplace(S.points[i], static_cast<std::int32_t>(i));
+        const SurfaceIds ids(S);
         std::unordered_map<FaceKey, int, FaceKeyHash> sfaces;
         for (const auto& F : S.faces) ++sfaces[sortedKey(F.data(), Surface::arity(F))];
         std::vector<std::size_t> restitched; // boundary faces that are not input faces
@@ -511,14 +525,7 @@ MeshCheckReport checkMesh(const HybridMesh& mesh, const MeshCheckOptions& given)
             const auto& F = mesh.boundaryFaces[b];
             const int n = Surface::arity(F);
             std::int32_t s[4];
-            bool found = true;
-            for (int i = 0; i < n && found; ++i) {
-                if (F[i] < 0 || F[i] >= np) { found = false; break; }
-                auto it = sid.find(P[F[i]]);
-                found = it != sid.end();
-                if (found) s[i] = it->second;
-            }
-            auto it = found ? sfaces.find(sortedKey(s, n)) : sfaces.end();
+            auto it = ids.of(mesh, F.data(), n, s) ? sfaces.find(sortedKey(s, n)) : sfaces.end();
             if (it != sfaces.end() && it->second > 0)
                 --it->second;
             else

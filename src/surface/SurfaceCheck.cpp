@@ -557,7 +557,8 @@ SurfaceReport checkSurface(const Surface& s, const CheckOptions& options)
         double v = diag / 300.0;
         if (!len.empty()) {
             std::nth_element(len.begin(), len.begin() + len.size() / 2, len.end());
-            v = 0.5 * len[len.size() / 2];
+            r.medianEdge = len[len.size() / 2];
+            v = 0.5 * r.medianEdge;
         }
         r.suggestedVoxel = std::clamp(v, diag / 400.0, diag / 200.0);
     }

@@ -33,6 +33,7 @@ struct SurfaceReport {
     bool closed = false, manifold = false, oriented = false, outward = false;
     std::size_t selfIntersections = 0, degenerateFaces = 0, duplicateFaces = 0;
     double volume = 0, area = 0, suggestedVoxel = 0;
+    double medianEdge = 0; ///< median length of the surface's edges (each edge once)
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
     struct Patch { std::string name; std::size_t faces; double area; };
     std::vector<Patch> patches;
