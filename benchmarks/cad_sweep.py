@@ -6,7 +6,11 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
-                               [--random-options] [--graded] [--quads]
+                               [--random-options] [--graded] [--quads] [--manifold MODULES_DIR]
+
+--manifold takes the solids from the Manifold CSG library instead (benchmarks/manifold_shapes.mjs; raw
+boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar steps), with Node.js and
+`npm install --prefix MODULES_DIR manifold-3d`.
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -138,6 +142,7 @@ def main():
     ap.add_argument("--random-options", action="store_true", help="draw layer and core options per run")
     ap.add_argument("--graded", action="store_true", help="surface mesh refined towards a random point per shape")
     ap.add_argument("--quads", action="store_true", help="gmsh's recombined (quad-dominant) surface, as OBJ")
+    ap.add_argument("--manifold", default="", help="Manifold CSG solids; the directory holding node_modules/manifold-3d")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -151,8 +156,15 @@ def main():
         if only and i not in only:
             continue
         g = os.path.join(a.work, "s%02d.geo" % i)
-        stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads else "stl"))
-        for finishing in (True, False):  # a fillet OCC cannot make: the solid without it
+        stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads or a.manifold else "stl"))
+        if a.manifold:
+            p = subprocess.run(["node", os.path.join(here, "manifold_shapes.mjs"), str(seed), stl, a.manifold],
+                               capture_output=True, text=True)
+            if p.returncode:
+                print("| s%02d | | | manifold failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
+                continue
+            ops = [p.stdout.strip()]
+        for finishing in (True, False) if not a.manifold else ():  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
             geo, ops = shape(seed, finishing, a.size, a.graded)
@@ -166,9 +178,10 @@ def main():
                     msh22_to_obj(out, stl)
                 break
         else:
-            print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
-            continue
-        tris = sum(1 for l in open(stl) if l.lstrip().startswith("facet" if not a.quads else "f "))
+            if not a.manifold:
+                print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
+                continue
+        tris = sum(1 for l in open(stl) if l.lstrip().startswith("f " if stl.endswith(".obj") else "facet"))
         for side in a.sides.split(","):
             side_args = ["--side", "out", "--farfield", "box"] if side == "out" else []
             label = " ".join(ops)

@@ -19,7 +19,7 @@ namespace eiko {
 /// Flips the long edge of every cap triangle (longest edge over its altitude above maxRatio, the
 /// third vertex's foot inside the edge away from its ends) of a closed manifold surface, where the
 /// flip makes two triangles better than the cap and no duplicate edge. Returns the flips made.
-/// Needles (one tiny edge) are left alone: flipping cannot help them.
+/// Needles (one tiny edge, its apex's angle far from 180 degrees) are left alone: flipping cannot help them.
 std::size_t flipFlatCaps(Surface& surface, double maxRatio = 1e4);
 
 } // namespace eiko

@@ -288,8 +288,9 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     const std::vector<std::int32_t> shellOf = o.targetLength > 0 ? std::vector<std::int32_t>() : faceShells(s, &shells);
     if (!(o.targetLength > 0)) o.targetLength = autoRemeshLength(s);
     // CGAL also leaves a flat cap now and then along a constrained crease (a cheese.off rotated and
-    // stretched 0.34 x 2.37 x 1.12: aspect 1051 -> 9.7e14), on which no prism can grow: flipped as on
-    // an input, and an attempt that still has a flat face is redone like one that cuts itself.
+    // stretched 0.34 x 2.37 x 1.12: aspect 1051 -> 9.7e14; a Manifold CSG box cut by a 96-gon cylinder:
+    // 3e4 -> 1.1e6), on which no prism can grow or whose cells fail checkMesh's aspect ratio: flipped as
+    // on an input, and an attempt that still has a flat face is redone like one that cuts itself.
     const bool flatBefore = worstTriangleAspect(s) > kFlatAspect;
     RemeshReport rep;
     double scale = 1;
@@ -297,7 +298,7 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
         Surface trial = s;
         rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o);
         rep.attempts = attempt + 1;
-        if (rep.worstAspectAfter > kFlatAspect) {
+        if (rep.worstAspectAfter > 1e4) { // flipFlatCaps' own bound: caps less flat are left as they are
             rep.capFlips = flipFlatCaps(trial);
             rep.worstAspectAfter = worstTriangleAspect(trial);
         }
