@@ -14,6 +14,7 @@
 #include "quality/FoamCriteria.h"
 #include "quality/Quality.h"
 #include "quality/Report.h"
+#include "surface/Refine.h"
 #include "surface/SurfaceCheck.h"
 
 #include <algorithm>
@@ -108,6 +109,47 @@ Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
     const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
     const double altitude = (p1 - p0).cross(p2 - p0).norm() / longest;
     return {altitude, longest > kStripAspect * altitude};
+}
+
+/// Wall triangles larger than the layers are thick, one of whose corners a thin gap or a layer end holds
+/// down, tilt their whole layer top (raw CSG and CAD exports: a box face in two triangles). Their edges are
+/// split at the midpoints (the geometry stays exactly the input's) and the layers grown again on the same
+/// distance field, while each round raises the thickness reached by a point, at most three rounds (edges /
+/// 8). Only where it pays: below 90 % of the thickness reached, on edges over 4 T (from a thin end the
+/// thickness recovers within ~2 T, LayerOptions::maxThicknessSlope) whose ends differ by half of T.
+void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceField& field, const LayerOptions& lo,
+                           double T, const MeshArgs& a)
+{
+    const double before = stack.thicknessReached, fullBefore = stack.wallFacesFullThickness;
+    if (!(before < 0.9)) return;
+    const std::size_t faces = surface.numFaces();
+    std::size_t split = 0;
+    int rounds = 0;
+    for (; rounds < 3; ++rounds) {
+        const auto edges = edgesWhereLayersThin(surface, stack, T, 4.0, 0.5);
+        if (edges.empty()) break;
+        Surface finer = surface;
+        const std::size_t n = splitEdgesAtMidpoints(finer, edges);
+        if (n == 0) break;
+        LayerStack again;
+        try {
+            again = growLayers(finer, field, lo);
+        } catch (const MeshingError&) {
+            break; // the coarser surface's layers stand
+        }
+        if (!(again.thicknessReached > stack.thicknessReached + 0.01) || again.skewFaces > stack.skewFaces) break;
+        surface = std::move(finer), stack = std::move(again), split += n;
+    }
+    if (!split) return;
+    logInfo("layers: the surface refined where its triangles are larger than the layers are thick and the layers "
+            "thin out across them (--remesh off keeps it as it is): " + std::to_string(split) + " edges split in " +
+            std::to_string(rounds) + " rounds, " + std::to_string(faces) + " -> " + std::to_string(surface.numFaces()) +
+            " faces; full thickness on " + fmt(100 * fullBefore, 4) + "% -> " + fmt(100 * stack.wallFacesFullThickness, 4) +
+            "% of wall faces, thickness reached " + fmt(100 * before, 4) + "% -> " + fmt(100 * stack.thicknessReached, 4) + "%");
+    if (!a.writeSurfaceTo.empty()) {
+        writeSurface(surface, a.writeSurfaceTo);
+        logInfo("wrote the surface as meshed (refined) to " + a.writeSurfaceTo);
+    }
 }
 
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
@@ -250,6 +292,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         logInfo("layers: " + std::to_string(lo.layers) + " layers, first height " + fmt(d.front()) +
                 ", total " + fmt(T));
         stack = growLayers(surface, field, lo);
+        if (a.remesh != "off") refineWhereLayersThin(surface, stack, field, lo, T, a);
         timings.emplace_back("layers", sw.seconds());
         logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells; all layers on " +
                 fmt(100 * stack.wallFacesAllLayers, 4) + "% of wall faces, full thickness on " +
@@ -410,6 +453,34 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
                 return kRepairAndRetry;
             }
         }
+        if (fc.wrongPyramids && fc.wrongPyramidCell >= 0) {
+            // A cell whose OpenFOAM centre falls outside one of its faces: a prism on a wall strip (a step
+            // 1e-3 high left by a CSG cut, remeshed into triangles 0.37 long: Manifold sweep, seed 2004)
+            // or a cell as flat among tiny wall faces. Collapsed at the strip's width, as the needles.
+            const auto c = static_cast<std::size_t>(fc.wrongPyramidCell);
+            const std::int32_t* v = mesh.cell(c);
+            const int n = cellNodeCount(mesh.cellType[c]);
+            double width = std::numeric_limits<double>::infinity();
+            bool surfaceMade = false;
+            if (mesh.cellType[c] == CellType::Wedge) {
+                const Strip base = stripOf(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]]);
+                surfaceMade = base.thin, width = base.width;
+            } else {
+                for (int i = 0; i < n; ++i)
+                    for (int j = i + 1; j < n; ++j) width = std::min(width, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
+                surfaceMade = width < 0.1 * srep.medianEdge;
+            }
+            const std::string where = std::to_string(fc.wrongPyramids) + " inverted face pyramids (checkMesh's "
+                                      "\"incorrectly oriented\" faces) of a " + cellTypeName(mesh.cellType[c]) + " at " +
+                                      formatPoint(fc.wrongPyramidAt);
+            if (repair && surfaceMade) {
+                repair->remeshed = srep.remeshed;
+                repair->defeatureLength = std::min(2 * width, 0.005 * diag);
+                repair->where = where + ", on surface features " + fmt(width, 3) + " wide";
+                return kRepairAndRetry;
+            }
+            logWarning(where + ": checkMesh will fail the mesh; --remesh auto and --defeature LENGTH change the surface there");
+        }
         if (fc.skewFaces)
             logWarning(std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4 (worst " + fmt(fc.maxSkewness, 4) +
                        " at " + formatPoint(fc.maxSkewnessAt) + "): checkMesh will fail the mesh");
@@ -452,6 +523,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         {"cells past checkMesh's aspect ratio 1000", std::to_string(needles)},
         {"faces past checkMesh's skewness 4", fcDone ? std::to_string(fc.skewFaces) : "not computed"},
         {"max face skewness (checkMesh's)", fcDone ? fmt(fc.maxSkewness, 4) : "not computed"},
+        {"inverted face pyramids (checkMesh's)", fcDone ? std::to_string(fc.wrongPyramids) : "not computed"},
     };
 
     if (!a.report.empty()) {

@@ -14,7 +14,9 @@
 #include "surface/Surface.h"
 
 #include <functional>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace eiko {
@@ -126,6 +128,16 @@ LayerStack growLayersWithStep(const Surface& surface, const FieldSampler& field,
 /// Convenience: samples a solved DistanceField (src/field/DistanceField.h, trySample); the default
 /// RK4 step is a quarter voxel.
 LayerStack growLayers(const Surface& surface, const DistanceField& field, const LayerOptions& options);
+
+/// Where the surface is too coarse for the layers: wall edges longer than lengthFactor · T (T = the total
+/// thickness) along which the reached thickness (stack.nodeThicknessRatio) differs by more than `drop` of T
+/// between the two ends. A wall triangle larger than the layers are thick tilts its whole layer top when one
+/// corner is held down (a thin gap, a layer end); the thickness rule (LayerOptions::maxThicknessSlope)
+/// lets it recover within about 2 T, so edges split to below 2 T keep the thin spot local. For
+/// surface/Refine.h's splitEdgesAtMidpoints, then growLayers again on the same distance field.
+std::vector<std::pair<std::int32_t, std::int32_t>> edgesWhereLayersThin(const Surface& surface, const LayerStack& stack,
+                                                                        double totalThickness, double lengthFactor = 2,
+                                                                        double drop = 0.25);
 
 /// Normals and RK4 marching alone (no limiting against invalid cells, no stitching): what the
 /// throughput benchmark times. positions[k * wallNodes.size() + w] = layer k+1 of wall node w at

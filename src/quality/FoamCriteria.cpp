@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <cmath>
 #include <sstream>
 
 namespace eiko {
@@ -21,10 +22,15 @@ struct Acc {
     std::int64_t aspectCell = -1, skewCell = -1;
     int skewFace = 0;
     bool skewBoundary = false;
+    std::size_t pyramids = 0;
+    double pyramid = 0; // the worst inverted one: volume / area^1.5 (negative)
+    std::int64_t pyramidCell = -1;
+    int pyramidFace = -1;
 
     void join(const Acc& o)
     {
-        aspectCells += o.aspectCells, skewFaces += o.skewFaces;
+        aspectCells += o.aspectCells, skewFaces += o.skewFaces, pyramids += o.pyramids;
+        if (o.pyramid < pyramid) pyramid = o.pyramid, pyramidCell = o.pyramidCell, pyramidFace = o.pyramidFace;
         if (o.aspect > aspect) aspect = o.aspect, aspectCell = o.aspectCell;
         if (o.skew > skew) skew = o.skew, skewCell = o.skewCell, skewFace = o.skewFace, skewBoundary = o.skewBoundary;
     }
@@ -54,9 +60,21 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
                 const int nf = cellFaces(t, fs);
                 for (int f = 0; f < nf; ++f) {
                     const std::int32_t u = nb[mesh.cellOffset[c] + f];
-                    if (u >= 0 && static_cast<std::size_t>(u) < c) continue; // each interior face once
                     const int m = fs[f][3] >= 0 ? 4 : 3;
                     auto fp = [&](int i) { return pt(fs[f][i]); };
+                    {
+                        // checkFacePyramids, from this cell's side of the face (owner or neighbour alike:
+                        // the face's normal out of this cell): (1/3) S_f . (c_f - c_cell) >= -SMALL.
+                        Vec3 fcen, farea;
+                        foamFaceCentre(m, fp, fcen, farea);
+                        const double v = farea.dot(fcen - own) / 3.0;
+                        if (v < -1e-15) {
+                            ++acc.pyramids;
+                            const double rel = v / std::pow(std::max(farea.norm(), 1e-300), 1.5);
+                            if (rel < acc.pyramid) acc.pyramid = rel, acc.pyramidCell = static_cast<std::int64_t>(c), acc.pyramidFace = f;
+                        }
+                    }
+                    if (u >= 0 && static_cast<std::size_t>(u) < c) continue; // each interior face's skewness once
                     const double s = u >= 0 ? foamFaceSkewness(m, fp, own, centre(static_cast<std::size_t>(u)))
                                             : foamBoundaryFaceSkewness(m, fp, own);
                     acc.skewFaces += s > FoamCriteria::kMaxSkewness;
@@ -71,7 +89,15 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
             return x;
         });
     FoamCriteria r;
-    r.highAspectCells = a.aspectCells, r.skewFaces = a.skewFaces;
+    r.highAspectCells = a.aspectCells, r.skewFaces = a.skewFaces, r.wrongPyramids = a.pyramids;
+    if (a.pyramidCell >= 0) {
+        r.wrongPyramidCell = a.pyramidCell, r.wrongPyramidFace = a.pyramidFace;
+        std::array<std::int8_t, 4> fs[6];
+        cellFaces(mesh.cellType[a.pyramidCell], fs);
+        const auto pt = pointsOf(static_cast<std::size_t>(a.pyramidCell));
+        Vec3 area;
+        foamFaceCentre(fs[a.pyramidFace][3] >= 0 ? 4 : 3, [&](int i) { return pt(fs[a.pyramidFace][i]); }, r.wrongPyramidAt, area);
+    }
     r.maxAspect = a.aspect, r.maxSkewness = a.skew;
     if (a.aspectCell >= 0) r.maxAspectAt = centre(static_cast<std::size_t>(a.aspectCell));
     if (a.skewCell >= 0) {
@@ -95,7 +121,9 @@ nlohmann::json FoamCriteria::toJson() const
             {"max_aspect_at", {maxAspectAt.x(), maxAspectAt.y(), maxAspectAt.z()}},
             {"faces_past_skewness_4", skewFaces},
             {"max_skewness", maxSkewness},
-            {"max_skewness_at", {maxSkewnessAt.x(), maxSkewnessAt.y(), maxSkewnessAt.z()}}};
+            {"max_skewness_at", {maxSkewnessAt.x(), maxSkewnessAt.y(), maxSkewnessAt.z()}},
+            {"inverted_face_pyramids", wrongPyramids},
+            {"inverted_face_pyramid_at", {wrongPyramidAt.x(), wrongPyramidAt.y(), wrongPyramidAt.z()}}};
 }
 
 std::string FoamCriteria::text() const
@@ -105,6 +133,9 @@ std::string FoamCriteria::text() const
       << maxAspect << " at " << formatPoint(maxAspectAt) << "\n";
     s << (skewFaces ? "  FAIL " : "  ok   ") << "checkmesh-skewness-past-4: " << skewFaces << "  max " << maxSkewness
       << " at " << formatPoint(maxSkewnessAt) << "\n";
+    s << (wrongPyramids ? "  FAIL " : "  ok   ") << "checkmesh-face-pyramids: " << wrongPyramids;
+    if (wrongPyramids) s << "  first at " << formatPoint(wrongPyramidAt);
+    s << "\n";
     return s.str();
 }
 

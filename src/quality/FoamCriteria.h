@@ -1,6 +1,8 @@
-// eikomesh — the two quality bounds OpenFOAM's checkMesh fails a valid mesh on: cell aspect ratio
-// past 1000 and face skewness past 4 (primitiveMeshTools::cellClosedness, faceSkewness and
-// boundaryFaceSkewness, with OpenFOAM's own face and cell centres: quality/CellGeometry.h).
+// eikomesh — the quality bounds OpenFOAM's checkMesh fails a mesh with positive corner Jacobians on: cell
+// aspect ratio past 1000, face skewness past 4 (primitiveMeshTools::cellClosedness, faceSkewness and
+// boundaryFaceSkewness) and inverted face pyramids (primitiveMesh::checkFacePyramids: the pyramid from a
+// cell's centre to one of its faces has a negative volume — a sliver prism whose centre falls outside it),
+// with OpenFOAM's own face and cell centres: quality/CellGeometry.h.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #pragma once
 
@@ -10,6 +12,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace eiko {
@@ -26,12 +29,20 @@ struct FoamCriteria {
     int maxSkewnessFaceSize = 0;
     bool maxSkewnessOnBoundary = false;
 
-    bool ok() const { return highAspectCells == 0 && skewFaces == 0; }
+    /// Cell faces whose pyramid from the cell's centre is inverted (volume below -1e-15, checkMesh's bound),
+    /// each interior face counted once per cell it fails for; the worst (by volume over area^1.5): its
+    /// cell, that cell's face (cellFaces order) and the face centre.
+    std::size_t wrongPyramids = 0;
+    std::int64_t wrongPyramidCell = -1;
+    int wrongPyramidFace = -1;
+    Vec3 wrongPyramidAt = Vec3::Zero();
+
+    bool ok() const { return highAspectCells == 0 && skewFaces == 0 && wrongPyramids == 0; }
     nlohmann::json toJson() const;
     std::string text() const;
 };
 
-/// checkMesh's aspect ratio of every cell and skewness of every face of `mesh` (the cell across each
+/// checkMesh's aspect ratio of every cell, skewness of every face and face pyramids of `mesh` (the cell across each
 /// face from mesh/FaceNeighbours.h: about 40 B per cell while it runs; TBB parallel over cells).
 /// Faces on no other cell are taken as checkMesh takes boundary faces.
 FoamCriteria foamCriteria(const HybridMesh& mesh);

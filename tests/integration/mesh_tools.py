@@ -242,6 +242,27 @@ def foam_layers(args):
     print("double torus, folded fan: " + ("remeshed, then defeatured" if repaired else "NOT repaired after the remesh"))
     ok &= repaired and check_mesh(case, "double torus with a folded fan (remeshed, then defeatured)")
     ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
+    # Raw CSG (tests/data/csg_step_box.obj, Manifold): wall triangles ~1 across under layers 0.033 thick, held
+    # down where a step 1e-3 high and thin gaps are. Their edges are split where the layers thin out and the
+    # layers grown again (tools/cmd_mesh.cpp, refineWhereLayersThin): more of the thickness, the same surface.
+    csg = os.path.join(TEST_DATA, "csg_step_box.obj")
+    case = os.path.join(args.work, "layers_csg_step_box")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])
+    said = [l for l in p.stdout.splitlines() if "refined where" in l]
+    m = re.search(r"thickness reached ([0-9.]+)% -> ([0-9.]+)%", said[0]) if said else None
+    print("CSG step box: " + (said[0][said[0].index("edges split") - 5:] if said else "NOT refined"))
+    ok &= bool(m) and float(m.group(2)) > float(m.group(1)) + 5
+    ok &= check_mesh(case, "raw CSG, the surface refined where the layers thin")
+    ok &= run([args.eikomesh, "check", case, "--surface", csg, "-q"], ok=(0, 3)).returncode == 0  # the input's geometry
+    # A step's strip the remeshing leaves as slivers (tests/data/csg_strip_box.obj): a prism on one had its
+    # OpenFOAM centre outside a side face, "Error in face pyramids" in checkMesh with every corner Jacobian
+    # positive. The mesh stage computes checkMesh's face pyramids and collapses the strip.
+    csg = os.path.join(TEST_DATA, "csg_strip_box.obj")
+    case = os.path.join(args.work, "layers_csg_strip_box")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json", "--layers", "1", "--growth", "1.32", "--first-height",
+             "0.0065", "--max-size", "0.2"])
+    print("CSG strip box: " + ("; ".join(l[:120] for l in p.stdout.splitlines() if "pyramids" in l) or "no pyramid repair"))
+    ok &= check_mesh(case, "raw CSG with a step's strip, 1 layer")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.

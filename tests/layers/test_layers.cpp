@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 using namespace eiko;
 using namespace eiko::test;
@@ -533,4 +534,28 @@ TEST(LayerDistances, DefaultFirstHeightInsideFollowsTheHydraulicDiameter)
     // A compact domain (the unit cube: 4V/A = 2/3) keeps the diagonal's, the smaller there.
     const Surface cube = eiko::cubeSurface(8, 1.0, false);
     EXPECT_NEAR(defaultFirstHeight(cube, {}, Side::In), 5e-4 * std::sqrt(3.0), 1e-9);
+}
+
+TEST(Layers, EdgesWhereTheLayersThinAreTheLongOnesAcrossAThicknessDrop)
+{
+    // Two triangles (0, 1, 2), (0, 2, 3) of a unit square: T = 0.1, so edges over 4 T = 0.4 are long.
+    Surface s;
+    s.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.05, 0.05, 0}};
+    s.faces = {{0, 1, 2, -1}, {0, 2, 3, -1}, {0, 4, 1, -1}};
+    LayerStack st;
+    st.nodeThicknessRatio = {0.1, 1.0, 1.0, 0.7, 1.0}; // point 0 held down to 10 %, 3 to 70 %
+    auto edges = edgesWhereLayersThin(s, st, 0.1, 4.0, 0.5);
+    std::set<std::pair<int, int>> got;
+    for (auto [a, b] : edges) got.insert({std::min(a, b), std::max(a, b)});
+    // (0,1) and (0,2) drop 0.9 over 1 and 1.41; (0,3) drops 0.6 over 1; (1,2), (2,3) do not drop;
+    // (4,1) is 0.95 long without a drop, (0,4) drops 0.9 over 0.07 only.
+    EXPECT_EQ(got, (std::set<std::pair<int, int>>{{0, 1}, {0, 2}, {0, 3}}));
+    // A node without layers (-1: a no-layer patch) is never an end; a node list of another surface is ignored.
+    st.nodeThicknessRatio[0] = -1;
+    EXPECT_TRUE(edgesWhereLayersThin(s, st, 0.1, 4.0, 0.5).empty());
+    st.nodeThicknessRatio.pop_back();
+    EXPECT_TRUE(edgesWhereLayersThin(s, st, 0.1, 4.0, 0.5).empty());
+    // Layers as thick as the square: no edge is long.
+    st.nodeThicknessRatio = {0.1, 1.0, 1.0, 0.7, 1.0};
+    EXPECT_TRUE(edgesWhereLayersThin(s, st, 1.0, 4.0, 0.5).empty());
 }

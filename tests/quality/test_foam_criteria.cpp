@@ -87,3 +87,36 @@ TEST(FoamCriteria, ReportsTheWorstFaceItselfOnABoundary)
     EXPECT_NEAR(again, c.maxSkewness, 1e-12 * c.maxSkewness);
     EXPECT_GE(c.maxSkewness, base - 1e-12);
 }
+
+TEST(FoamCriteria, APrismOnAStripWhoseCentreFallsOutsideAFaceIsAnInvertedPyramid)
+{
+    // The prism OpenFOAM's checkMesh failed ("Error in face pyramids: 1 faces are incorrectly oriented") in
+    // the Manifold sweep (seed 2004): its base a strip 0.23 long, a step's edge 1e-3 wide beside it; every
+    // corner Jacobian positive, the OpenFOAM cell centre outside one side quad.
+    HybridMesh m;
+    m.points = {{-0.4051613509654999, -0.3783102035522461, -0.03254913166165352},
+                {-0.40684130787849426, -0.3765828609466553, -0.016890017315745354},
+                {-0.4296025248564946, -0.35317343106057847, 0.19189322867883535},
+                {-0.39915933621581645, -0.3798193856328351, -0.0305621267818881},
+                {-0.40052681583283556, -0.3781234159864101, -0.016952309970201286},
+                {-0.42490403209592476, -0.3486818732506208, 0.19190184370528215}};
+    std::int32_t w[6] = {0, 1, 2, 3, 4, 5};
+    auto pt = [&](int i) { return m.points[w[i]]; };
+    double det[8], scaled[8];
+    if (cornerJacobians(CellType::Wedge, pt, det, scaled) && det[0] < 0) std::swap(w[1], w[2]), std::swap(w[4], w[5]);
+    const int n = cornerJacobians(CellType::Wedge, pt, det, scaled);
+    for (int k = 0; k < n; ++k) ASSERT_GT(det[k], 0) << "corner " << k;
+    m.addCell(CellType::Wedge, w, 1);
+    const FoamCriteria c = foamCriteria(m);
+    EXPECT_EQ(c.wrongPyramids, 1u) << c.text();
+    EXPECT_FALSE(c.ok());
+    EXPECT_EQ(c.wrongPyramidCell, 0);
+    EXPECT_EQ(c.toJson()["inverted_face_pyramids"], 1);
+
+    // The same prism over a base of normal shape: none.
+    HybridMesh good;
+    good.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0}, {0, 0, 0.01}, {1, 0, 0.01}, {0.5, 0.8, 0.01}};
+    const std::int32_t g[6] = {0, 1, 2, 3, 4, 5};
+    good.addCell(CellType::Wedge, g, 1);
+    EXPECT_EQ(foamCriteria(good).wrongPyramids, 0u);
+}
