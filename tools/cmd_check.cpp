@@ -22,7 +22,7 @@ void registerCheck(CLI::App& app)
     auto a = std::make_shared<Args>();
     CLI::App* cmd = addCommand(app, "check",
                                "validate a volume mesh (.vtu .msh .su2 .cgns): conformity, positive Jacobians, closed "
-                               "boundary, volume balance, checkMesh's aspect ratio 1000 and skewness 4; exit 3 if any "
+                               "boundary, volume balance, checkMesh's aspect ratio 1000, skewness 4 and face pyramids; exit 3 if any "
                                "check fails",
                                [a]() -> int {
                                    logInfo("reading " + a->mesh);

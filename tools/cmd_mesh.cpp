@@ -758,7 +758,8 @@ void registerMesh(CLI::App& app)
                     "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces) "
                     "keeping creases, corners and patches: for sliver triangles no cell can fix. 'needed' "
                     "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
-                    "checkMesh would fail (then with --defeature at their width too); 'off' never")
+                    "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
+                    "the layers are thick where the layers thin out across them; 'off' never")
         ->capture_default_str()
         ->check([](const std::string& v) -> std::string {
             if (v == "auto" || v == "needed" || v == "off") return {};
