@@ -3,12 +3,16 @@
 // n-gon cylinders (8 to 96 sides), thin slabs and slots, near-coplanar steps (a box face 1e-4..1e-2 off
 // another), the whole solid turned at random. Biggest connected piece only, written as OBJ (shared points).
 //
-// usage: node benchmarks/manifold_shapes.mjs SEED OUT.obj MODULES_DIR   (MODULES_DIR/node_modules/manifold-3d)
+// With `neighbour` also a second body a thin gap (1e-3..3e-2) past the first's x = 1 end, both kept: two
+// shells (its own random stream: the first body is the same as without).
+//
+// usage: node benchmarks/manifold_shapes.mjs SEED OUT.obj MODULES_DIR [neighbour]   (MODULES_DIR/node_modules/manifold-3d)
 import fs from 'fs';
 import path from 'path';
 import { pathToFileURL } from 'url';
 
-const [seed, out, modules] = [parseInt(process.argv[2]), process.argv[3], process.argv[4] || '.'];
+const [seed, out, modules, neighbour] = [parseInt(process.argv[2]), process.argv[3], process.argv[4] || '.',
+                                         process.argv[5] === 'neighbour'];
 const Module = (await import(pathToFileURL(path.join(modules, 'node_modules', 'manifold-3d', 'manifold.js')))).default;
 let state = (seed * 2654435761) % 4294967296 || 1; // xorshift32: the same solid for a seed on any machine
 const rnd = () => { state ^= state << 13; state >>>= 0; state ^= state >>> 17; state ^= state << 5; state >>>= 0; return state / 4294967296; };
@@ -42,10 +46,16 @@ for (let i = 0, n = 2 + Math.floor(rnd() * 3); i < n; ++i) {
   cur = next;
   ops.push(op + ' ' + kind);
 }
-cur = cur.rotate([U(0, 360), U(0, 360), U(0, 360)]);
+const turn = [U(0, 360), U(0, 360), U(0, 360)];
 let big = null;
 for (const c of cur.decompose()) if (!big || c.volume() > big.volume()) big = c;
-const mesh = big.getMesh();
+if (neighbour) {
+  state = (seed * 2246822519 + 1) % 4294967296 || 1;
+  const gap = Math.pow(10, U(-3, -1.5)), w = U(0.2, 0.8);
+  big = big.add(Manifold.cube([w, U(0.3, 1), U(0.3, 0.9)], true).translate([1 + gap + w / 2, U(-0.3, 0.3), U(-0.2, 0.2)]));
+  ops.push(`neighbour ${gap.toPrecision(2)} away`);
+}
+const mesh = big.rotate(turn).getMesh();
 const lines = [`# manifold-3d seed ${seed}: ${segs}-gon, ${ops.join(', ')}`];
 for (let i = 0; i < mesh.numVert; ++i) lines.push('v ' + mesh.position(i).join(' '));
 for (let t = 0; t < mesh.numTri; ++t) lines.push('f ' + Array.from(mesh.verts(t), v => v + 1).join(' '));
