@@ -15,6 +15,7 @@
 #include "quality/Quality.h"
 #include "quality/Report.h"
 #include "surface/Refine.h"
+#include "surface/Remesh.h"
 #include "surface/SurfaceCheck.h"
 
 #include <algorithm>
@@ -143,7 +144,7 @@ void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceFi
     if (!split) return;
     logInfo("layers: the surface refined where its triangles are larger than the layers are thick and the layers "
             "thin out across them (--remesh off keeps it as it is): " + std::to_string(split) + " edges split in " +
-            std::to_string(rounds) + " rounds, " + std::to_string(faces) + " -> " + std::to_string(surface.numFaces()) +
+            std::to_string(rounds) + (rounds == 1 ? " round, " : " rounds, ") + std::to_string(faces) + " -> " + std::to_string(surface.numFaces()) +
             " faces; full thickness on " + fmt(100 * fullBefore, 4) + "% -> " + fmt(100 * stack.wallFacesFullThickness, 4) +
             "% of wall faces, thickness reached " + fmt(100 * before, 4) + "% -> " + fmt(100 * stack.thicknessReached, 4) + "%");
     if (!a.writeSurfaceTo.empty()) {
@@ -294,6 +295,23 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         stack = growLayers(surface, field, lo);
         if (a.remesh != "off") refineWhereLayersThin(surface, stack, field, lo, T, a);
         timings.emplace_back("layers", sw.seconds());
+        // Under 3/4 of the thickness on a surface of long thin triangles (raw CSG and CAD exports, aspect 450 but
+        // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
+        // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 83 %). Remeshed
+        // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
+        if (repair && !srep.remeshed && stack.thicknessReached < 0.75) {
+            const double worst = worstTriangleAspect(surface);
+            const double length = std::min(autoRemeshLength(surface), 4 * T);
+            const double faces = srep.area / (0.433 * length * length);
+            if (worst > 20 && faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
+                repair->remeshed = false;
+                repair->remeshLength = length;
+                repair->where = "the layers reached " + fmt(100 * stack.thicknessReached, 3) +
+                                "% of their thickness on a surface of triangles up to " + fmt(worst, 3) +
+                                " : 1 (prisms on long thin triangles are invalid at any height)";
+                return kRepairAndRetry;
+            }
+        }
         logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells; all layers on " +
                 fmt(100 * stack.wallFacesAllLayers, 4) + "% of wall faces, full thickness on " +
                 fmt(100 * stack.wallFacesFullThickness, 4) + "%, thickness reached " +
@@ -381,7 +399,8 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
             if (faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
                 repair->remeshed = srep.remeshed;
                 repair->remeshLength = length;
-                repair->where = where;
+                repair->where = where + ": a cell where the layers end, as thin as the layers over wall triangles too long "
+                                        "for them";
                 return kRepairAndRetry;
             }
         }
@@ -667,28 +686,32 @@ int runMesh(const MeshArgs& a)
         }
     };
     MeshArgs b = meshable;
+    b.remesh = "auto";
     if (hint.remeshLength > 0) {
         std::ostringstream len;
         len << std::setprecision(17) << hint.remeshLength;
-        logWarning(hint.where + ": a cell where the layers end, as thin as the layers over wall triangles too long "
-                   "for them; meshing again from the surface remeshed at edge length " + fmt(hint.remeshLength, 3) +
+        logWarning(hint.where + "; meshing again from the surface remeshed at edge length " + fmt(hint.remeshLength, 3) +
                    " (--remesh " + fmt(hint.remeshLength, 3) + "; --remesh off keeps the surface as it is)");
         b.remesh = len.str();
-        return attempt(b, nullptr);
-    }
-    if (!hint.remeshed) {
+        RepairHint second;
+        rc = attempt(b, &second);
+        if (rc != kRepairAndRetry) return rc;
+        hint = second;
+        if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
+            logWarning(hint.where + ": written as it is (--remesh LENGTH and --defeature LENGTH change the surface there)");
+            return attempt(b, nullptr);
+        }
+    } else if (!hint.remeshed) {
         logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
                    "the surface as it is)");
-        b.remesh = "auto";
         RepairHint second;
         rc = attempt(b, &second);
         if (rc != kRepairAndRetry) return rc;
         hint = second;
     }
     logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
-               " collapsed (--remesh auto --defeature " + fmt(hint.defeatureLength, 3) +
-               "; --remesh off keeps the surface as it is)");
-    b.remesh = "auto";
+               " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +
+               " --defeature " + fmt(hint.defeatureLength, 3) + "; --remesh off keeps the surface as it is)");
     b.defeature = hint.defeatureLength;
     return attempt(b, nullptr);
 }

@@ -242,18 +242,33 @@ def foam_layers(args):
     print("double torus, folded fan: " + ("remeshed, then defeatured" if repaired else "NOT repaired after the remesh"))
     ok &= repaired and check_mesh(case, "double torus with a folded fan (remeshed, then defeatured)")
     ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
-    # Raw CSG (tests/data/csg_step_box.obj, Manifold): wall triangles ~1 across under layers 0.033 thick, held
-    # down where a step 1e-3 high and thin gaps are. Their edges are split where the layers thin out and the
-    # layers grown again (tools/cmd_mesh.cpp, refineWhereLayersThin): more of the thickness, the same surface.
-    csg = os.path.join(TEST_DATA, "csg_step_box.obj")
-    case = os.path.join(args.work, "layers_csg_step_box")
+    # Raw CSG (Manifold, tests/data): wall triangles ~1 across under layers 0.033 thick, held down at thin spots.
+    # csg_refine_box.obj: their edges are split where the layers thin out and the layers grown again
+    # (tools/cmd_mesh.cpp, refineWhereLayersThin): more of the thickness on exactly the input's geometry.
+    csg = os.path.join(TEST_DATA, "csg_refine_box.obj")
+    case = os.path.join(args.work, "layers_csg_refine_box")
     p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])
     said = [l for l in p.stdout.splitlines() if "refined where" in l]
     m = re.search(r"thickness reached ([0-9.]+)% -> ([0-9.]+)%", said[0]) if said else None
-    print("CSG step box: " + (said[0][said[0].index("edges split") - 5:] if said else "NOT refined"))
+    print("CSG refine box: " + (re.search(r"\d+ edges split.*", said[0]).group(0) if said else "NOT refined"))
     ok &= bool(m) and float(m.group(2)) > float(m.group(1)) + 5
+    ok &= not any("remeshed" in l for l in p.stdout.splitlines())
     ok &= check_mesh(case, "raw CSG, the surface refined where the layers thin")
     ok &= run([args.eikomesh, "check", case, "--surface", csg, "-q"], ok=(0, 3)).returncode == 0  # the input's geometry
+    # csg_step_box.obj: its triangles up to 551 : 1, the prisms on them invalid at any height, refined it reaches
+    # 66 % of the thickness: meshed again from the surface remeshed at the layers' scale (4 T), over 85 %. Its
+    # creases are all kept (an 8-gon), so the boundary is still the input's.
+    csg = os.path.join(TEST_DATA, "csg_step_box.obj")
+    case = os.path.join(args.work, "layers_csg_step_box")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])
+    out = p.stdout
+    j = json.loads(out[out.rindex("\n{") + 1:] if "\n{" in out else out[out.index("{"):])
+    reached = j["layers"]["thickness_reached"]
+    said = [l for l in out.splitlines() if "meshing again from the surface remeshed at edge length" in l]
+    print("CSG step box: %s; thickness reached %.1f %%" % ("remeshed at the layers' scale" if said else "NOT remeshed", 100 * reached))
+    ok &= bool(said) and reached > 0.85
+    ok &= check_mesh(case, "raw CSG of sliver walls, remeshed at the layers' scale")
+    ok &= run([args.eikomesh, "check", case, "--surface", csg, "-q"], ok=(0, 3)).returncode == 0
     # A step's strip the remeshing leaves as slivers (tests/data/csg_strip_box.obj): a prism on one had its
     # OpenFOAM centre outside a side face, "Error in face pyramids" in checkMesh with every corner Jacobian
     # positive. The mesh stage computes checkMesh's face pyramids and collapses the strip.
