@@ -297,11 +297,14 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         timings.emplace_back("layers", sw.seconds());
         // Under 3/4 of the thickness on a surface of long thin triangles (raw CSG and CAD exports, aspect 450 but
         // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
-        // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 83 %). Remeshed
+        // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 91 %). Remeshed
         // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
         if (repair && !srep.remeshed && stack.thicknessReached < 0.75) {
             const double worst = worstTriangleAspect(surface);
-            const double length = std::min(autoRemeshLength(surface), 4 * T);
+            // At four times the thickness (the thin spots' recovery, LayerOptions::maxThicknessSlope), but at most
+            // 16 times the faces: two layers 0.005 thick on a 146-triangle solid 2 across gave 173k cells at 4 T.
+            const double automatic = autoRemeshLength(surface);
+            const double length = std::min(automatic, std::max(4 * T, 0.25 * automatic));
             const double faces = srep.area / (0.433 * length * length);
             if (worst > 20 && faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
                 repair->remeshed = false;
