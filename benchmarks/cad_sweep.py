@@ -6,11 +6,12 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
-                               [--random-options] [--graded] [--quads] [--manifold MODULES_DIR [--neighbours]]
+                               [--random-options] [--graded] [--quads] [--manifold MODULES_DIR [--neighbours|--lattices]]
 
 --manifold takes the solids from the Manifold CSG library instead (benchmarks/manifold_shapes.mjs; raw
 boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar steps), with Node.js and
-`npm install --prefix MODULES_DIR manifold-3d`; --neighbours adds to each a second body a thin gap away.
+`npm install --prefix MODULES_DIR manifold-3d`; --neighbours adds to each a second body a thin gap away;
+--lattices makes gyroid, Schwarz P/D sheets and metaballs by marching tetrahedra instead.
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -144,6 +145,7 @@ def main():
     ap.add_argument("--quads", action="store_true", help="gmsh's recombined (quad-dominant) surface, as OBJ")
     ap.add_argument("--manifold", default="", help="Manifold CSG solids; the directory holding node_modules/manifold-3d")
     ap.add_argument("--neighbours", action="store_true", help="with --manifold: a second body a thin gap away")
+    ap.add_argument("--lattices", action="store_true", help="with --manifold: triply periodic sheets and metaballs")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -160,7 +162,8 @@ def main():
         stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads or a.manifold else "stl"))
         if a.manifold:
             p = subprocess.run(["node", os.path.join(here, "manifold_shapes.mjs"), str(seed), stl, a.manifold] +
-                               (["neighbour"] if a.neighbours else []), capture_output=True, text=True)
+                               (["neighbour"] if a.neighbours else ["lattice"] if a.lattices else []),
+                               capture_output=True, text=True)
             if p.returncode:
                 print("| s%02d | | | manifold failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
                 continue
