@@ -153,6 +153,52 @@ void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceFi
     }
 }
 
+/// A first layer thinner than 1/1000 of its wall triangles (an explicit --first-height: 0.0003 on triangles 0.64
+/// long) makes prisms past checkMesh's aspect ratio 1000 (about half the edge over the height). The wall edges
+/// longer than `maxLength` are split at their midpoints (surface/Refine.h: the input's geometry exactly) until
+/// none is, if the surface stays of a size to mesh (at most 20 times its faces, 2 million).
+std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const std::vector<std::string>& noLayers)
+{
+    std::vector<char> wallPatch(std::max<std::size_t>(surface.numPatches(), 1), 1);
+    for (const auto& n : noLayers)
+        if (const int p = surface.patchIndex(n); p >= 0) wallPatch[static_cast<std::size_t>(p)] = 0;
+    const std::size_t before = surface.numFaces();
+    const double cap = std::min(std::max(20.0 * double(before), 1e5), 2e6);
+    std::size_t split = 0;
+    for (int round = 0; round < 30; ++round) {
+        std::vector<std::pair<std::int32_t, std::int32_t>> edges;
+        double longest = 0;
+        for (std::size_t f = 0; f < surface.numFaces(); ++f) {
+            const auto& F = surface.faces[f];
+            const std::size_t p = f < surface.facePatch.size() ? static_cast<std::size_t>(surface.facePatch[f]) : 0;
+            if (Surface::isQuad(F) || (p < wallPatch.size() && !wallPatch[p])) continue;
+            for (int k = 0; k < 3; ++k) {
+                const double l = (surface.points[F[k]] - surface.points[F[(k + 1) % 3]]).norm();
+                longest = std::max(longest, l);
+                if (l > maxLength) edges.emplace_back(F[k], F[(k + 1) % 3]);
+            }
+        }
+        if (edges.empty()) break;
+        if (round == 0) {
+            // Splitting to maxLength multiplies a face of edge `longest` by about (longest / maxLength)^2.
+            const double r = longest / maxLength, faces = double(before) + double(edges.size()) * r * r;
+            if (faces > cap) {
+                logWarning("the first layer " + fmt(maxLength / 1000, 3) + " thick is under 1/1000 of wall triangles " +
+                           fmt(longest, 3) + " long: their prisms can fail checkMesh's aspect ratio 1000; splitting them "
+                           "would make ~" + fmt(faces, 3) + " faces (a larger --first-height keeps them within it)");
+                return 0;
+            }
+        }
+        split += splitEdgesAtMidpoints(surface, edges);
+        if (double(surface.numFaces()) > cap) break;
+    }
+    if (split)
+        logInfo("surface: " + std::to_string(split) + " wall edges longer than 1000 first layers (" + fmt(maxLength, 3) +
+                ") split at their midpoints, " + std::to_string(before) + " -> " + std::to_string(surface.numFaces()) +
+                " faces: the prisms on them stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
+    return split;
+}
+
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
@@ -258,6 +304,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         throw CLI::ValidationError("layers", m);
     }
     const double T = d.empty() ? 0.0 : d.back();
+    if (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers) &&
+        !a.writeSurfaceTo.empty())
+        writeSurface(surface, a.writeSurfaceTo);
 
     // 4. Distance field, only as far out as the layers need.
     LayerStack stack;
@@ -299,7 +348,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
         // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 91 %). Remeshed
         // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
-        if (repair && !srep.remeshed && stack.thicknessReached < 0.75) {
+        if (repair && a.remesh == "needed" && !srep.remeshed && stack.thicknessReached < 0.75) {
             const double worst = worstTriangleAspect(surface);
             // At four times the thickness (the thin spots' recovery, LayerOptions::maxThicknessSlope), but at most
             // 16 times the faces: two layers 0.005 thick on a 146-triangle solid 2 across gave 173k cells at 4 T.
@@ -632,8 +681,10 @@ int runMesh(const MeshArgs& a)
     RepairHint hint;
     int rc = 0;
     MeshArgs meshable = a; // the last surface a mesh was made from: what a failed repair falls back to
+    bool remeshedFirst = false; // the first attempt remeshed the input (its slivers): as it is, never meshed
     try {
         rc = runMeshOnce(a, &hint, total, false);
+        remeshedFirst = hint.remeshed;
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
@@ -716,6 +767,28 @@ int runMesh(const MeshArgs& a)
                " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +
                " --defeature " + fmt(hint.defeatureLength, 3) + "; --remesh off keeps the surface as it is)");
     b.defeature = hint.defeatureLength;
+    if (!remeshedFirst) return attempt(b, nullptr);
+    // Remeshed for its slivers and repaired, the mesh still has cells checkMesh rejects (a core tet of
+    // aspect ratio 1.1e5 in a gap 0.0044 wide between two bodies, Manifold sweep seed 4024): the surface as
+    // it is, never meshed so far, is the last try; the repaired mesh is written if that fails too.
+    RepairHint third;
+    rc = attempt(b, &third);
+    if (rc != kRepairAndRetry) return rc;
+    logWarning(third.where + ": meshing the surface as it is (--remesh off), whose slivers were the reason to remesh it");
+    MeshArgs given = a;
+    given.remesh = "off";
+    RepairHint fourth;
+    try {
+        rc = runMeshOnce(given, &fourth, total, true);
+    } catch (const ResourceError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        logWarning(std::string("the surface as it is could not be meshed (") + e.what() + ")");
+        rc = kRepairAndRetry;
+    }
+    if (rc != kRepairAndRetry) return rc;
+    logWarning(fourth.where.empty() ? std::string("writing the mesh of the repaired surface")
+                                    : fourth.where + " as it is too: writing the mesh of the repaired surface");
     return attempt(b, nullptr);
 }
 

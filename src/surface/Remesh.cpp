@@ -303,6 +303,10 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
             rep.worstAspectAfter = worstTriangleAspect(trial);
         }
         if (!flatBefore && rep.worstAspectAfter > kFlatAspect) continue;
+        // At a long length CGAL drops the points of creases under the feature angle (a 12-gon's 30-degree turns:
+        // a CSG solid 2.6 across moved by 0.10): finer while the two surfaces are further apart than 0.5 % of
+        // the diagonal, when the length is the automatic one.
+        if (!(options.targetLength > 0) && attempt < 2 && rep.maxDistance > 0.005 * s.diagonal()) continue;
         if (!cleanBefore || findSelfIntersections(trial).pairs.empty()) {
             s = std::move(trial);
             return rep;
