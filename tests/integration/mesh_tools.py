@@ -172,13 +172,13 @@ def foam_layers(args):
     case = os.path.join(args.work, "layers_sphere")
     j = mesh_json(args, sphere, case, "--layers", "4")
     ok &= j["cells"]["prism"] > 0 and check_mesh(case, "sphere, 4 layers")
-    # A first layer of 1e-4 on its edges of ~0.15 (an explicit --first-height under 1/1000 of the triangles):
-    # prisms past checkMesh's aspect ratio 1000, unless the wall edges are split to 1000 first layers first.
+    # A first layer of 5e-5 on its edges of ~0.15 (an explicit --first-height under 1/1000 of the triangles):
+    # 192 prisms past checkMesh's aspect ratio 1000 (worst 1645) unless the wall edges are split first.
     case = os.path.join(args.work, "layers_sphere_thin_first")
-    p = run([args.eikomesh, "mesh", sphere, "-o", case, "--layers", "2", "--first-height", "1e-4", "--json"])
+    p = run([args.eikomesh, "mesh", sphere, "-o", case, "--layers", "2", "--first-height", "5e-5", "--json"])
     said = [l for l in p.stdout.splitlines() if "wall edges longer than 1000 first layers" in l]
-    print("sphere, first height 1e-4: " + (re.search(r"\d+ -> \d+ faces", said[0]).group(0) if said else "NOT split"))
-    ok &= bool(said) and check_mesh(case, "sphere, first height 1e-4 on edges ~0.15")
+    print("sphere, first height 5e-5: " + (re.search(r"\d+ -> \d+ faces", said[0]).group(0) if said else "NOT split"))
+    ok &= bool(said) and check_mesh(case, "sphere, first height 5e-5 on edges ~0.15")
     ok &= run([args.eikomesh, "check", case, "--surface", sphere, "-q"], ok=(0, 3)).returncode == 0
     for name in SHARP[:3]:
         case = os.path.join(args.work, "layers_" + name.split(".")[0])
