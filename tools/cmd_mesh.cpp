@@ -113,40 +113,19 @@ Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
 }
 
 /// Wall triangles larger than the layers are thick, one of whose corners a thin gap or a layer end holds
-/// down, tilt their whole layer top (raw CSG and CAD exports: a box face in two triangles). Their edges are
-/// split at the midpoints (the geometry stays exactly the input's) and the layers grown again on the same
-/// distance field, while each round raises the thickness reached by a point, at most three rounds (edges /
-/// 8). Only where it pays: below 90 % of the thickness reached, on edges over 4 T (from a thin end the
-/// thickness recovers within ~2 T, LayerOptions::maxThicknessSlope) whose ends differ by half of T.
+/// down, tilt their whole layer top (raw CSG and CAD exports: a box face in two triangles): refined there
+/// (layers/Layers.h, refineWhereLayersThin), said, and the surface written again.
 void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceField& field, const LayerOptions& lo,
-                           double T, const MeshArgs& a)
+                           const MeshArgs& a)
 {
-    const double before = stack.thicknessReached, fullBefore = stack.wallFacesFullThickness;
-    if (!(before < 0.9)) return;
-    const std::size_t faces = surface.numFaces();
-    std::size_t split = 0;
-    int rounds = 0;
-    for (; rounds < 3; ++rounds) {
-        const auto edges = edgesWhereLayersThin(surface, stack, T, 4.0, 0.5);
-        if (edges.empty()) break;
-        Surface finer = surface;
-        const std::size_t n = splitEdgesAtMidpoints(finer, edges);
-        if (n == 0) break;
-        LayerStack again;
-        try {
-            again = growLayers(finer, field, lo);
-        } catch (const MeshingError&) {
-            break; // the coarser surface's layers stand
-        }
-        if (!(again.thicknessReached > stack.thicknessReached + 0.01) || again.skewFaces > stack.skewFaces) break;
-        surface = std::move(finer), stack = std::move(again), split += n;
-    }
-    if (!split) return;
+    const LayerRefinement r = refineWhereLayersThin(surface, stack, field, lo);
+    if (!r.edgesSplit) return;
     logInfo("layers: the surface refined where its triangles are larger than the layers are thick and the layers "
-            "thin out across them (--remesh off keeps it as it is): " + std::to_string(split) + " edges split in " +
-            std::to_string(rounds) + (rounds == 1 ? " round, " : " rounds, ") + std::to_string(faces) + " -> " + std::to_string(surface.numFaces()) +
-            " faces; full thickness on " + fmt(100 * fullBefore, 4) + "% -> " + fmt(100 * stack.wallFacesFullThickness, 4) +
-            "% of wall faces, thickness reached " + fmt(100 * before, 4) + "% -> " + fmt(100 * stack.thicknessReached, 4) + "%");
+            "thin out across them (--remesh off keeps it as it is): " + std::to_string(r.edgesSplit) + " edges split in " +
+            std::to_string(r.rounds) + (r.rounds == 1 ? " round, " : " rounds, ") + std::to_string(r.facesBefore) +
+            " -> " + std::to_string(r.facesAfter) + " faces; full thickness on " + fmt(100 * r.fullBefore, 4) + "% -> " +
+            fmt(100 * stack.wallFacesFullThickness, 4) + "% of wall faces, thickness reached " +
+            fmt(100 * r.reachedBefore, 4) + "% -> " + fmt(100 * stack.thicknessReached, 4) + "%");
     if (!a.writeSurfaceTo.empty()) {
         writeSurface(surface, a.writeSurfaceTo);
         logInfo("wrote the surface as meshed (refined) to " + a.writeSurfaceTo);
@@ -154,49 +133,26 @@ void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceFi
 }
 
 /// A first layer thinner than 1/1000 of its wall triangles (an explicit --first-height: 0.0003 on triangles 0.64
-/// long) makes prisms past checkMesh's aspect ratio 1000 (about half the edge over the height). The wall edges
-/// longer than `maxLength` are split at their midpoints (surface/Refine.h: the input's geometry exactly) until
-/// none is, if the surface stays of a size to mesh (at most 20 times its faces, 2 million).
+/// long) makes prisms past checkMesh's aspect ratio 1000 (about half the edge over the height): the wall edges
+/// longer than `maxLength` are split (surface/Refine.h: the input's geometry exactly), if the surface stays of
+/// a size to mesh (at most 20 times its faces, 2 million).
 std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const std::vector<std::string>& noLayers)
 {
-    std::vector<char> wallPatch(std::max<std::size_t>(surface.numPatches(), 1), 1);
+    std::vector<char> wall(std::max<std::size_t>(surface.numPatches(), 1), 1);
     for (const auto& n : noLayers)
-        if (const int p = surface.patchIndex(n); p >= 0) wallPatch[static_cast<std::size_t>(p)] = 0;
+        if (const int p = surface.patchIndex(n); p >= 0) wall[static_cast<std::size_t>(p)] = 0;
     const std::size_t before = surface.numFaces();
-    const double cap = std::min(std::max(20.0 * double(before), 1e5), 2e6);
-    std::size_t split = 0;
-    for (int round = 0; round < 30; ++round) {
-        std::vector<std::pair<std::int32_t, std::int32_t>> edges;
-        double longest = 0;
-        for (std::size_t f = 0; f < surface.numFaces(); ++f) {
-            const auto& F = surface.faces[f];
-            const std::size_t p = f < surface.facePatch.size() ? static_cast<std::size_t>(surface.facePatch[f]) : 0;
-            if (Surface::isQuad(F) || (p < wallPatch.size() && !wallPatch[p])) continue;
-            for (int k = 0; k < 3; ++k) {
-                const double l = (surface.points[F[k]] - surface.points[F[(k + 1) % 3]]).norm();
-                longest = std::max(longest, l);
-                if (l > maxLength) edges.emplace_back(F[k], F[(k + 1) % 3]);
-            }
-        }
-        if (edges.empty()) break;
-        if (round == 0) {
-            // Splitting to maxLength multiplies a face of edge `longest` by about (longest / maxLength)^2.
-            const double r = longest / maxLength, faces = double(before) + double(edges.size()) * r * r;
-            if (faces > cap) {
-                logWarning("the first layer " + fmt(maxLength / 1000, 3) + " thick is under 1/1000 of wall triangles " +
-                           fmt(longest, 3) + " long: their prisms can fail checkMesh's aspect ratio 1000; splitting them "
-                           "would make ~" + fmt(faces, 3) + " faces (a larger --first-height keeps them within it)");
-                return 0;
-            }
-        }
-        split += splitEdgesAtMidpoints(surface, edges);
-        if (double(surface.numFaces()) > cap) break;
-    }
-    if (split)
-        logInfo("surface: " + std::to_string(split) + " wall edges longer than 1000 first layers (" + fmt(maxLength, 3) +
+    const LongEdgeSplit r =
+        splitEdgesLongerThan(surface, maxLength, wall, std::min(std::max(20.0 * double(before), 1e5), 2e6));
+    if (r.refused)
+        logWarning("the first layer " + fmt(maxLength / 1000, 3) + " thick is under 1/1000 of wall triangles " +
+                   fmt(r.longest, 3) + " long: their prisms can fail checkMesh's aspect ratio 1000; splitting them "
+                   "would make ~" + fmt(r.projectedFaces, 3) + " faces (a larger --first-height keeps them within it)");
+    if (r.split)
+        logInfo("surface: " + std::to_string(r.split) + " wall edges longer than 1000 first layers (" + fmt(maxLength, 3) +
                 ") split at their midpoints, " + std::to_string(before) + " -> " + std::to_string(surface.numFaces()) +
                 " faces: the prisms on them stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
-    return split;
+    return r.split;
 }
 
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
@@ -342,7 +298,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         logInfo("layers: " + std::to_string(lo.layers) + " layers, first height " + fmt(d.front()) +
                 ", total " + fmt(T));
         stack = growLayers(surface, field, lo);
-        if (a.remesh != "off") refineWhereLayersThin(surface, stack, field, lo, T, a);
+        if (a.remesh != "off") refineWhereLayersThin(surface, stack, field, lo, a);
         timings.emplace_back("layers", sw.seconds());
         // Under 3/4 of the thickness on a surface of long thin triangles (raw CSG and CAD exports, aspect 450 but
         // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed

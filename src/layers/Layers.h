@@ -139,6 +139,21 @@ std::vector<std::pair<std::int32_t, std::int32_t>> edgesWhereLayersThin(const Su
                                                                         double totalThickness, double lengthFactor = 2,
                                                                         double drop = 0.25);
 
+struct LayerRefinement {
+    std::size_t edgesSplit = 0, facesBefore = 0, facesAfter = 0;
+    int rounds = 0;
+    double reachedBefore = 0, fullBefore = 0; ///< the stack's thicknessReached, wallFacesFullThickness before
+};
+
+/// Where the layers reach under `below` of their thickness on a surface too coarse for them: the edges of
+/// edgesWhereLayersThin (over 4 T, a drop of T/2) split at their midpoints (surface/Refine.h: the geometry
+/// stays exactly the input's) and the layers grown again on the same field, while a round raises the
+/// thickness reached by `minGain` (and adds no skew face), at most `maxRounds` rounds. `surface` and `stack`
+/// are replaced by the last accepted round's; a round whose layers fail is dropped.
+LayerRefinement refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceField& field,
+                                      const LayerOptions& options, double below = 0.9, double minGain = 0.01,
+                                      int maxRounds = 3);
+
 /// Normals and RK4 marching alone (no limiting against invalid cells, no stitching): what the
 /// throughput benchmark times. positions[k * wallNodes.size() + w] = layer k+1 of wall node w at
 /// the requested distances, or at the collision-limited ones where a path met a medial axis.

@@ -4,6 +4,7 @@
 
 #include "common/Keys.h"
 
+#include <algorithm>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -63,6 +64,43 @@ std::size_t splitEdgesAtMidpoints(Surface& s, const std::vector<std::pair<std::i
             add(f, v0, a, v2), add(f, a, b, v2);
     }
     return mid.size();
+}
+
+LongEdgeSplit splitEdgesLongerThan(Surface& s, double maxLength, const std::vector<char>& patchSelected, double maxFaces)
+{
+    LongEdgeSplit r;
+    if (!(maxLength > 0)) return r;
+    const double faces0 = static_cast<double>(s.numFaces());
+    for (int round = 0; round < 64; ++round) {
+        std::vector<std::pair<std::int32_t, std::int32_t>> edges;
+        double longest = 0;
+        for (std::size_t f = 0; f < s.numFaces(); ++f) {
+            const auto& F = s.faces[f];
+            if (Surface::isQuad(F)) continue;
+            if (!patchSelected.empty()) {
+                const std::size_t p = f < s.facePatch.size() ? static_cast<std::size_t>(s.facePatch[f]) : 0;
+                if (p >= patchSelected.size() || !patchSelected[p]) continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                const double l = (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm();
+                longest = std::max(longest, l);
+                if (l > maxLength) edges.emplace_back(F[k], F[(k + 1) % 3]);
+            }
+        }
+        if (round == 0) {
+            r.longest = longest;
+            const double q = longest / maxLength;
+            r.projectedFaces = faces0 + static_cast<double>(edges.size()) * q * q;
+            if (!edges.empty() && r.projectedFaces > maxFaces) {
+                r.refused = true;
+                return r;
+            }
+        }
+        if (edges.empty()) break;
+        r.split += splitEdgesAtMidpoints(s, edges);
+        if (static_cast<double>(s.numFaces()) > maxFaces) break;
+    }
+    return r;
 }
 
 } // namespace eiko

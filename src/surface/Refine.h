@@ -27,4 +27,18 @@ namespace eiko {
 /// of edges split.
 std::size_t splitEdgesAtMidpoints(Surface& surface, const std::vector<std::pair<std::int32_t, std::int32_t>>& edges);
 
+struct LongEdgeSplit {
+    std::size_t split = 0;     ///< edges split, all rounds
+    double longest = 0;        ///< the longest selected edge before
+    double projectedFaces = 0; ///< the face count splitting to maxLength would reach (estimated up front)
+    bool refused = false;      ///< that estimate exceeded maxFaces: nothing was split
+};
+
+/// Splits (splitEdgesAtMidpoints), round after round, every edge longer than `maxLength` of the triangles whose
+/// patch is flagged in `patchSelected` (facePatch indexes it; every triangle when it is empty) until none is
+/// left. Refuses up front when about (longest / maxLength)^2 faces per long edge would take the surface past
+/// `maxFaces`, and stops after the round that passes it.
+LongEdgeSplit splitEdgesLongerThan(Surface& surface, double maxLength, const std::vector<char>& patchSelected,
+                                   double maxFaces);
+
 } // namespace eiko

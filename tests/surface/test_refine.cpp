@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <unordered_set>
 
 using namespace eiko;
@@ -95,4 +96,28 @@ TEST(Refine, EdgesOnQuadsAreLeftAlone)
     EXPECT_EQ(splitEdgesAtMidpoints(s, {{F[0], F[1]}}), 0u);
     EXPECT_EQ(s.faces, before.faces);
     EXPECT_EQ(s.numPoints(), before.numPoints());
+}
+
+TEST(Refine, EdgesLongerThanALengthAreSplitUntilNoneIsOnTheSelectedPatches)
+{
+    const Surface cube = cubeSurface(1, 1.0, true, true); // 12 triangles, patches xmin, xmax, ...
+    Surface s = cube;
+    std::vector<char> selected(6, 1);
+    selected[0] = 0; // xmin keeps its triangles but for the edges it shares with split ones
+    const LongEdgeSplit r = splitEdgesLongerThan(s, 0.3, selected, 1e6);
+    EXPECT_FALSE(r.refused);
+    EXPECT_NEAR(r.longest, std::sqrt(2.0), 1e-12);
+    EXPECT_GT(r.split, 0u);
+    expectSameSurface(cube, s);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (s.facePatch[f] == 0) continue;
+        for (int k = 0; k < 3; ++k)
+            EXPECT_LE((s.points[s.faces[f][k]] - s.points[s.faces[f][(k + 1) % 3]]).norm(), 0.3 + 1e-12);
+    }
+    // Past the face budget: refused up front, nothing split.
+    Surface t = cube;
+    const LongEdgeSplit no = splitEdgesLongerThan(t, 0.01, {}, 1000);
+    EXPECT_TRUE(no.refused);
+    EXPECT_EQ(no.split, 0u);
+    EXPECT_EQ(t.faces, cube.faces);
 }
