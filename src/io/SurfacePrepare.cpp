@@ -105,7 +105,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
               << r.maxDistanceAt.transpose() << ")";
             if (r.preCollapsed) m << "; " << r.preCollapsed << " short edges collapsed first (a surface of slivers)";
             if (r.capFlips) m << "; " << r.capFlips << " flat caps it left flipped (surface/Caps.h)";
-            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself, left a flat face or moved it by over 0.5 % of its diagonal)";
+            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself, left a flat face or moved it by over 1 % of its diagonal)";
             logInfo(m.str());
         }
     }

@@ -294,6 +294,10 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     const bool flatBefore = worstTriangleAspect(s) > kFlatAspect;
     RemeshReport rep;
     double scale = 1;
+    // The first attempt that was good but for its distance from the input: what is kept when no finer one is.
+    Surface far;
+    RemeshReport farRep;
+    bool haveFar = false;
     for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5, scale *= 0.5) {
         Surface trial = s;
         rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o);
@@ -303,14 +307,20 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
             rep.worstAspectAfter = worstTriangleAspect(trial);
         }
         if (!flatBefore && rep.worstAspectAfter > kFlatAspect) continue;
+        if (cleanBefore && !findSelfIntersections(trial).pairs.empty()) continue;
         // At a long length CGAL drops the points of creases under the feature angle (a 12-gon's 30-degree turns:
-        // a CSG solid 2.6 across moved by 0.10): finer while the two surfaces are further apart than 0.5 % of
-        // the diagonal, when the length is the automatic one.
-        if (!(options.targetLength > 0) && attempt < 2 && rep.maxDistance > 0.005 * s.diagonal()) continue;
-        if (!cleanBefore || findSelfIntersections(trial).pairs.empty()) {
-            s = std::move(trial);
-            return rep;
+        // a CSG solid 2.6 across moved by 0.10): finer while the two surfaces are further apart than 1 % of the
+        // diagonal, when the length is the automatic one; if no finer attempt is good, this one.
+        if (!(options.targetLength > 0) && attempt < 2 && rep.maxDistance > 0.01 * s.diagonal()) {
+            if (!haveFar) far = std::move(trial), farRep = rep, haveFar = true;
+            continue;
         }
+        s = std::move(trial);
+        return rep;
+    }
+    if (haveFar) {
+        s = std::move(far);
+        return farRep;
     }
     rep.kept = true;
     rep.facesAfter = rep.facesBefore;

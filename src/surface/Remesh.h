@@ -53,8 +53,8 @@ double autoRemeshLength(const Surface& surface);
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
 /// never comes back cutting itself nor with a flat face (aspect over kFlatAspect, once the remesher's flat
 /// caps are flipped): such an attempt is redone at half the length, twice, and then the surface is left
-/// unchanged (`kept`). With the automatic length an attempt whose surface is further than 0.5 % of the
-/// diagonal from the input is redone at half the length too (the third is kept). Throws InputError(surface.source)
+/// unchanged (`kept`). With the automatic length an attempt whose surface is further than 1 % of the
+/// diagonal from the input is redone at half the length too (kept when no finer attempt is good). Throws InputError(surface.source)
 /// when the remesher cannot run on it (not a valid polygon mesh).
 RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});
 
