@@ -112,6 +112,10 @@ Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
     return {altitude, longest > kStripAspect * altitude};
 }
 
+/// The most faces a repair may give a surface of `faces` before meshing it costs more than it helps: 20
+/// times as many, at least 100,000 and at most 2 million.
+double repairFaceBudget(std::size_t faces) { return std::min(std::max(20.0 * double(faces), 1e5), 2e6); }
+
 /// Wall triangles larger than the layers are thick, one of whose corners a thin gap or a layer end holds
 /// down, tilt their whole layer top (raw CSG and CAD exports: a box face in two triangles): refined there
 /// (layers/Layers.h, refineWhereLayersThin), said, and the surface written again.
@@ -142,8 +146,7 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
     for (const auto& n : noLayers)
         if (const int p = surface.patchIndex(n); p >= 0) wall[static_cast<std::size_t>(p)] = 0;
     const std::size_t before = surface.numFaces();
-    const LongEdgeSplit r =
-        splitEdgesLongerThan(surface, maxLength, wall, std::min(std::max(20.0 * double(before), 1e5), 2e6));
+    const LongEdgeSplit r = splitEdgesLongerThan(surface, maxLength, wall, repairFaceBudget(before));
     if (r.refused)
         logWarning("the first layer " + fmt(maxLength / 1000, 3) + " thick is under 1/1000 of wall triangles " +
                    fmt(r.longest, 3) + " long: their prisms can fail checkMesh's aspect ratio 1000; splitting them "
@@ -311,7 +314,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
             const double automatic = autoRemeshLength(surface);
             const double length = std::min(automatic, std::max(4 * T, 0.25 * automatic));
             const double faces = srep.area / (0.433 * length * length);
-            if (worst > 20 && faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
+            if (worst > 20 && faces <= repairFaceBudget(surface.numFaces())) {
                 repair->remeshed = false;
                 repair->remeshLength = length;
                 repair->where = "the layers reached " + fmt(100 * stack.thicknessReached, 3) +
@@ -404,7 +407,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
             // size to mesh (at most 20 times its faces, 2 million).
             const double length = longest * 600.0 / q[worstNeedle].foamAspect;
             const double faces = srep.area / (0.433 * length * length); // srep: the surface as meshed
-            if (faces <= std::min(std::max(20.0 * double(surface.numFaces()), 1e5), 2e6)) {
+            if (faces <= repairFaceBudget(surface.numFaces())) {
                 repair->remeshed = srep.remeshed;
                 repair->remeshLength = length;
                 repair->where = where + ": a cell where the layers end, as thin as the layers over wall triangles too long "

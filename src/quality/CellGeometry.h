@@ -203,11 +203,11 @@ double foamCellAspectRatio(CellType t, const PointOf& pt)
 /// OpenFOAM's face skewness of an internal face (primitiveMeshTools::faceSkewness, the quantity
 /// checkMesh bounds by 4): distance from the face centre to where the owner–neighbour centre line
 /// crosses the face plane, over the face's extent in that direction (at least 0.2 |d|).
+/// With the face's centre `fc` and area vector `fa` (foamFaceCentre) already at hand.
 template <class PointOf>
-double foamFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre, const Vec3& neiCentre)
+double foamFaceSkewness(int m, const PointOf& pt, const Vec3& fc, const Vec3& fa, const Vec3& ownCentre,
+                        const Vec3& neiCentre)
 {
-    Vec3 fc, fa;
-    foamFaceCentre(m, pt, fc, fa);
     const Vec3 cpf = fc - ownCentre, d = neiCentre - ownCentre;
     const Vec3 sv = cpf - (fa.dot(cpf) / (fa.dot(d) + 1e-300)) * d;
     const double ls = sv.norm();
@@ -217,15 +217,29 @@ double foamFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre, const V
     return ls / fd;
 }
 
+template <class PointOf>
+double foamFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre, const Vec3& neiCentre)
+{
+    Vec3 fc, fa;
+    foamFaceCentre(m, pt, fc, fa);
+    return foamFaceSkewness(m, pt, fc, fa, ownCentre, neiCentre);
+}
+
 /// OpenFOAM's skewness of a boundary face (primitiveMeshTools::boundaryFaceSkewness): that of an
 /// internal face whose neighbour's centre is the owner's mirror image in the face plane.
+template <class PointOf>
+double foamBoundaryFaceSkewness(int m, const PointOf& pt, const Vec3& fc, const Vec3& fa, const Vec3& ownCentre)
+{
+    const Vec3 n = fa.normalized();
+    return foamFaceSkewness(m, pt, fc, fa, ownCentre, Vec3(ownCentre + 2.0 * n * n.dot(fc - ownCentre)));
+}
+
 template <class PointOf>
 double foamBoundaryFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre)
 {
     Vec3 fc, fa;
     foamFaceCentre(m, pt, fc, fa);
-    const Vec3 n = fa.normalized();
-    return foamFaceSkewness(m, pt, ownCentre, Vec3(ownCentre + 2.0 * n * n.dot(fc - ownCentre)));
+    return foamBoundaryFaceSkewness(m, pt, fc, fa, ownCentre);
 }
 
 } // namespace eiko

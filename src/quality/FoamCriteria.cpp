@@ -62,21 +62,19 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
                     const std::int32_t u = nb[mesh.cellOffset[c] + f];
                     const int m = fs[f][3] >= 0 ? 4 : 3;
                     auto fp = [&](int i) { return pt(fs[f][i]); };
-                    {
-                        // checkFacePyramids, from this cell's side of the face (owner or neighbour alike:
-                        // the face's normal out of this cell): (1/3) S_f . (c_f - c_cell) >= -SMALL.
-                        Vec3 fcen, farea;
-                        foamFaceCentre(m, fp, fcen, farea);
-                        const double v = farea.dot(fcen - own) / 3.0;
-                        if (v < -1e-15) {
-                            ++acc.pyramids;
-                            const double rel = v / std::pow(std::max(farea.norm(), 1e-300), 1.5);
-                            if (rel < acc.pyramid) acc.pyramid = rel, acc.pyramidCell = static_cast<std::int64_t>(c), acc.pyramidFace = f;
-                        }
+                    Vec3 fcen, farea;
+                    foamFaceCentre(m, fp, fcen, farea);
+                    // checkFacePyramids, from this cell's side of the face (owner or neighbour alike: the
+                    // face's normal out of this cell): (1/3) S_f . (c_f - c_cell) >= -SMALL.
+                    const double v = farea.dot(fcen - own) / 3.0;
+                    if (v < -1e-15) {
+                        ++acc.pyramids;
+                        const double rel = v / std::pow(std::max(farea.norm(), 1e-300), 1.5);
+                        if (rel < acc.pyramid) acc.pyramid = rel, acc.pyramidCell = static_cast<std::int64_t>(c), acc.pyramidFace = f;
                     }
                     if (u >= 0 && static_cast<std::size_t>(u) < c) continue; // each interior face's skewness once
-                    const double s = u >= 0 ? foamFaceSkewness(m, fp, own, centre(static_cast<std::size_t>(u)))
-                                            : foamBoundaryFaceSkewness(m, fp, own);
+                    const double s = u >= 0 ? foamFaceSkewness(m, fp, fcen, farea, own, centre(static_cast<std::size_t>(u)))
+                                            : foamBoundaryFaceSkewness(m, fp, fcen, farea, own);
                     acc.skewFaces += s > FoamCriteria::kMaxSkewness;
                     if (s > acc.skew)
                         acc.skew = s, acc.skewCell = static_cast<std::int64_t>(c), acc.skewFace = f, acc.skewBoundary = u < 0;
