@@ -7,11 +7,15 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
                                [--random-options] [--graded] [--quads] [--manifold MODULES_DIR [--neighbours|--lattices]]
+                               [--wings]
 
 --manifold takes the solids from the Manifold CSG library instead (benchmarks/manifold_shapes.mjs; raw
 boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar steps), with Node.js and
 `npm install --prefix MODULES_DIR manifold-3d`; --neighbours adds to each a second body a thin gap away;
 --lattices makes gyroid, Schwarz P/D sheets and metaballs by marching tetrahedra instead.
+
+--wings takes random wings instead (benchmarks/wing_shapes.py: NACA sections on structured, stretched
+CFD surface grids, sharp or blunt trailing edges, taper, sweep, twist, flat tips).
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -146,6 +150,7 @@ def main():
     ap.add_argument("--manifold", default="", help="Manifold CSG solids; the directory holding node_modules/manifold-3d")
     ap.add_argument("--neighbours", action="store_true", help="with --manifold: a second body a thin gap away")
     ap.add_argument("--lattices", action="store_true", help="with --manifold: triply periodic sheets and metaballs")
+    ap.add_argument("--wings", action="store_true", help="random NACA wings (benchmarks/wing_shapes.py)")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -159,8 +164,12 @@ def main():
         if only and i not in only:
             continue
         g = os.path.join(a.work, "s%02d.geo" % i)
-        stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads or a.manifold else "stl"))
-        if a.manifold:
+        stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads or a.manifold or a.wings else "stl"))
+        if a.wings:
+            p = subprocess.run([sys.executable, os.path.join(here, "wing_shapes.py"), str(seed), stl],
+                               capture_output=True, text=True, check=True)
+            ops = [p.stdout.strip()]
+        elif a.manifold:
             p = subprocess.run(["node", os.path.join(here, "manifold_shapes.mjs"), str(seed), stl, a.manifold] +
                                (["neighbour"] if a.neighbours else ["lattice"] if a.lattices else []),
                                capture_output=True, text=True)
@@ -168,7 +177,7 @@ def main():
                 print("| s%02d | | | manifold failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
                 continue
             ops = [p.stdout.strip()]
-        for finishing in (True, False) if not a.manifold else ():  # a fillet OCC cannot make: the solid without it
+        for finishing in (True, False) if not (a.manifold or a.wings) else ():  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
             geo, ops = shape(seed, finishing, a.size, a.graded)
@@ -182,7 +191,7 @@ def main():
                     msh22_to_obj(out, stl)
                 break
         else:
-            if not a.manifold:
+            if not (a.manifold or a.wings):
                 print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
                 continue
         tris = sum(1 for l in open(stl) if l.lstrip().startswith("f " if stl.endswith(".obj") else "facet"))

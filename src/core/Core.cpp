@@ -703,7 +703,9 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
             logInfo("core fill: sliver removal: tets past aspect ratio 100 or face skewness 2: " +
                     std::to_string(sr.badBefore) + " → " + std::to_string(sr.badAfter) + " (worst " +
                     std::to_string(sr.worstBefore) + " → " + std::to_string(sr.worstAfter) + " × target), " +
-                    std::to_string(sr.addedPoints) + " points added" +
+                    std::to_string(sr.addedPoints) + " points added, worst aspect ratio " + std::to_string(sr.worstAspect) +
+                    ", worst skewness " + std::to_string(sr.worstSkewness) + " (" + std::to_string(sr.skewBoundaryFaces.size()) +
+                    " boundary faces past 2)" +
                     (sr.hopeless ? ", " + std::to_string(sr.hopeless) + " not tried (on sliver boundary triangles)" : std::string()) +
                     " (" + std::to_string(sliverWatch.seconds()) + " s)");
         }
@@ -712,12 +714,18 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     std::vector<Vec3> tetPts;
     std::vector<std::array<std::int32_t, 4>> kept;
     SliverReport sliverReport = fluidTets(out, tetPts, kept);
-    // A worst tet past checkMesh's skewness bound (badness 2) after sliver removal: the greedy removal
-    // ends differently on a different tetrahedralization, so the unseeded one gets its chance too
-    // (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without). Not when bad tets are
-    // everywhere (a surface of slivers such as NACA0012's: no core helps, and the run costs minutes).
+    // A worst tet near checkMesh's bounds after sliver removal (face skewness 4, or half its aspect
+    // ratio 1000; a boundary face past the target, whose real skewness depends on the cell behind):
+    // the greedy removal ends differently on a different tetrahedralization, so the unseeded one gets
+    // its chance too (hinge.stl outside: aspect ratio 1376 with the seeds, "Mesh OK" without). Not for
+    // tets merely past the targets: a layer top of stretched triangles (a structured wing grid) keeps
+    // tets of aspect ratio ~300 whatever the core does, and the second run doubled its cost. Not when
+    // bad tets are everywhere (a surface of slivers such as NACA0012's: no core helps, and the run
+    // costs minutes).
     const bool fewBad = sliverReport.badAfter <= std::max<std::size_t>(500, kept.size() / 200);
-    if (seededOut && !split && sliverReport.worstAfter > 2.0 && fewBad) {
+    const bool nearBounds = sliverReport.worstSkewness > 4 || sliverReport.worstAspect > 500 ||
+                            !sliverReport.skewBoundaryFaces.empty();
+    if (seededOut && !split && sliverReport.worstAfter > 2.0 && nearBounds && fewBad) {
         logInfo("core fill: the seeded core keeps a tet at " + std::to_string(sliverReport.worstAfter) +
                 " × the sliver target; trying the core without seeds");
         Stopwatch again;

@@ -168,13 +168,13 @@ double meshBadness(const TetMesh& m, const std::vector<std::int32_t>& ts, const 
     return bad;
 }
 
-/// The worst skewness over the faces between live tets into r.worstSkewness, where it is and that
-/// face's shortest edge (the caller's repair collapses edges about that short); the faces with no tet
+/// The worst aspect ratio over the live tets into r.worstAspect; the worst skewness over the faces
+/// between them into r.worstSkewness, where it is and that face's shortest edge (the caller's repair collapses edges about that short); the faces with no tet
 /// behind past `bound` into r.skewBoundaryFaces.
 void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
 {
     struct Worst {
-        double skew = 0;
+        double skew = 0, aspect = 0;
         std::int32_t tet = -1;
         int face = 0;
         std::vector<std::array<std::int32_t, 4>> boundary;
@@ -190,6 +190,8 @@ void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
                 if (!m.alive[t]) continue;
                 const auto ti = static_cast<std::int32_t>(t);
                 const Vec3 c = m.centre(ti);
+                const Vec3 x[4] = {m.pts[m.tets[t][0]], m.pts[m.tets[t][1]], m.pts[m.tets[t][2]], m.pts[m.tets[t][3]]};
+                acc.aspect = std::max(acc.aspect, tetAspect(x));
                 for (int i = 0; i < 4; ++i) {
                     const std::int32_t u = m.nb[t][i];
                     if (u >= 0 && u < ti) continue; // each interior face once
@@ -208,10 +210,12 @@ void worstFaceSkewness(const TetMesh& m, double bound, SliverReport& r)
         [](Worst x, Worst y) {
             Worst& best = y.skew > x.skew ? y : x;
             Worst& other = y.skew > x.skew ? x : y;
+            best.aspect = std::max(best.aspect, other.aspect);
             best.boundary.insert(best.boundary.end(), other.boundary.begin(), other.boundary.end());
             return std::move(best);
         });
     r.worstSkewness = w.skew;
+    r.worstAspect = w.aspect;
     r.skewBoundaryFaces = std::move(w.boundary);
     if (w.tet < 0) return;
     const auto f = face(w.tet, w.face);

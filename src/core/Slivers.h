@@ -48,6 +48,8 @@ struct SliverReport {
     double worstSkewness = 0;
     Vec3 worstSkewnessAt = Vec3::Zero();
     double worstSkewnessEdge = 0;
+    /// After removal: the worst checkMesh aspect ratio over the tets (it fails a mesh past 1000).
+    double worstAspect = 0;
     /// Faces with no tet behind them whose skewness, taken as checkMesh takes a boundary face's (the
     /// offset of the tet centre's projection), passes skewnessTarget: the face's three points, then
     /// the tet's fourth. What stands behind (a wall, a prism top) is the caller's to know; with them
