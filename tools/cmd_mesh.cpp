@@ -17,6 +17,7 @@
 #include "surface/Refine.h"
 #include "surface/Remesh.h"
 #include "surface/SurfaceCheck.h"
+#include "surface/ThinGaps.h"
 
 #include <algorithm>
 #include <cmath>
@@ -158,6 +159,30 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
     return r.split;
 }
 
+/// Facing triangles across a thin gap of the fluid larger than kThinGapRatio times it (coarse CAD or CSG
+/// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra as flat as
+/// L / gap, and the layers squeezed in there prisms as flat: split there (surface/ThinGaps.h), if the
+/// surface stays of a size to mesh, and said.
+constexpr double kThinGapRatio = 8;
+bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
+{
+    const std::size_t before = surface.numFaces();
+    const ThinGapRefinement r =
+        refineAcrossThinGaps(surface, side == Side::Out, kThinGapRatio, repairFaceBudget(before), 1e-5 * diag);
+    if (r.budgetHit)
+        logWarning("surface: triangles facing each other across gaps as narrow as " + fmt(r.narrowest, 3) +
+                   " are larger than " + fmt(kThinGapRatio) + " times the gap, and splitting them further would take the "
+                   "surface past " + fmt(repairFaceBudget(before), 3) + " faces: the cells in the gap can fail checkMesh's "
+                   "aspect ratio (--remesh LENGTH, or a finer surface there)");
+    if (!r.edgesSplit) return false;
+    logInfo("surface: " + std::to_string(r.edgesSplit) + " edges split in " + std::to_string(r.rounds) +
+            (r.rounds == 1 ? " round" : " rounds") + " where triangles face each other across gaps of the fluid narrower " +
+            "than 1/" + fmt(kThinGapRatio) + " of their size (narrowest " + fmt(r.narrowest, 3) + "), " +
+            std::to_string(before) + " -> " + std::to_string(r.facesAfter) +
+            " faces: the cells in the gaps stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
+    return true;
+}
+
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
@@ -263,9 +288,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         throw CLI::ValidationError("layers", m);
     }
     const double T = d.empty() ? 0.0 : d.back();
-    if (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers) &&
-        !a.writeSurfaceTo.empty())
-        writeSurface(surface, a.writeSurfaceTo);
+    bool refined = a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
+    refined = (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers)) || refined;
+    if (refined && !a.writeSurfaceTo.empty()) writeSurface(surface, a.writeSurfaceTo);
 
     // 4. Distance field, only as far out as the layers need.
     LayerStack stack;

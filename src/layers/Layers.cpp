@@ -1368,6 +1368,44 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         logInfo("layers: visibility < 0.01 at " + std::to_string(lo1) + " nodes, <= 0 at " + std::to_string(lo0));
     }
     std::vector<int> lim = marchAll(W, {}, true);
+    {
+        // The field sees a gap only a few voxels wide or more: across a narrower one (two bodies 0.001
+        // apart on a voxel of 0.012) the paths run straight into the other wall and only the top surface's
+        // intersection tests catch them, one halving a round (80 rounds were not enough). There the field's
+        // own rule (gapFraction of the half gap) from the facing wall faces themselves: pairs closer than
+        // two voxels (autoStep is a quarter voxel; a bare sampler has none, and its gaps are the tests'),
+        // and than twice a face's size, so that small triangles do not make the query quadratic.
+        const double voxel = 4 * autoStep;
+        std::vector<double> clearance(s.numFaces(), 0.0);
+        for (std::size_t f = 0; f < s.numFaces() && voxel > 0; ++f) {
+            if (!W.topo.faceLayered[f]) continue;
+            const Face& q = s.faces[f];
+            double longest = 0;
+            for (int k = 0, m = Surface::arity(q); k < m; ++k)
+                longest = std::max(longest, (s.points[q[(k + 1) % m]] - s.points[q[k]]).norm());
+            clearance[f] = std::min({4 * W.T, 2 * longest, 2 * voxel});
+        }
+        const SelfIntersections si = W.T > 0 && voxel > 0 ? findSelfIntersections(s, {}, clearance) : SelfIntersections{};
+        std::vector<char> inLim(W.nW, 0);
+        for (int w : lim) inLim[w] = 1;
+        for (const auto& [f, g] : si.near) {
+            const Vec3 cf = s.faceCentroid(std::size_t(f)), cg = s.faceCentroid(std::size_t(g));
+            // through the fluid: each on the fluid side of the other (not a thin plate's two sides)
+            if (!(W.sign * s.faceAreaVector(std::size_t(f)).dot(cg - cf) > 0 &&
+                  W.sign * s.faceAreaVector(std::size_t(g)).dot(cf - cg) > 0))
+                continue;
+            const double cap = opt.gapFraction * 0.5 * faceDistance(s, std::size_t(f), std::size_t(g)) / W.T;
+            for (const std::int32_t h : {f, g}) {
+                const Face& q = s.faces[std::size_t(h)];
+                for (int k = 0, m = Surface::arity(q); k < m; ++k) {
+                    const int w = W.topo.wallId[q[k]];
+                    if (w < 0 || W.collapsed[w] || !(cap < W.alpha[w])) continue;
+                    W.alpha[w] = std::max(cap, opt.minThicknessRatio);
+                    if (!inLim[w]) inLim[w] = 1, lim.push_back(w);
+                }
+            }
+        }
+    }
     if (canCollapse)
         for (int w : lim)
             if (W.alpha[w] < opt.collapseRatio) W.collapse(w);

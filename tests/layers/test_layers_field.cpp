@@ -2,6 +2,7 @@
 // public netgen models fichera_netgen.stl (re-entrant corner) and lshape3d_netgen.stl (re-entrant
 // edge), both sides; h1 far below the voxel. Skips when ../shared/data is absent.
 // SPDX-License-Identifier: AGPL-3.0-or-later
+#include "Fixtures.h"
 #include "SharedData.h"
 
 #include "field/DistanceField.h"
@@ -228,4 +229,50 @@ TEST(LayersRealField, ThickLayersAtTheInnerEdgesOfABoxStayBelowCheckMeshsSkewnes
     // what it costs: the layers end on the inner edges' nodes, not on the faces around them
     EXPECT_LT(st.collapsedNodes, int(s.numPoints() / 20));
     EXPECT_GT(st.thicknessReached, 0.8);
+}
+
+// Two boxes a gap of a tenth of a voxel apart, outside: the field cannot see the gap, the facing walls do.
+// The layers there take at most gapFraction of the half gap, or end; the stack is valid and its top does
+// not cut itself (before, the top's intersection tests halved the nodes in the gap one round at a time and
+// gave up after 80 rounds).
+TEST(LayersRealField, AGapNarrowerThanAVoxelLimitsTheLayersFromTheFacingWalls)
+{
+    const double gap = 0.002, h = 0.05;
+    // Two 0.5 x 0.5 x 0.5 boxes of 10^3 cells, triangles, the second shifted by 0.5 + gap along x.
+    Surface s = test::voxelSurface(10, 10, 10, h, Vec3::Zero(), [](int, int, int) { return true; }, true);
+    const Surface b = s;
+    const auto n0 = static_cast<std::int32_t>(s.points.size());
+    for (const Vec3& p : b.points) s.points.push_back(p + Vec3(0.5 + gap, 0, 0));
+    for (auto F : b.faces) {
+        for (int k = 0; k < 3; ++k) F[k] += n0;
+        s.faces.push_back(F);
+        s.facePatch.push_back(0);
+    }
+    LayerOptions o;
+    o.layers = 5;
+    o.growth = 1.2;
+    o.firstHeight = 0.002;
+    o.side = Side::Out;
+    const double T = layerDistances(o).back();
+    FieldOptions fo;
+    fo.voxel = 0.02;
+    fo.band = T + 4 * fo.voxel;
+    fo.side = Side::Out;
+    const DistanceField f = computeDistanceField(s, fo);
+    const LayerStack st = growLayers(s, f, o);
+    double vol = 0;
+    EXPECT_EQ(invalidCells(st, vol), 0u);
+    EXPECT_TRUE(findSelfIntersections(st.core).pairs.empty());
+    EXPECT_NEAR(-st.core.signedVolume(), s.signedVolume() + vol, 1e-9);
+    std::size_t inGap = 0;
+    for (std::size_t i = 0; i < s.numPoints(); ++i) {
+        const Vec3& p = s.points[i];
+        const bool facing = std::abs(p.x() - 0.5) < 1e-12 || std::abs(p.x() - 0.5 - gap) < 1e-12;
+        if (!facing || p.y() < 0.1 || p.y() > 0.4 || p.z() < 0.1 || p.z() > 0.4) continue; // off the rims
+        ++inGap;
+        EXPECT_LE(st.nodeThicknessRatio[i] * T, o.gapFraction * 0.5 * gap * (1 + 1e-9)) << p.transpose();
+    }
+    EXPECT_GT(inGap, 0u);
+    // away from the gap the layers are whole
+    EXPECT_GT(st.thicknessReached, 0.7);
 }
