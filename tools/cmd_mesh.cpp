@@ -160,10 +160,12 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
 }
 
 /// Facing triangles across a thin gap of the fluid larger than kThinGapRatio times it (coarse CAD or CSG
-/// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra as flat as
-/// L / gap, and the layers squeezed in there prisms as flat: split there (surface/ThinGaps.h), if the
-/// surface stays of a size to mesh, and said.
-constexpr double kThinGapRatio = 8;
+/// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra about as flat as
+/// L / gap (checkMesh fails past 1000): split there (surface/ThinGaps.h), if the surface stays of a size to
+/// mesh, and said. 50 keeps those tets near the core's sliver target (aspect ratio 100) with the layers in
+/// the gap taking up to half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver
+/// removal spent minutes on the tets along its rims.
+constexpr double kThinGapRatio = 50;
 bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
 {
     const std::size_t before = surface.numFaces();
@@ -842,7 +844,8 @@ void registerMesh(CLI::App& app)
                     "keeping creases, corners and patches: for sliver triangles no cell can fix. 'needed' "
                     "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
                     "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
-                    "the layers are thick where the layers thin out across them; 'off' never")
+                    "the layers are thick where the layers thin out across them, and triangles across gaps of the fluid "
+                    "narrower than 1/50 of their size; 'off' never")
         ->capture_default_str()
         ->check([](const std::string& v) -> std::string {
             if (v == "auto" || v == "needed" || v == "off") return {};

@@ -1373,7 +1373,8 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         // apart on a voxel of 0.012) the paths run straight into the other wall and only the top surface's
         // intersection tests catch them, one halving a round (80 rounds were not enough). There the field's
         // own rule (gapFraction of the half gap) from the facing wall faces themselves: pairs closer than
-        // two voxels (autoStep is a quarter voxel; a bare sampler has none, and its gaps are the tests'),
+        // a voxel (autoStep is a quarter voxel; a bare sampler has none, and its gaps are the tests'; at
+        // two voxels the rule cost resolved gaps layers: elephant.off 99.2 -> 91.7 % at full thickness),
         // and than twice a face's size, so that small triangles do not make the query quadratic.
         const double voxel = 4 * autoStep;
         std::vector<double> clearance(s.numFaces(), 0.0);
@@ -1383,7 +1384,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             double longest = 0;
             for (int k = 0, m = Surface::arity(q); k < m; ++k)
                 longest = std::max(longest, (s.points[q[(k + 1) % m]] - s.points[q[k]]).norm());
-            clearance[f] = std::min({4 * W.T, 2 * longest, 2 * voxel});
+            clearance[f] = std::min({4 * W.T, 2 * longest, voxel});
         }
         const SelfIntersections si = W.T > 0 && voxel > 0 ? findSelfIntersections(s, {}, clearance) : SelfIntersections{};
         std::vector<char> inLim(W.nW, 0);
@@ -1394,7 +1395,10 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             if (!(W.sign * s.faceAreaVector(std::size_t(f)).dot(cg - cf) > 0 &&
                   W.sign * s.faceAreaVector(std::size_t(g)).dot(cf - cg) > 0))
                 continue;
-            const double cap = opt.gapFraction * 0.5 * faceDistance(s, std::size_t(f), std::size_t(g)) / W.T;
+            // as the field's rule, only where the layers would reach the middle of the gap
+            const double half = 0.5 * faceDistance(s, std::size_t(f), std::size_t(g));
+            if (!(half < W.T)) continue;
+            const double cap = opt.gapFraction * half / W.T;
             for (const std::int32_t h : {f, g}) {
                 const Face& q = s.faces[std::size_t(h)];
                 for (int k = 0, m = Surface::arity(q); k < m; ++k) {

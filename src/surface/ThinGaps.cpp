@@ -8,6 +8,7 @@
 #include "surface/SelfIntersection.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -45,6 +46,9 @@ ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double rat
             if (!(sigma * nf.dot(cg - cf) > 0 && sigma * ng.dot(cf - cg) > 0)) continue;
             const double gap = faceDistance(s, std::size_t(f), std::size_t(g));
             const double target = std::max(ratio * gap, minLength);
+            // A gap no number of rounds left can open to the ratio is a contact, not a gap (cheese.off's holes
+            // come within 1.4e-7 of the surface: ten rounds made 7 times the faces and TetGen crashed on them).
+            if (std::max(longestEdge(F), longestEdge(G)) > target * std::ldexp(1.0, maxRounds - round)) continue;
             ++pairs;
             r.narrowest = std::min(r.narrowest, gap);
             for (const Surface::Face* Q : {&F, &G}) {

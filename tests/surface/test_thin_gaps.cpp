@@ -94,9 +94,18 @@ TEST(ThinGaps, AGapThroughTheSolidIsNotRefinedAndOneOfTheFluidInsideIs)
 
 TEST(ThinGaps, StopsBeforeTheFaceBudget)
 {
-    Surface s = twoCubes(1e-4); // 8 x 1e-4 would take ~10^6 faces
-    const ThinGapRefinement r = refineAcrossThinGaps(s, true, 8, 5000);
+    Surface s = twoCubes(0.005); // 8 x 0.005 takes 6 rounds and ~3000 faces
+    const ThinGapRefinement r = refineAcrossThinGaps(s, true, 8, 1000);
     EXPECT_TRUE(r.budgetHit);
-    EXPECT_LE(s.numFaces(), 5000u);
-    expectSound(twoCubes(1e-4), s);
+    EXPECT_LE(s.numFaces(), 1000u);
+    expectSound(twoCubes(0.005), s);
+}
+
+TEST(ThinGaps, AContactNoRoundsCanOpenIsLeftAlone)
+{
+    // 1e-6 apart: 8 x 1e-6 is 2^17 times below the triangles, past the 6 rounds.
+    Surface s = twoCubes(1e-6);
+    const ThinGapRefinement r = refineAcrossThinGaps(s, true, 8, 1e6);
+    EXPECT_EQ(r.edgesSplit, 0u);
+    EXPECT_EQ(s.numFaces(), 24u);
 }
