@@ -1221,7 +1221,7 @@ void prepare(Work& W, const LayerOptions& opt, double autoStep, const std::vecto
 struct Restart {};
 
 LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
-                    std::vector<char>& dropped, bool lastTry, bool mildCuts);
+                    std::vector<char>& dropped, bool lastTry, bool mildCuts, bool capGaps = false);
 
 /// growOnce, restarted with the faces around hopeless nodes dropped (no layers there) when allowed.
 LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep)
@@ -1247,7 +1247,16 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
                 // does not converge, the halving everywhere, as before them (NACA0012 inside with 10
                 // layers: 80 rounds, then the halving's 22; the stage 4.8 -> 14.2 s there).
                 logInfo(std::string("layers: ") + e.what() + "; again with every bad node's thickness halved");
-                st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, false);
+                try {
+                    st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, false);
+                } catch (const MeshingError& e2) {
+                    // Across a gap narrower than a voxel the paths do not see the facing wall and the top's
+                    // intersection tests may never converge (two boxes 0.001 apart on a voxel of 0.012):
+                    // limited from the facing walls themselves. Last, as it costs layers the tests would
+                    // have kept (triceratops.off's horns: 89.5 -> 68.6 % at full thickness).
+                    logInfo(std::string("layers: ") + e2.what() + "; again limited across gaps narrower than a voxel");
+                    st = growOnce(s, field, opt, autoStep, dropped, restart >= 12 || !opt.dropInvalid, false, true);
+                }
             }
             std::size_t nd = 0;
             for (char d : dropped) nd += d != 0;
@@ -1268,7 +1277,7 @@ LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOpti
 }
 
 LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
-                    std::vector<char>& dropped, bool lastTry, bool mildCuts)
+                    std::vector<char>& dropped, bool lastTry, bool mildCuts, bool capGaps)
 {
     Work W(s, field, opt);
     prepare(W, opt, autoStep, dropped);
@@ -1371,12 +1380,11 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     {
         // The field sees a gap only a few voxels wide or more: across a narrower one (two bodies 0.001
         // apart on a voxel of 0.012) the paths run straight into the other wall and only the top surface's
-        // intersection tests catch them, one halving a round (80 rounds were not enough). There the field's
-        // own rule (gapFraction of the half gap) from the facing wall faces themselves: pairs closer than
-        // a voxel (autoStep is a quarter voxel; a bare sampler has none, and its gaps are the tests'; at
-        // two voxels the rule cost resolved gaps layers: elephant.off 99.2 -> 91.7 % at full thickness),
-        // and than twice a face's size, so that small triangles do not make the query quadratic.
-        const double voxel = 4 * autoStep;
+        // intersection tests catch them, one halving a round (80 rounds were not enough). With capGaps (the
+        // last try, growImpl) the field's own rule (gapFraction of the half gap) from the facing wall faces
+        // themselves: pairs closer than a voxel (autoStep is a quarter voxel; a bare sampler has none), and
+        // than twice a face's size, so that small triangles do not make the query quadratic.
+        const double voxel = capGaps ? 4 * autoStep : 0.0;
         std::vector<double> clearance(s.numFaces(), 0.0);
         for (std::size_t f = 0; f < s.numFaces() && voxel > 0; ++f) {
             if (!W.topo.faceLayered[f]) continue;

@@ -231,10 +231,8 @@ TEST(LayersRealField, ThickLayersAtTheInnerEdgesOfABoxStayBelowCheckMeshsSkewnes
     EXPECT_GT(st.thicknessReached, 0.8);
 }
 
-// Two boxes a gap of a tenth of a voxel apart, outside: the field cannot see the gap, the facing walls do.
-// The layers there take at most gapFraction of the half gap, or end; the stack is valid and its top does
-// not cut itself (before, the top's intersection tests halved the nodes in the gap one round at a time and
-// gave up after 80 rounds).
+// Two boxes a gap of a tenth of a voxel apart, outside: the field cannot see the gap. The layers in it stay
+// on their side of the middle, or end; the stack is valid and its top does not cut itself.
 TEST(LayersRealField, AGapNarrowerThanAVoxelLimitsTheLayersFromTheFacingWalls)
 {
     const double gap = 0.002, h = 0.05;
@@ -270,9 +268,9 @@ TEST(LayersRealField, AGapNarrowerThanAVoxelLimitsTheLayersFromTheFacingWalls)
         const bool facing = std::abs(p.x() - 0.5) < 1e-12 || std::abs(p.x() - 0.5 - gap) < 1e-12;
         if (!facing || p.y() < 0.1 || p.y() > 0.4 || p.z() < 0.1 || p.z() > 0.4) continue; // off the rims
         ++inGap;
-        EXPECT_LE(st.nodeThicknessRatio[i] * T, o.gapFraction * 0.5 * gap * (1 + 1e-9)) << p.transpose();
+        EXPECT_LT(st.nodeThicknessRatio[i] * T, 0.5 * gap) << p.transpose();
     }
     EXPECT_GT(inGap, 0u);
     // away from the gap the layers are whole
-    EXPECT_GT(st.thicknessReached, 0.7);
+    EXPECT_GT(st.thicknessReached, 0.6);
 }
