@@ -42,6 +42,8 @@ struct MeshArgs {
     double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
     bool scaleLayers = false, keepQuads = false;
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
+    /// Set by the repairs, never by an option: split triangles across thin gaps (splitAcrossThinGaps) first.
+    bool thinGaps = false;
 };
 
 std::string fmt(double v, int prec = 4)
@@ -162,7 +164,8 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
 /// Facing triangles across a thin gap of the fluid larger than kThinGapRatio times it (coarse CAD or CSG
 /// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra about as flat as
 /// L / gap (checkMesh fails past 1000): split there (surface/ThinGaps.h), if the surface stays of a size to
-/// mesh, and said. 50 keeps those tets near the core's sliver target (aspect ratio 100) with the layers in
+/// mesh, and said. Only in the repairs' attempts: up front it cost cheese.off, whose holes come within
+/// 2e-6 of its surface, 7 points of full thickness and 3.6 times the time for a mesh it made anyway. 50 keeps those tets near the core's sliver target (aspect ratio 100) with the layers in
 /// the gap taking up to half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver
 /// removal spent minutes on the tets along its rims.
 constexpr double kThinGapRatio = 50;
@@ -290,7 +293,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         throw CLI::ValidationError("layers", m);
     }
     const double T = d.empty() ? 0.0 : d.back();
-    bool refined = a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
+    bool refined = a.thinGaps && a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
     refined = (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers)) || refined;
     if (refined && !a.writeSurfaceTo.empty()) writeSurface(surface, a.writeSurfaceTo);
 
@@ -427,18 +430,20 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
             repair->where = where;
             return kRepairAndRetry;
         }
-        if (repair && (worstType == CellType::Pyramid || worstType == CellType::Tet)) { // not surfaceMade: returned above
+        if (repair && worstType != CellType::Hex) { // not surfaceMade: returned above
             // A pyramid or tetrahedron where the layers end is about as flat as the layer is thin over its
             // wall triangle (an explicit --first-height under ~1/1000 of the triangles, s13 of the random
-            // CAD sweep): triangles short enough to bring the worst to ~600, if the surface stays of a
-            // size to mesh (at most 20 times its faces, 2 million).
+            // CAD sweep), and a prism as flat where the layers were thinned (a thin gap: 0.00065 thick on
+            // triangles 1.42 long): triangles short enough to bring the worst to ~600, if the surface stays
+            // of a size to mesh (at most 20 times its faces, 2 million).
             const double length = longest * 600.0 / q[worstNeedle].foamAspect;
             const double faces = srep.area / (0.433 * length * length); // srep: the surface as meshed
             if (faces <= repairFaceBudget(surface.numFaces())) {
                 repair->remeshed = srep.remeshed;
                 repair->remeshLength = length;
-                repair->where = where + ": a cell where the layers end, as thin as the layers over wall triangles too long "
-                                        "for them";
+                repair->where = where + (worstType == CellType::Wedge ? ": a prism of layers thinned there"
+                                                                        : ": a cell where the layers end") +
+                                ", as thin as the layers over wall triangles too long for them";
                 return kRepairAndRetry;
             }
         }
@@ -702,6 +707,7 @@ int runMesh(const MeshArgs& a)
             logWarning(failed + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps the surface "
                        "as it is)");
             meshable.remesh = "auto";
+            meshable.thinGaps = true;
             RepairHint second;
             try {
                 rc = runMeshOnce(meshable, &second, total, true);
@@ -727,6 +733,7 @@ int runMesh(const MeshArgs& a)
     };
     MeshArgs b = meshable;
     b.remesh = "auto";
+    b.thinGaps = true;
     if (hint.remeshLength > 0) {
         std::ostringstream len;
         len << std::setprecision(17) << hint.remeshLength;
