@@ -851,8 +851,8 @@ void registerMesh(CLI::App& app)
                     "keeping creases, corners and patches: for sliver triangles no cell can fix. 'needed' "
                     "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
                     "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
-                    "the layers are thick where the layers thin out across them, and triangles across gaps of the fluid "
-                    "narrower than 1/50 of their size; 'off' never")
+                    "the layers are thick where the layers thin out across them (in the repairs also triangles across gaps "
+                    "of the fluid narrower than 1/50 of their size); 'off' never")
         ->capture_default_str()
         ->check([](const std::string& v) -> std::string {
             if (v == "auto" || v == "needed" || v == "off") return {};

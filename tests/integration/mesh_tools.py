@@ -305,6 +305,26 @@ def foam_external(args):
     if not re.search(r"farfield\s*\{\s*type\s+patch;", boundary):
         print("FAIL: no farfield patch of type patch in the boundary file")
         ok = False
+    # Two unit cubes of 12 triangles each 0.001 apart, outside: the core's tets across the gap were as flat
+    # as 1 / 0.001 (checkMesh: aspect ratio 1000, failed). The repair splits the facing triangles to at
+    # most 50 times the gap (surface/ThinGaps.h).
+    boxes = os.path.join(args.work, "two_boxes_gap.obj")
+    with open(boxes, "w") as f:
+        for dx in (0.0, 1.001):
+            for z in (0, 1):
+                for y in (0, 1):
+                    for x in (0, 1):
+                        f.write("v %g %g %g\n" % (x + dx, y, z))
+        quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+        for b in (0, 8):
+            for q in quads:
+                a, c, d, e = (b + i + 1 for i in q)
+                f.write("f %d %d %d\nf %d %d %d\n" % (a, c, d, a, d, e))
+    case = os.path.join(args.work, "external_two_boxes_gap")
+    p = run([args.eikomesh, "mesh", boxes, "-o", case, "--json", "--side", "out", "--farfield", "box"])
+    said = [l for l in p.stdout.splitlines() if "gaps of the fluid" in l]
+    print("two boxes 0.001 apart: " + (said[0].split("eikomesh: ")[-1][:140] if said else "FAIL: no thin-gap split"))
+    ok &= bool(said) and check_mesh(case, "two boxes 0.001 apart, outside")
     return ok
 
 
