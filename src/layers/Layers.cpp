@@ -1223,6 +1223,50 @@ struct Restart {};
 LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep,
                     std::vector<char>& dropped, bool lastTry, bool mildCuts, bool capGaps = false);
 
+/// The field sees a gap only a few voxels wide or more: across a narrower one (two bodies 0.001 apart on a
+/// voxel of 0.012) the paths run straight into the other wall and only the top surface's intersection tests
+/// catch them, one halving a round (80 rounds were not enough). This applies the field's own rule (α at most
+/// gapFraction of the half gap over T, where the layers would reach the middle) from the facing wall faces
+/// themselves: pairs closer than `voxel` (0: none, as for a bare sampler) and than twice a face's size, so
+/// that small triangles do not make the query quadratic. Lowered nodes are appended to `lim`.
+void capAcrossSubVoxelGaps(Work& W, double voxel, std::vector<int>& lim)
+{
+    if (!(voxel > 0) || !(W.T > 0)) return;
+    const Surface& s = W.s;
+    std::vector<double> clearance(s.numFaces(), 0.0);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!W.topo.faceLayered[f]) continue;
+        const Face& q = s.faces[f];
+        double longest = 0;
+        for (int k = 0, m = Surface::arity(q); k < m; ++k)
+            longest = std::max(longest, (s.points[q[(k + 1) % m]] - s.points[q[k]]).norm());
+        clearance[f] = std::min({4 * W.T, 2 * longest, voxel});
+    }
+    const SelfIntersections si = findSelfIntersections(s, {}, clearance);
+    std::vector<char> inLim(W.nW, 0);
+    for (int w : lim) inLim[w] = 1;
+    for (const auto& [f, g] : si.near) {
+        const Vec3 cf = s.faceCentroid(std::size_t(f)), cg = s.faceCentroid(std::size_t(g));
+        // through the fluid: each on the fluid side of the other (not a thin plate's two sides)
+        if (!(W.sign * s.faceAreaVector(std::size_t(f)).dot(cg - cf) > 0 &&
+              W.sign * s.faceAreaVector(std::size_t(g)).dot(cf - cg) > 0))
+            continue;
+        // as the field's rule, only where the layers would reach the middle of the gap
+        const double half = 0.5 * faceDistance(s, std::size_t(f), std::size_t(g));
+        if (!(half < W.T)) continue;
+        const double cap = W.opt.gapFraction * half / W.T;
+        for (const std::int32_t h : {f, g}) {
+            const Face& q = s.faces[std::size_t(h)];
+            for (int k = 0, m = Surface::arity(q); k < m; ++k) {
+                const int w = W.topo.wallId[q[k]];
+                if (w < 0 || W.collapsed[w] || !(cap < W.alpha[w])) continue;
+                W.alpha[w] = std::max(cap, W.opt.minThicknessRatio);
+                if (!inLim[w]) inLim[w] = 1, lim.push_back(w);
+            }
+        }
+    }
+}
+
 /// growOnce, restarted with the faces around hopeless nodes dropped (no layers there) when allowed.
 LayerStack growImpl(const Surface& s, const FieldSampler& field, const LayerOptions& opt, double autoStep)
 {
@@ -1377,47 +1421,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         logInfo("layers: visibility < 0.01 at " + std::to_string(lo1) + " nodes, <= 0 at " + std::to_string(lo0));
     }
     std::vector<int> lim = marchAll(W, {}, true);
-    {
-        // The field sees a gap only a few voxels wide or more: across a narrower one (two bodies 0.001
-        // apart on a voxel of 0.012) the paths run straight into the other wall and only the top surface's
-        // intersection tests catch them, one halving a round (80 rounds were not enough). With capGaps (the
-        // last try, growImpl) the field's own rule (gapFraction of the half gap) from the facing wall faces
-        // themselves: pairs closer than a voxel (autoStep is a quarter voxel; a bare sampler has none), and
-        // than twice a face's size, so that small triangles do not make the query quadratic.
-        const double voxel = capGaps ? 4 * autoStep : 0.0;
-        std::vector<double> clearance(s.numFaces(), 0.0);
-        for (std::size_t f = 0; f < s.numFaces() && voxel > 0; ++f) {
-            if (!W.topo.faceLayered[f]) continue;
-            const Face& q = s.faces[f];
-            double longest = 0;
-            for (int k = 0, m = Surface::arity(q); k < m; ++k)
-                longest = std::max(longest, (s.points[q[(k + 1) % m]] - s.points[q[k]]).norm());
-            clearance[f] = std::min({4 * W.T, 2 * longest, voxel});
-        }
-        const SelfIntersections si = W.T > 0 && voxel > 0 ? findSelfIntersections(s, {}, clearance) : SelfIntersections{};
-        std::vector<char> inLim(W.nW, 0);
-        for (int w : lim) inLim[w] = 1;
-        for (const auto& [f, g] : si.near) {
-            const Vec3 cf = s.faceCentroid(std::size_t(f)), cg = s.faceCentroid(std::size_t(g));
-            // through the fluid: each on the fluid side of the other (not a thin plate's two sides)
-            if (!(W.sign * s.faceAreaVector(std::size_t(f)).dot(cg - cf) > 0 &&
-                  W.sign * s.faceAreaVector(std::size_t(g)).dot(cf - cg) > 0))
-                continue;
-            // as the field's rule, only where the layers would reach the middle of the gap
-            const double half = 0.5 * faceDistance(s, std::size_t(f), std::size_t(g));
-            if (!(half < W.T)) continue;
-            const double cap = opt.gapFraction * half / W.T;
-            for (const std::int32_t h : {f, g}) {
-                const Face& q = s.faces[std::size_t(h)];
-                for (int k = 0, m = Surface::arity(q); k < m; ++k) {
-                    const int w = W.topo.wallId[q[k]];
-                    if (w < 0 || W.collapsed[w] || !(cap < W.alpha[w])) continue;
-                    W.alpha[w] = std::max(cap, opt.minThicknessRatio);
-                    if (!inLim[w]) inLim[w] = 1, lim.push_back(w);
-                }
-            }
-        }
-    }
+    if (capGaps) capAcrossSubVoxelGaps(W, 4 * autoStep, lim);
     if (canCollapse)
         for (int w : lim)
             if (W.alpha[w] < opt.collapseRatio) W.collapse(w);
