@@ -165,9 +165,10 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
 /// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra about as flat as
 /// L / gap (checkMesh fails past 1000): split there (surface/ThinGaps.h), if the surface stays of a size to
 /// mesh, and said. Only in the repairs' attempts: up front it cost cheese.off, whose holes come within
-/// 2e-6 of its surface, 7 points of full thickness and 3.6 times the time for a mesh it made anyway. 50 keeps those tets near the core's sliver target (aspect ratio 100) with the layers in
-/// the gap taking up to half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver
-/// removal spent minutes on the tets along its rims.
+/// 2e-6 of its surface, 7 points of full thickness and 3.6 times the time for a mesh it made anyway. 50
+/// keeps those tets near the core's sliver target (aspect ratio 100) with the layers in the gap taking up to
+/// half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver removal spent minutes on
+/// the tets along its rims.
 constexpr double kThinGapRatio = 50;
 bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
 {
