@@ -14,6 +14,7 @@
 #include "quality/CellGeometry.h"
 #include "surface/ClosestPoints.h"
 #include "surface/SelfIntersection.h"
+#include "surface/ThinGaps.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -1018,13 +1019,7 @@ std::size_t checkStack(const Work& W, std::vector<char>& bad, bool midLayers, Ve
         // about to meet across a thin gap) leave only needles for the core between them (TetGen adds no
         // point on them: aspect ratio ~ edge / gap): shrink the layers there too.
         std::vector<double> clearance(cb.core.numFaces());
-        for (std::size_t f = 0; f < clearance.size(); ++f) {
-            const auto& q = cb.core.faces[f];
-            double longest = 0;
-            for (int k = 0; k < Surface::arity(q); ++k)
-                longest = std::max(longest, (cb.core.points[q[k]] - cb.core.points[q[(k + 1) % Surface::arity(q)]]).norm());
-            clearance[f] = kCoreClearance * longest;
-        }
+        for (std::size_t f = 0; f < clearance.size(); ++f) clearance[f] = kCoreClearance * cb.core.faceLongestEdge(f);
         const SelfIntersections si = findSelfIntersections(cb.core, {}, clearance);
         W.coreHits += si.pairs.size();
         for (const auto& [a, b] : si.pairs) {
@@ -1234,23 +1229,13 @@ void capAcrossSubVoxelGaps(Work& W, double voxel, std::vector<int>& lim)
     if (!(voxel > 0) || !(W.T > 0)) return;
     const Surface& s = W.s;
     std::vector<double> clearance(s.numFaces(), 0.0);
-    for (std::size_t f = 0; f < s.numFaces(); ++f) {
-        if (!W.topo.faceLayered[f]) continue;
-        const Face& q = s.faces[f];
-        double longest = 0;
-        for (int k = 0, m = Surface::arity(q); k < m; ++k)
-            longest = std::max(longest, (s.points[q[(k + 1) % m]] - s.points[q[k]]).norm());
-        clearance[f] = std::min({4 * W.T, 2 * longest, voxel});
-    }
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (W.topo.faceLayered[f]) clearance[f] = std::min({4 * W.T, 2 * s.faceLongestEdge(f), voxel});
     const SelfIntersections si = findSelfIntersections(s, {}, clearance);
     std::vector<char> inLim(W.nW, 0);
     for (int w : lim) inLim[w] = 1;
     for (const auto& [f, g] : si.near) {
-        const Vec3 cf = s.faceCentroid(std::size_t(f)), cg = s.faceCentroid(std::size_t(g));
-        // through the fluid: each on the fluid side of the other (not a thin plate's two sides)
-        if (!(W.sign * s.faceAreaVector(std::size_t(f)).dot(cg - cf) > 0 &&
-              W.sign * s.faceAreaVector(std::size_t(g)).dot(cf - cg) > 0))
-            continue;
+        if (!facingThroughFluid(s, std::size_t(f), std::size_t(g), W.sign)) continue;
         // as the field's rule, only where the layers would reach the middle of the gap
         const double half = 0.5 * faceDistance(s, std::size_t(f), std::size_t(g));
         if (!(half < W.T)) continue;

@@ -52,6 +52,20 @@ Surface icosphere(int levels, double radius, const Vec3& centre, const std::stri
     return s;
 }
 
+Surface withShiftedCopy(const Surface& s, const Vec3& shift)
+{
+    Surface two = s;
+    const auto n = static_cast<std::int32_t>(s.points.size());
+    for (const Vec3& p : s.points) two.points.push_back(p + shift);
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        Surface::Face F = s.faces[f];
+        for (int k = 0; k < Surface::arity(F); ++k) F[k] += n;
+        two.faces.push_back(F);
+        if (f < s.facePatch.size()) two.facePatch.push_back(s.facePatch[f]);
+    }
+    return two;
+}
+
 Surface cubeSurface(int n, double a, bool sixPatches, bool triangles)
 {
     Surface s;

@@ -20,6 +20,9 @@ Surface icosphere(int levels, double radius = 1.0, const Vec3& centre = Vec3::Ze
 /// along its first diagonal. One patch "wall", or with `sixPatches` one per side (xmin, xmax, ...).
 Surface cubeSurface(int n, double a = 1.0, bool sixPatches = false, bool triangles = false);
 
+/// `s` and a copy of it moved by `shift` as one surface (two bodies a gap apart), patches kept.
+Surface withShiftedCopy(const Surface& s, const Vec3& shift);
+
 /// A CAD export's cylinder of radius r and height h along z from the origin: n facets, each one triangle
 /// pair spanning the height, and caps fanned from their centres (valence n there), outward, one patch
 /// "wall". Slivers of aspect ~ n h / (2 pi r) on the sides: the remesher's and the checks' worst case.

@@ -52,6 +52,15 @@ Vec3 Surface::faceCentroid(std::size_t f) const
     return c / n;
 }
 
+double Surface::faceLongestEdge(std::size_t f) const
+{
+    const Face& q = faces[f];
+    const int n = arity(q);
+    double longest = 0;
+    for (int i = 0; i < n; ++i) longest = std::max(longest, (points[q[(i + 1) % n]] - points[q[i]]).norm());
+    return longest;
+}
+
 double Surface::signedVolume() const
 {
     // Sum of signed tetra volumes (origin, triangle); quads split along the 0-2 diagonal.

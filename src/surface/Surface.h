@@ -46,6 +46,7 @@ struct Surface {
     Vec3 faceAreaVector(std::size_t f) const;
     double faceArea(std::size_t f) const { return faceAreaVector(f).norm(); }
     Vec3 faceCentroid(std::size_t f) const;
+    double faceLongestEdge(std::size_t f) const;
 
     /// Signed enclosed volume by the divergence theorem: positive when oriented outward.
     double signedVolume() const;

@@ -16,6 +16,12 @@
 
 namespace eiko {
 
+bool facingThroughFluid(const Surface& s, std::size_t f, std::size_t g, double fluidSign)
+{
+    const Vec3 cf = s.faceCentroid(f), cg = s.faceCentroid(g);
+    return fluidSign * s.faceAreaVector(f).dot(cg - cf) > 0 && fluidSign * s.faceAreaVector(g).dot(cf - cg) > 0;
+}
+
 ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double ratio, double maxFaces, double minLength,
                                        int maxRounds)
 {
@@ -23,15 +29,11 @@ ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double rat
     r.facesBefore = r.facesAfter = s.numFaces();
     if (!(ratio > 0)) return r;
     const double sigma = fluidOutside ? 1.0 : -1.0;
-    auto longestEdge = [&](const Surface::Face& F) {
-        return std::max({(s.points[F[1]] - s.points[F[0]]).norm(), (s.points[F[2]] - s.points[F[1]]).norm(),
-                         (s.points[F[0]] - s.points[F[2]]).norm()});
-    };
     for (int round = 0; round < maxRounds; ++round) {
         const std::size_t n = s.numFaces();
         std::vector<double> clearance(n, 0.0);
         for (std::size_t f = 0; f < n; ++f)
-            if (!Surface::isQuad(s.faces[f])) clearance[f] = longestEdge(s.faces[f]) / ratio;
+            if (!Surface::isQuad(s.faces[f])) clearance[f] = s.faceLongestEdge(f) / ratio;
         const SelfIntersections si = findSelfIntersections(s, {}, clearance);
         std::vector<std::pair<std::int32_t, std::int32_t>> edges;
         std::unordered_set<std::uint64_t> marked;
@@ -39,20 +41,17 @@ ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double rat
         for (const auto& [f, g] : si.near) {
             const Surface::Face &F = s.faces[std::size_t(f)], &G = s.faces[std::size_t(g)];
             if (Surface::isQuad(F) || Surface::isQuad(G)) continue;
-            const Vec3 cf = s.faceCentroid(std::size_t(f)), cg = s.faceCentroid(std::size_t(g));
-            const Vec3 nf = (s.points[F[1]] - s.points[F[0]]).cross(s.points[F[2]] - s.points[F[0]]);
-            const Vec3 ng = (s.points[G[1]] - s.points[G[0]]).cross(s.points[G[2]] - s.points[G[0]]);
-            // Through the fluid: each lies on the fluid side of the other (a plate's two sides do not).
-            if (!(sigma * nf.dot(cg - cf) > 0 && sigma * ng.dot(cf - cg) > 0)) continue;
+            if (!facingThroughFluid(s, std::size_t(f), std::size_t(g), sigma)) continue;
             const double gap = faceDistance(s, std::size_t(f), std::size_t(g));
             const double target = std::max(ratio * gap, minLength);
             // A gap no number of rounds left can open to the ratio is a contact, not a gap (cheese.off's holes
             // come within 1.4e-7 of the surface: ten rounds made 7 times the faces and TetGen crashed on them).
-            if (std::max(longestEdge(F), longestEdge(G)) > target * std::ldexp(1.0, maxRounds - round)) continue;
+            const double longestF = s.faceLongestEdge(std::size_t(f)), longestG = s.faceLongestEdge(std::size_t(g));
+            if (std::max(longestF, longestG) > target * std::ldexp(1.0, maxRounds - round)) continue;
             ++pairs;
             r.narrowest = std::min(r.narrowest, gap);
-            for (const Surface::Face* Q : {&F, &G}) {
-                const double longest = longestEdge(*Q);
+            const std::pair<const Surface::Face*, double> sides[2] = {{&F, longestF}, {&G, longestG}};
+            for (const auto& [Q, longest] : sides) {
                 if (!(longest > target)) continue;
                 for (int k = 0; k < 3; ++k) {
                     const std::int32_t a = (*Q)[k], b = (*Q)[(k + 1) % 3];

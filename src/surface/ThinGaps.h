@@ -19,6 +19,11 @@
 
 namespace eiko {
 
+/// Do faces f and g face each other through the fluid, each on the fluid side of the other? `fluidSign` +1:
+/// the fluid is where the normals point (outside flow), -1: behind them. A thin plate's two sides face each
+/// other through the solid.
+bool facingThroughFluid(const Surface& surface, std::size_t f, std::size_t g, double fluidSign);
+
 struct ThinGapRefinement {
     std::size_t rounds = 0, edgesSplit = 0;
     std::size_t facesBefore = 0, facesAfter = 0;

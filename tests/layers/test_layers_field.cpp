@@ -20,6 +20,16 @@ using namespace eiko;
 
 namespace {
 
+/// The real field for the layers `o` on `s`: on their side, a band four voxels deeper than they are thick.
+DistanceField fieldFor(const Surface& s, const LayerOptions& o, double voxel)
+{
+    FieldOptions fo;
+    fo.voxel = voxel;
+    fo.band = layerDistances(o).back() + 4 * voxel;
+    fo.side = o.side;
+    return computeDistanceField(s, fo);
+}
+
 /// Cells of the stack with a non-positive Jacobian at some corner, and their total volume.
 std::size_t invalidCells(const LayerStack& st, double& volume)
 {
@@ -49,12 +59,7 @@ void growAndCheck(const std::string& path, Side side)
     o.growth = 1.2;
     o.firstHeight = diag / 1000; // ≈ 1/5 voxel
     o.side = side;
-    const double T = layerDistances(o).back();
-    FieldOptions fo;
-    fo.voxel = diag / 200;
-    fo.band = T + 4 * fo.voxel;
-    fo.side = side;
-    const DistanceField f = computeDistanceField(s, fo);
+    const DistanceField f = fieldFor(s, o, diag / 200);
     const LayerStack st = growLayers(s, f, o);
     // one cell per layer over every face that keeps a live node (layers end at collapsed nodes)
     std::size_t liveFaces = 0;
@@ -169,11 +174,7 @@ TEST(LayersRealField, AcuteWedgeLayersEndOnTheApexEdge)
     o.growth = 1.2;
     o.firstHeight = 0.002;
     o.side = Side::In;
-    FieldOptions fo;
-    fo.voxel = 0.01;
-    fo.band = layerDistances(o).back() + 4 * fo.voxel;
-    fo.side = Side::In;
-    const DistanceField f = computeDistanceField(s, fo);
+    const DistanceField f = fieldFor(s, o, 0.01);
     for (int ending = 1; ending >= 0; --ending) {
         LayerOptions oo = o;
         if (!ending) oo.collapseAngle = 0, oo.collapseSkewness = 0;
@@ -215,11 +216,7 @@ TEST(LayersRealField, ThickLayersAtTheInnerEdgesOfABoxStayBelowCheckMeshsSkewnes
     o.growth = 1.2;
     o.firstHeight = diag / 1000;
     o.side = Side::In;
-    FieldOptions fo;
-    fo.voxel = diag / 200;
-    fo.band = layerDistances(o).back() + 4 * fo.voxel;
-    fo.side = Side::In;
-    const DistanceField f = computeDistanceField(s, fo);
+    const DistanceField f = fieldFor(s, o, diag / 200);
     const LayerStack st = growLayers(s, f, o);
     double vol = 0;
     EXPECT_EQ(invalidCells(st, vol), 0u);
@@ -237,26 +234,15 @@ TEST(LayersRealField, AGapNarrowerThanAVoxelLimitsTheLayersFromTheFacingWalls)
 {
     const double gap = 0.002, h = 0.05;
     // Two 0.5 x 0.5 x 0.5 boxes of 10^3 cells, triangles, the second shifted by 0.5 + gap along x.
-    Surface s = test::voxelSurface(10, 10, 10, h, Vec3::Zero(), [](int, int, int) { return true; }, true);
-    const Surface b = s;
-    const auto n0 = static_cast<std::int32_t>(s.points.size());
-    for (const Vec3& p : b.points) s.points.push_back(p + Vec3(0.5 + gap, 0, 0));
-    for (auto F : b.faces) {
-        for (int k = 0; k < 3; ++k) F[k] += n0;
-        s.faces.push_back(F);
-        s.facePatch.push_back(0);
-    }
+    const Surface s = withShiftedCopy(
+        test::voxelSurface(10, 10, 10, h, Vec3::Zero(), [](int, int, int) { return true; }, true), Vec3(0.5 + gap, 0, 0));
     LayerOptions o;
     o.layers = 5;
     o.growth = 1.2;
     o.firstHeight = 0.002;
     o.side = Side::Out;
     const double T = layerDistances(o).back();
-    FieldOptions fo;
-    fo.voxel = 0.02;
-    fo.band = T + 4 * fo.voxel;
-    fo.side = Side::Out;
-    const DistanceField f = computeDistanceField(s, fo);
+    const DistanceField f = fieldFor(s, o, 0.02);
     const LayerStack st = growLayers(s, f, o);
     double vol = 0;
     EXPECT_EQ(invalidCells(st, vol), 0u);

@@ -17,19 +17,7 @@ using namespace eiko;
 namespace {
 
 /// Two unit cubes of 12 triangles each, the second `gap` further along x.
-Surface twoCubes(double gap)
-{
-    Surface s = cubeSurface(1, 1.0, false, true);
-    const Surface b = s;
-    const auto n = static_cast<std::int32_t>(s.points.size());
-    for (const Vec3& p : b.points) s.points.push_back(p + Vec3(1 + gap, 0, 0));
-    for (auto F : b.faces) {
-        for (int k = 0; k < 3; ++k) F[k] += n;
-        s.faces.push_back(F);
-        s.facePatch.push_back(0);
-    }
-    return s;
-}
+Surface twoCubes(double gap) { return withShiftedCopy(cubeSurface(1, 1.0, false, true), Vec3(1 + gap, 0, 0)); }
 
 double longestEdge(const Surface& s, std::size_t f)
 {
