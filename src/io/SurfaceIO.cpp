@@ -4,6 +4,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "common/Log.h"
 #include "common/Text.h"
 #include "io/SurfaceReaders.h"
 #include "surface/Weld.h"
@@ -123,7 +124,13 @@ Surface readSurface(const std::string& path, const ReadOptions& options)
         msg << "the bounding box's diagonal " << diagonal << " is outside the supported 1e-60 .. 1e60; rescale the surface";
         throw InputError(path, msg.str());
     }
-    if (options.weldTolerance >= 0) weldPoints(s, options.weldTolerance * diagonal);
+    if (options.weldTolerance >= 0) {
+        std::size_t dropped = 0;
+        weldPoints(s, options.weldTolerance * diagonal, &dropped);
+        if (dropped)
+            logInfo(path + ": dropped " + std::to_string(dropped) +
+                    " zero-area faces the weld collapsed to a segment or a point (two or more corners at one point)");
+    }
     return s;
 }
 

@@ -398,9 +398,10 @@ TEST(SurfaceWeld, AgreesWithBruteForceAcrossCellSides)
     EXPECT_EQ(s.points.size(), clusters);
 }
 
-// Welding never collapses a face: where two corners of one triangle lie within the tolerance (a wing's
-// trailing edge, 3e-6 thick, welded at 1e-7 of a large tunnel's diagonal), only identical points merge.
-TEST(SurfaceWeld, NeverCollapsesAFace)
+// Where two corners of one triangle lie within the tolerance but the merge would leave no fan of faces
+// around the point (a wing's trailing edge, 3e-6 thick, welded at 1e-7 of a large tunnel's diagonal),
+// only identical points merge.
+TEST(SurfaceWeld, CollapsesNoFaceWhereTheSurfaceWouldTear)
 {
     Surface s;
     s.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1e-6, 0), // a sliver: corners 1 and 2 within tol
@@ -413,6 +414,80 @@ TEST(SurfaceWeld, NeverCollapsesAFace)
     EXPECT_EQ(s.faces[0][1], s.faces[1][1]); // identical points still merge
     EXPECT_EQ(s.faces[0][2], s.faces[1][0]);
     EXPECT_EQ(s.points.size(), 7u);
+}
+
+namespace {
+// A UV sphere as graphics libraries make it: every row of nu + 1 points, the poles too (one copy per
+// column, `poleJitter` apart, as sin(pi) leaves them), each quad split in two, so the pole rows' halves
+// have two corners at one point.
+Surface uvSphere(int nu, int nv, double poleJitter)
+{
+    Surface s;
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+            const double pi = std::acos(-1.0), th = pi * j / nv, ph = 2 * pi * i / nu;
+            Vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            if (j == 0 || j == nv) p = Vec3(poleJitter * i, j == 0 ? 1 : -1, 0);
+            s.points.push_back(p);
+        }
+    auto at = [&](int i, int j) { return j * (nu + 1) + i; };
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            s.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), -1});
+            s.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1), -1});
+        }
+    s.facePatch.assign(s.faces.size(), 0);
+    s.patchNames = {"wall"};
+    return s;
+}
+} // namespace
+
+// Faces the weld collapses to a segment have no area to lose: dropped, the sphere is a closed manifold,
+// with its pole copies identical or 1e-16 apart (within the tolerance, a cluster that collapses faces).
+TEST(SurfaceWeld, DropsTheFacesItCollapses)
+{
+    for (const double jitter : {0.0, 1e-16}) {
+        Surface s = uvSphere(24, 12, jitter);
+        std::size_t dropped = 0;
+        weldPoints(s, 1e-7 * s.diagonal(), &dropped);
+        EXPECT_EQ(dropped, 48u) << jitter;          // one half of each pole quad
+        EXPECT_EQ(s.faces.size(), 2u * 24 * 12 - 48);
+        EXPECT_EQ(s.facePatch.size(), s.faces.size());
+        EXPECT_EQ(s.points.size(), 24u * 11 + 2);   // the seam and the poles welded
+        const SurfaceReport r = checkSurface(s);
+        EXPECT_TRUE(r.meshable()) << r.text();
+        EXPECT_TRUE(r.closed && r.manifold && r.oriented && r.outward);
+        EXPECT_NEAR(s.signedVolume(), 4.18879, 0.3); // the 24 x 12 polyhedron inside the unit sphere
+    }
+}
+
+// A quad with two corners at one point is the triangle of the other three.
+TEST(SurfaceWeld, AQuadThatLosesACornerBecomesATriangle)
+{
+    Surface s;
+    s.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    s.faces = {{0, 1, 2, 3}};
+    s.facePatch = {0};
+    std::size_t dropped = 7;
+    weldPoints(s, 0.0, &dropped);
+    EXPECT_EQ(dropped, 0u);
+    ASSERT_EQ(s.faces.size(), 1u);
+    EXPECT_FALSE(Surface::isQuad(s.faces[0]));
+    EXPECT_NEAR(s.faceArea(0), 0.5, 1e-15);
+}
+
+// A slab thinner than the tolerance would have its top and bottom welded into one sheet (every side face
+// collapsed, each top face doubled by a bottom one): it keeps its two sides.
+TEST(SurfaceWeld, ASlabThinnerThanTheToleranceKeepsItsTwoSides)
+{
+    Surface s;
+    addBox(s, Vec3(0, 0, 0), Vec3(1, 1, 1e-7));
+    const std::size_t points = s.points.size();
+    std::size_t dropped = 0;
+    weldPoints(s, 1e-5, &dropped);
+    EXPECT_EQ(dropped, 0u);
+    EXPECT_EQ(s.points.size(), points);
+    EXPECT_TRUE(checkSurface(s).meshable());
 }
 
 TEST(SurfaceCheck, ASliverTriangleIsReportedButMeshable)
