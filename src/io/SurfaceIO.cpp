@@ -130,6 +130,8 @@ Surface readSurface(const std::string& path, const ReadOptions& options)
         if (dropped)
             logInfo(path + ": dropped " + std::to_string(dropped) +
                     " zero-area faces the weld collapsed to a segment or a point (two or more corners at one point)");
+        if (const std::size_t repeated = dropRepeatedFaces(s))
+            logInfo(path + ": dropped " + std::to_string(repeated) + " faces that repeat an earlier face (same points, same orientation)");
     }
     return s;
 }

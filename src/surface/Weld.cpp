@@ -261,4 +261,32 @@ std::size_t weldPoints(Surface& s, double tol, std::size_t* dropped)
     return removed;
 }
 
+std::size_t dropRepeatedFaces(Surface& s)
+{
+    // Each face as its corners rotated to start at the lowest index: equal keys, same face same way round.
+    std::vector<std::pair<Surface::Face, std::int32_t>> keys(s.faces.size());
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        Surface::Face k = s.faces[f];
+        const int m = Surface::arity(k);
+        std::rotate(k.begin(), std::min_element(k.begin(), k.begin() + m), k.begin() + m);
+        keys[f] = {k, static_cast<std::int32_t>(f)};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<char> repeat(s.faces.size(), 0);
+    std::size_t n = 0;
+    for (std::size_t i = 1; i < keys.size(); ++i)
+        if (keys[i].first == keys[i - 1].first) repeat[keys[i].second] = 1, ++n;
+    if (n == 0) return 0;
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        if (repeat[f]) continue;
+        s.faces[kept] = s.faces[f];
+        if (!s.facePatch.empty()) s.facePatch[kept] = s.facePatch[f];
+        ++kept;
+    }
+    s.faces.resize(kept);
+    if (!s.facePatch.empty()) s.facePatch.resize(kept);
+    return n;
+}
+
 } // namespace eiko

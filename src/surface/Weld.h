@@ -18,4 +18,10 @@ namespace eiko {
 /// O(n log n) by sorting points into cells a few tolerances wide. Returns the number of points removed.
 std::size_t weldPoints(Surface& surface, double tolerance, std::size_t* dropped = nullptr);
 
+/// Drops every face that repeats an earlier one with the same points in the same turning order (an
+/// export that wrote a facet twice): the copy adds no area, and with it every edge of the face has one
+/// face too many. A copy turned the other way (a sheet of two faces back to back) is not the same face
+/// and stays, for the check to report. Returns the number of faces dropped.
+std::size_t dropRepeatedFaces(Surface& surface);
+
 } // namespace eiko

@@ -3,6 +3,8 @@
 // errors on broken files (each must be an InputError naming the file, never a crash).
 #include "InputErrorOf.h"
 #include "io/SurfaceIO.h"
+#include "surface/Polygon.h"
+#include "surface/SurfaceCheck.h"
 
 #include "common/Error.h"
 
@@ -290,4 +292,25 @@ TEST(SurfaceIO, WeldToleranceIsRelativeToTheDiagonal)
     ReadOptions none;
     none.weldTolerance = -1;
     EXPECT_EQ(readSurface(p, none).numPoints(), 6u);
+}
+
+// An export that wrote a facet twice: the copy goes (the box is a closed manifold again); a copy turned the
+// other way is another face, reported by the check.
+TEST(SurfaceIO, AFaceWrittenTwiceIsReadOnce)
+{
+    Surface s = quadCube();
+    splitQuads(s);
+    const std::size_t faces = s.numFaces();
+    s.faces.push_back({s.faces[3][1], s.faces[3][2], s.faces[3][0], -1}); // face 3 again, rotated
+    s.facePatch.push_back(0);
+    const std::string p = (tmpDir() / "twice.stl").string();
+    writeSurface(s, p);
+    const Surface r = readSurface(p);
+    EXPECT_EQ(r.numFaces(), faces);
+    EXPECT_TRUE(checkSurface(r).meshable());
+    s.faces.back() = {s.faces[3][0], s.faces[3][2], s.faces[3][1], -1}; // turned the other way
+    writeSurface(s, p);
+    const SurfaceReport bad = checkSurface(readSurface(p));
+    EXPECT_EQ(bad.duplicateFaces, 1u);
+    EXPECT_FALSE(bad.meshable());
 }
