@@ -170,11 +170,15 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
 /// half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver removal spent minutes on
 /// the tets along its rims.
 constexpr double kThinGapRatio = 50;
+/// A gap the rounds cannot bring within kThinGapRatio is still split as far as they go while that brings it
+/// within this ratio, the cells across it then within checkMesh's aspect ratio 1000 (two 12-triangle cubes
+/// 1e-4 apart: 6 rounds leave triangles 220 times the gap); past it the faces are in contact, not a gap.
+constexpr double kThinGapLimit = 400;
 bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
 {
     const std::size_t before = surface.numFaces();
     const ThinGapRefinement r =
-        refineAcrossThinGaps(surface, side == Side::Out, kThinGapRatio, repairFaceBudget(before), 1e-5 * diag);
+        refineAcrossThinGaps(surface, side == Side::Out, kThinGapRatio, repairFaceBudget(before), 1e-5 * diag, 6, kThinGapLimit);
     if (r.budgetHit)
         logWarning("surface: triangles facing each other across gaps as narrow as " + fmt(r.narrowest, 3) +
                    " are larger than " + fmt(kThinGapRatio) + " times the gap, and splitting them further would take the "

@@ -747,6 +747,17 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
         bool ended = true;
         for (int i = 0; i < m && ended; ++i) ended = W.isCollapsed(q[i]);
         if (ended) return;
+        {
+            // The wall face under layer 1: its checkMesh skewness grows with how far the march leans the cell
+            // off the face's normal (a wing's tip at a sharp trailing edge, inside: 4.06 under one prism).
+            const double sk = foamBoundaryFaceSkewness(m, [&](int i) -> const Vec3& { return W.at(0, q[i]); }, cc[f * N]);
+            wl = std::max(wl, sk);
+            if (sk > lim) {
+                skew[f] = 1, ++count;
+                if (nodeBad) edgeSkew[f] |= 16;
+                if (pairs) pairsLocal.local().push_back({std::int32_t(f), std::int32_t(f)});
+            }
+        }
         for (int k = 1; k < N; ++k) { // between layer k and k+1 of this column
             const double sk = foamFaceSkewness(m, [&](int i) -> const Vec3& { return W.at(k, q[i]); },
                                                cc[f * N + (k - 1)], cc[f * N + k]);

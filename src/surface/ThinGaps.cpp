@@ -23,8 +23,9 @@ bool facingThroughFluid(const Surface& s, std::size_t f, std::size_t g, double f
 }
 
 ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double ratio, double maxFaces, double minLength,
-                                       int maxRounds)
+                                       int maxRounds, double limitRatio)
 {
+    limitRatio = std::max(limitRatio, ratio);
     ThinGapRefinement r;
     r.facesBefore = r.facesAfter = s.numFaces();
     if (!(ratio > 0)) return r;
@@ -44,10 +45,12 @@ ThinGapRefinement refineAcrossThinGaps(Surface& s, bool fluidOutside, double rat
             if (!facingThroughFluid(s, std::size_t(f), std::size_t(g), sigma)) continue;
             const double gap = faceDistance(s, std::size_t(f), std::size_t(g));
             const double target = std::max(ratio * gap, minLength);
-            // A gap no number of rounds left can open to the ratio is a contact, not a gap (cheese.off's holes
-            // come within 1.4e-7 of the surface: ten rounds made 7 times the faces and TetGen crashed on them).
+            // A gap no number of rounds left can bring within limitRatio is a contact, not a gap (cheese.off's
+            // holes come within 1.4e-7 of the surface: ten rounds made 7 times the faces and TetGen crashed on
+            // them); one they can bring within it but not within the ratio gets every round left.
             const double longestF = s.faceLongestEdge(std::size_t(f)), longestG = s.faceLongestEdge(std::size_t(g));
-            if (std::max(longestF, longestG) > target * std::ldexp(1.0, maxRounds - round)) continue;
+            const double reach = std::ldexp(1.0, maxRounds - round);
+            if (std::max(longestF, longestG) > std::max(limitRatio * gap, minLength) * reach) continue;
             ++pairs;
             r.narrowest = std::min(r.narrowest, gap);
             const std::pair<const Surface::Face*, double> sides[2] = {{&F, longestF}, {&G, longestG}};

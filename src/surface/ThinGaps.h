@@ -36,9 +36,10 @@ struct ThinGapRefinement {
 /// a gap g of the fluid narrower than its longest edge / `ratio` (fluidOutside: the fluid is on the side the
 /// face normals point to, as for external flow; otherwise behind them), until none is left, `maxRounds` have
 /// run (each halves the edges) or the next round would take the surface past `maxFaces` faces. No edge is split
-/// below `minLength`, nor for a gap the rounds left cannot bring within the ratio (a contact, not a gap). Quads are left as they are. Returns what was done; the surface is changed in place (new
+/// below `minLength`, nor for a gap the rounds left cannot bring within `limitRatio` (at least `ratio`) × g (a
+/// contact, not a gap). Quads are left as they are. Returns what was done; the surface is changed in place (new
 /// points appended).
 ThinGapRefinement refineAcrossThinGaps(Surface& surface, bool fluidOutside, double ratio, double maxFaces,
-                                       double minLength = 0, int maxRounds = 6);
+                                       double minLength = 0, int maxRounds = 6, double limitRatio = 0);
 
 } // namespace eiko

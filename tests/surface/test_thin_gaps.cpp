@@ -97,3 +97,26 @@ TEST(ThinGaps, AContactNoRoundsCanOpenIsLeftAlone)
     EXPECT_EQ(r.edgesSplit, 0u);
     EXPECT_EQ(s.numFaces(), 24u);
 }
+
+TEST(ThinGaps, AGapTheRoundsCannotOpenToTheRatioIsSplitAsFarAsTheLimitAllows)
+{
+    // 1e-4 apart: 50 x 1e-4 is past 6 rounds (sqrt 2 / 64 = 0.022), 400 x 1e-4 is not. Without a limit it is
+    // a contact; with it every round runs and the facing triangles end within the limit (220 x the gap).
+    const double gap = 1e-4;
+    Surface contact = twoCubes(gap);
+    EXPECT_EQ(refineAcrossThinGaps(contact, true, 50, 1e6).edgesSplit, 0u);
+    const Surface before = twoCubes(gap);
+    Surface s = before;
+    const ThinGapRefinement r = refineAcrossThinGaps(s, true, 50, 1e6, 0, 6, 400);
+    EXPECT_EQ(r.rounds, 6u);
+    EXPECT_FALSE(r.budgetHit);
+    expectSound(before, s);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const Vec3 c = s.faceCentroid(f);
+        if (std::abs(c.x() - 1) < 1e-12 || std::abs(c.x() - 1 - gap) < 1e-12)
+            EXPECT_LE(longestEdge(s, f), 400 * gap) << "face at " << c.transpose();
+    }
+    // A contact past the limit too is still left alone.
+    Surface touching = twoCubes(1e-6);
+    EXPECT_EQ(refineAcrossThinGaps(touching, true, 50, 1e6, 0, 6, 400).edgesSplit, 0u);
+}
