@@ -44,6 +44,11 @@ struct MeshArgs {
     bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
     /// Set by the repairs, never by an option: split triangles across thin gaps (splitAcrossThinGaps) first.
     bool thinGaps = false;
+    /// Set by the repairs: the fingerprint of the surface the last attempt meshed (surfaceFingerprint); an
+    /// attempt whose repairs leave that same surface stops before the field (kSameSurface).
+    std::uint64_t lastSurface = 0;
+    /// Set by the repairs: an earlier attempt's automatic remeshing failed on this input (it is deterministic).
+    bool remeshFailed = false;
 };
 
 std::string fmt(double v, int prec = 4)
@@ -97,6 +102,23 @@ void applyConfig(CLI::App* cmd, const std::string& path)
 
 /// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
 constexpr int kRepairAndRetry = -1;
+/// Returned by runMeshOnce when its repairs left the surface the last attempt meshed (MeshArgs::lastSurface):
+/// the same mesh would follow (a remesher that kept the surface, say).
+constexpr int kSameSurface = -2;
+
+/// FNV-1a over the points' coordinates, the faces and their patches: equal for the same surface.
+std::uint64_t surfaceFingerprint(const Surface& s)
+{
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&](const void* data, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    };
+    mix(s.points.data(), s.points.size() * sizeof(Vec3));
+    mix(s.faces.data(), s.faces.size() * sizeof(Surface::Face));
+    mix(s.facePatch.data(), s.facePatch.size() * sizeof(std::int32_t));
+    return h;
+}
 /// Above this many cells the summary leaves out checkMesh's face skewness (its face index: ~40 B per cell).
 constexpr std::size_t kFoamCriteriaMaxCells = 20000000;
 /// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
@@ -196,9 +218,11 @@ bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
+    bool remeshKept = false;    ///< the automatic remeshing was tried and failed (the surface kept as it was)
     std::size_t quads = 0;      ///< quads in the surface as meshed
     double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
     double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
+    std::uint64_t surface = 0;  ///< surfaceFingerprint of the surface meshed
     std::string where;
 };
 
@@ -220,10 +244,14 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     prep.splitQuads = !a.keepQuads;
     prep.remeshSlivers = a.remesh == "needed";
     prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
+    if (a.remeshFailed && prep.remesh <= 0) {
+        prep.remesh = -1, prep.remeshSlivers = false;
+        logInfo("surface: not remeshed (its automatic remeshing failed in an earlier attempt)");
+    }
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
-    if (repair) repair->remeshed = srep.remeshed, repair->quads = surface.numQuads(); // known before a later stage can fail
+    if (repair) repair->remeshed = srep.remeshed, repair->remeshKept = srep.remeshKept, repair->quads = surface.numQuads(); // known before a later stage can fail
     if (!a.writeSurfaceTo.empty()) {
         writeSurface(surface, a.writeSurfaceTo);
         logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
@@ -301,6 +329,13 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     bool refined = a.thinGaps && a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
     refined = (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers)) || refined;
     if (refined && !a.writeSurfaceTo.empty()) writeSurface(surface, a.writeSurfaceTo);
+    if (repair) {
+        repair->surface = surfaceFingerprint(surface);
+        if (repair->surface == a.lastSurface) {
+            logWarning("the repairs left the surface as the last attempt meshed it: not meshed again");
+            return kSameSurface;
+        }
+    }
 
     // 4. Distance field, only as far out as the layers need.
     LayerStack stack;
@@ -713,6 +748,8 @@ int runMesh(const MeshArgs& a)
                        "as it is)");
             meshable.remesh = "auto";
             meshable.thinGaps = true;
+            meshable.remeshFailed = hint.remeshKept;
+            meshable.lastSurface = hint.surface; // 0 when the failure came before the surface was done
             RepairHint second;
             try {
                 rc = runMeshOnce(meshable, &second, total, true);
@@ -721,15 +758,23 @@ int runMesh(const MeshArgs& a)
             } catch (const std::runtime_error& again) {
                 throw MeshingError(failed + "; and from the surface remeshed: " + again.what());
             }
+            if (rc == kSameSurface) throw MeshingError(failed + " (the surface could not be remeshed)");
+            meshable.lastSurface = 0;
             hint = second;
         }
     }
     if (rc != kRepairAndRetry) return rc;
     // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
     // then the surface it was made from is meshed again and written, needles and all.
-    auto attempt = [&](const MeshArgs& b, RepairHint* next) {
+    auto attempt = [&](MeshArgs b, RepairHint* next) {
         try {
-            return runMeshOnce(b, next, total, true);
+            b.remeshFailed = b.remeshFailed || (hint.remeshKept && b.remesh == "auto");
+            if (!next) return runMeshOnce(b, nullptr, total, true);
+            b.lastSurface = hint.surface;
+            const int rc = runMeshOnce(b, next, total, true);
+            if (rc != kSameSurface) return rc;
+            *next = hint; // what the last attempt found stands
+            return kRepairAndRetry;
         } catch (const std::runtime_error& e) { // InputError, MeshingError
             logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
                        "); writing the mesh of the surface as it was");

@@ -131,6 +131,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     }
     SurfaceReport r = checkSurface(s, check);
     r.remeshed = remeshed;
+    r.remeshKept = remesh >= 0 && !remeshed;
     for (SurfaceProblem& p : r.problems)
         if (remeshed && p.kind == "sliver-triangles") // the default repair ran already: what is left is a feature's
             p.hint = "left by the remeshing along feature edges (a strip narrower than its triangles: a tiny step or "

@@ -8,6 +8,7 @@
 #include "common/Keys.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <unordered_map>
 
@@ -96,7 +97,10 @@ std::size_t splitAtShortAltitudes(Surface& s, double minLength)
 }
 
 /// One round of short-edge collapses (see Defeature.h).
-DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, double maxTurn, bool keepFeatures)
+/// `keepOut`: boxes whose points must not move (where an earlier try of this round made the surface cut itself).
+using Box = std::pair<Vec3, Vec3>;
+DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, double maxTurn, bool keepFeatures,
+                             const std::vector<Box>& keepOut)
 {
     DefeatureReport rep;
     const std::size_t np = s.numPoints(), nf = s.numFaces();
@@ -139,6 +143,12 @@ DefeatureReport collapseOnce(Surface& s, double minLength, double featureAngle, 
             if (Surface::isQuad(F)) frozen[F[k]] = 1;
         }
     }
+    for (std::size_t i = 0; i < np && !keepOut.empty(); ++i)
+        for (const Box& b : keepOut)
+            if ((s.points[i].array() >= b.first.array()).all() && (s.points[i].array() <= b.second.array()).all()) {
+                frozen[i] = 1;
+                break;
+            }
     std::vector<char> gone(np, 0);
     const std::vector<Vec3> original = s.points;
     std::vector<std::int32_t> origin(np); // the input point each point's position came from (for maxMove)
@@ -288,14 +298,43 @@ DefeatureReport collapseShortEdges(Surface& s, double minLength, double featureA
     if (!(minLength > 0) || s.numFaces() < 5) return rep;
     const Surface input = s;
     // The collapses look at the faces around the merged point only; a round that makes the surface cut
-    // through itself elsewhere (a strip folded onto a face across a thin wall) is undone whole.
+    // through itself elsewhere (a strip folded onto a face across a thin wall) is tried again with the
+    // points near the cut frozen (a collapse moves a point by less than minLength), and undone whole only
+    // when that does not settle it (a marching-tetrahedra lattice's needles across its thin sheets: one bad
+    // collapse among hundreds had kept all of them).
     const bool cleanBefore = findSelfIntersections(s).pairs.empty();
     for (int round = 0; round < 4; ++round) {
-        Surface before = s;
-        const std::size_t split = keepFeatures ? 0 : splitAtShortAltitudes(s, minLength);
-        const DefeatureReport r = collapseOnce(s, minLength, featureAngle, maxTurn, keepFeatures);
-        if ((split || r.collapsed) && cleanBefore && !findSelfIntersections(s).pairs.empty()) {
-            s = std::move(before);
+        const Surface before = s;
+        std::vector<Box> keepOut;
+        std::size_t split = 0;
+        DefeatureReport r;
+        bool undone = false;
+        for (int attempt = 0;; ++attempt) {
+            split = keepFeatures ? 0 : splitAtShortAltitudes(s, minLength);
+            r = collapseOnce(s, minLength, featureAngle, maxTurn, keepFeatures, keepOut);
+            if (!(split || r.collapsed) || !cleanBefore) break;
+            const SelfIntersections si = findSelfIntersections(s);
+            if (si.pairs.empty()) break;
+            if (attempt == 3 || si.pairs.size() > 1000) {
+                s = before;
+                undone = true;
+                break;
+            }
+            const double inf = std::numeric_limits<double>::infinity();
+            for (const auto& [f, g] : si.pairs) {
+                Box b{Vec3::Constant(inf), Vec3::Constant(-inf)};
+                for (const std::int32_t h : {f, g})
+                    for (int k = 0; k < Surface::arity(s.faces[std::size_t(h)]); ++k) {
+                        b.first = b.first.cwiseMin(s.points[s.faces[std::size_t(h)][k]]);
+                        b.second = b.second.cwiseMax(s.points[s.faces[std::size_t(h)][k]]);
+                    }
+                b.first.array() -= minLength;
+                b.second.array() += minLength;
+                keepOut.push_back(b);
+            }
+            s = before;
+        }
+        if (undone) {
             rep.undoneRounds = 1;
             break;
         }
