@@ -5,6 +5,7 @@
 #include "surface/Defeature.h"
 #include "surface/Polygon.h"
 #include "surface/Remesh.h"
+#include "surface/TJunctions.h"
 
 #include "common/Error.h"
 #include "common/Log.h"
@@ -45,10 +46,20 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     if (options.featureAngle > 0) check.featureAngle = options.featureAngle;
     {
         // Orientation can only be fixed on an orientable manifold; other problems are reported below.
-        const SurfaceReport before = checkSurface(s, CheckOptions{false, check.featureAngle});
+        SurfaceReport before = checkSurface(s, CheckOptions{false, check.featureAngle});
         auto has = [&](const char* kind) {
             return std::any_of(before.problems.begin(), before.problems.end(), [&](const SurfaceProblem& p) { return p.kind == kind; });
         };
+        if (has("open-edges") && options.read.weldTolerance >= 0) {
+            // Points on a neighbour's open edge (an exporter that split one side of an edge only): the face
+            // split there, exactly; a surface open for any other reason stays open and is reported below.
+            const TJunctionRepair t = closeTJunctions(s, 10 * std::max(options.read.weldTolerance, 1e-9) * s.diagonal());
+            if (t.faces) {
+                logInfo(path + ": " + std::to_string(t.points) + " points lay on an edge of a neighbouring face not split there " +
+                        "(T-junctions): " + std::to_string(t.faces) + " faces split at them (surface/TJunctions.h)");
+                before = checkSurface(s, CheckOptions{false, check.featureAngle});
+            }
+        }
         const bool wanted = options.fixOrientation && (!before.oriented || !before.outward) && !has("non-manifold-edges");
         if (wanted || has("inward-shells")) {
             const std::size_t flipped = fixOrientation(s);

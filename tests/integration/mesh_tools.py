@@ -292,6 +292,32 @@ def foam_layers(args):
     case = os.path.join(args.work, "layers_screw_out10")
     j = mesh_json(args, model(args, "screw_gmsh.stl"), case, "--layers", "10", "--side", "out", "--farfield", "box")
     ok &= j["cells"]["prism"] > 0 and check_mesh(case, "screw_gmsh.stl, --layers 10 --side out")
+    # T-junctions: a unit cube whose top is 3 x 3 squares while its sides are one square each, as an ascii STL
+    # (every corner written apart): 8 points on the sides' top edges, open edges for the check until the
+    # sides are split there (surface/TJunctions.h). The mesh's boundary is checked against the file.
+    tcube = os.path.join(args.work, "t_junction_cube.stl")
+    with open(tcube, "w") as f:
+        f.write("solid t\n")
+        def quad(*q):
+            for tri in ((q[0], q[1], q[2]), (q[0], q[2], q[3])):
+                f.write("facet normal 0 0 0\nouter loop\n" + "".join("vertex %.9g %.9g %.9g\n" % p for p in tri) +
+                        "endloop\nendfacet\n")
+        for i in range(3):
+            for k in range(3):
+                x0, x1, y0, y1 = i / 3, (i + 1) / 3, k / 3, (k + 1) / 3
+                quad((x0, y0, 1), (x1, y0, 1), (x1, y1, 1), (x0, y1, 1))
+        quad((0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0))
+        quad((0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1))
+        quad((1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1))
+        quad((1, 1, 0), (0, 1, 0), (0, 1, 1), (1, 1, 1))
+        quad((0, 1, 0), (0, 0, 0), (0, 0, 1), (0, 1, 1))
+        f.write("endsolid t\n")
+    case = os.path.join(args.work, "layers_t_junction_cube")
+    p = run([args.eikomesh, "mesh", tcube, "-o", case, "--json", "--layers", "3"])
+    said = [l for l in p.stdout.splitlines() if "T-junctions" in l]
+    print("T-junction cube: " + (said[0].split("eikomesh: ")[-1][:140] if said else "FAIL: no T-junction split"))
+    ok &= bool(said) and check_mesh(case, "T-junction cube, 3 layers")
+    run([args.eikomesh, "check", case, "--surface", tcube])
     return ok
 
 
