@@ -606,6 +606,28 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     }
     if (tetgenSeconds) *tetgenSeconds = watch.seconds();
 
+    // TetGen takes input points closer than its tolerance (-T, 1e-8 of the PLC's size) for one point and
+    // drops the second: with a farfield box 50 times the body, 7e-5 apart on a 120-long OpenSCAD logo. Our
+    // checks passed the surface, so the run is made again with a tolerance near round-off.
+    auto keptInputPoints = [&](const TetOutput& o) {
+        if (o.numberofpoints < static_cast<int>(pts.size())) return false;
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            for (int k = 0; k < 3; ++k)
+                if (o.pointlist[3 * i + k] != pts[i][k]) return false;
+        return true;
+    };
+    if (out.status == 0 && !split && !keptInputPoints(out)) {
+        tetgenio again;
+        fillPlc(again, seededOut);
+        TetOutput retry = runTetgen(switches + "T1e-15", again, bg);
+        retry.bind();
+        if (retry.status == 0 && keptInputPoints(retry)) {
+            logInfo("core fill: TetGen merged input points closer than its tolerance; run again with -T1e-15");
+            out = std::move(retry);
+            out.bind();
+            switches += "T1e-15"; // for the run without seeds below too
+        }
+    }
     // --- map TetGen's points: the input ones must come back unchanged, in order -------------------
     if (out.numberofpoints < static_cast<int>(pts.size()))
         throw MeshingError("core fill: TetGen dropped input points (duplicated core points?)");
@@ -732,7 +754,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         TetOutput plain = runTetgen(switches, plainPlc(), bg);
         plain.bind();
         if (tetgenSeconds) *tetgenSeconds += again.seconds();
-        if (plain.status == 0) {
+        if (plain.status == 0 && keptInputPoints(plain)) {
             std::vector<Vec3> pts2;
             std::vector<std::array<std::int32_t, 4>> kept2;
             const SliverReport r2 = fluidTets(plain, pts2, kept2);

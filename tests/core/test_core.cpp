@@ -8,6 +8,7 @@
 #include "quality/CellGeometry.h"
 #include "mesh/MeshFixtures.h"
 #include "io/SurfaceIO.h"
+#include "surface/Primitives.h"
 #include "SharedData.h"
 
 #include "SortedFaces.h"
@@ -348,4 +349,32 @@ TEST(Core, ReportedSkewnessIsCheckMeshsOverTheCoreFaces)
         EXPECT_LE(report.slivers.worstSkewness, exact + 1e-9) << "top layer " << top;
         if (exact > SliverOptions{}.skewnessTarget) EXPECT_NEAR(report.slivers.worstSkewness, exact, 1e-9) << "top layer " << top;
     }
+}
+
+// TetGen takes points closer than 1e-8 of its input's size for one and drops one of them (a 120-long
+// OpenSCAD logo, 7e-5 apart, in a farfield 50 times larger): the core is made again with a tolerance near
+// round-off, and the surface kept.
+TEST(Core, PointsCloserThanTetgensToleranceAreKept)
+{
+    Surface s = cubeSurface(1, 1.0, false, true);
+    // Split one edge 1e-7 from its end, in both faces on it: a conforming surface with two points 1e-7 apart.
+    const std::int32_t a = s.faces[0][0], b = s.faces[0][1];
+    const std::int32_t p = static_cast<std::int32_t>(s.points.size());
+    s.points.push_back(s.points[a] + 1e-7 * (s.points[b] - s.points[a]).normalized());
+    const std::size_t n = s.faces.size();
+    for (std::size_t f = 0; f < n; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::int32_t u = s.faces[f][k], v = s.faces[f][(k + 1) % 3], w = s.faces[f][(k + 2) % 3];
+            if ((u == a && v == b) || (u == b && v == a)) {
+                s.faces[f] = {u, p, w, -1};
+                s.faces.push_back({p, v, w, -1});
+                s.facePatch.push_back(s.facePatch[f]);
+                break;
+            }
+        }
+    CoreOptions o;
+    o.farfield.kind = FarfieldOptions::Kind::Box;
+    o.farfield.padding = 100; // a box ~350 across: TetGen's default tolerance 3.5e-6 there
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, true), o);
+    expectValid(m, &s);
 }
