@@ -113,10 +113,10 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
               << " faces (" << r.featureEdges << " feature edges and " << r.corners
               << " corners kept), worst triangle aspect " << r.worstAspectBefore << " -> " << r.worstAspectAfter
               << ", the two surfaces' points within " << r.maxDistance << " of the other (farthest at "
-              << r.maxDistanceAt.transpose() << ")";
+              << r.maxDistanceAt.transpose() << "), the enclosed volume changed by " << 100 * r.volumeChange << " %";
             if (r.preCollapsed) m << "; " << r.preCollapsed << " short edges collapsed first (a surface of slivers)";
             if (r.capFlips) m << "; " << r.capFlips << " flat caps it left flipped (surface/Caps.h)";
-            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself, left a flat face or moved it by over 1 % of its diagonal)";
+            if (r.attempts > 1) m << "; attempt " << r.attempts << " (longer lengths made it cut through itself, left a flat face, moved it by over 1 % of its diagonal or changed its volume by over 1 %)";
             logInfo(m.str());
         }
     }

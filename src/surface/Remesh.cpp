@@ -311,7 +311,13 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
         // At a long length CGAL drops the points of creases under the feature angle (a 12-gon's 30-degree turns:
         // a CSG solid 2.6 across moved by 0.10): finer while the two surfaces are further apart than 1 % of the
         // diagonal, when the length is the automatic one; if no finer attempt is good, this one.
-        if (!(options.targetLength > 0) && attempt < 2 && rep.maxDistance > 0.01 * s.diagonal()) {
+        // Likewise while the enclosed volume moved by more than 1 %: a uniform length coarser than the curvature
+        // cuts corners off curved parts (OpenSCAD's animation example, tubes of radius 2 at edge 1.26: 10 edges
+        // round instead of the input's 30, -4.6 % of the volume).
+        const double v0 = s.signedVolume();
+        rep.volumeChange = v0 != 0 ? (trial.signedVolume() - v0) / v0 : 0;
+        if (!(options.targetLength > 0) && attempt < 2 &&
+            (rep.maxDistance > 0.01 * s.diagonal() || std::abs(rep.volumeChange) > 0.01)) {
             if (!haveFar) far = std::move(trial), farRep = rep, haveFar = true;
             continue;
         }

@@ -42,6 +42,7 @@ struct RemeshReport {
     double worstAspectBefore = 0, worstAspectAfter = 0; ///< longest edge / shortest altitude, worst face
     double maxDistance = 0;    ///< largest distance of a point of either surface from the other (vertex Hausdorff)
     Vec3 maxDistanceAt = Vec3::Zero(); ///< where
+    double volumeChange = 0;   ///< (enclosed volume after - before) / before
 };
 
 /// Equal-area equilateral edge: sqrt(4 A / (√3 N)) for total area A and N faces, so the face count stays

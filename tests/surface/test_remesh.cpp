@@ -177,3 +177,23 @@ TEST(Remesh, ACadCylinderOfSliversIsCollapsedFirstAndStaysOnItsFacets)
     EXPECT_LT(rep.maxDistance, sagitta);
     EXPECT_NEAR(s.signedVolume(), M_PI * r * r * h, 0.05 * M_PI * r * r * h);
 }
+
+// The automatic length is uniform: on a thin cylinder of 60 facets (its caps fans of slivers) it is coarser
+// than the curvature, and the tube's cross-section loses its corners. Finer lengths are tried while the
+// enclosed volume moves by more than 1 %.
+TEST(Remesh, TheAutomaticLengthKeepsTheVolumeWithinOnePercent)
+{
+    const Surface input = facetedCylinder(60, 0.1, 1.0);
+    const double v0 = input.signedVolume();
+    Surface coarse = input;
+    RemeshOptions fixed;
+    fixed.targetLength = autoRemeshLength(input);
+    remeshIsotropic(coarse, fixed);
+    ASSERT_GT(std::abs(coarse.signedVolume() - v0), 0.01 * v0); // the premise: the automatic length alone loses more
+    Surface s = input;
+    const RemeshReport r = remeshIsotropic(s);
+    expectSound(s);
+    EXPECT_LE(std::abs(s.signedVolume() - v0), 0.01 * v0);
+    EXPECT_NEAR(r.volumeChange, (s.signedVolume() - v0) / v0, 1e-12);
+    EXPECT_LT(r.targetLength, fixed.targetLength);
+}
