@@ -897,8 +897,9 @@ void registerMesh(CLI::App& app)
                     "by up to it)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--remesh", a->remesh,
-                    "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces) "
-                    "keeping creases, corners and patches: for sliver triangles no cell can fix. 'needed' "
+                    "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces, more "
+                    "while the enclosed volume would move by over 1 %) keeping creases, corners and patches: for "
+                    "sliver triangles no cell can fix. 'needed' "
                     "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
                     "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
                     "the layers are thick where the layers thin out across them (in the repairs also triangles across gaps "
