@@ -332,6 +332,7 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     rep.facesAfter = rep.facesBefore;
     rep.worstAspectAfter = rep.worstAspectBefore;
     rep.maxDistance = 0;
+    rep.volumeChange = 0;
     return rep;
 }
 
