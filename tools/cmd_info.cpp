@@ -4,7 +4,6 @@
 
 #include "io/SurfaceIO.h"
 #include "surface/SurfaceCheck.h"
-#include "surface/TJunctions.h"
 
 #include <algorithm>
 #include <memory>
@@ -43,15 +42,7 @@ void registerInfo(CLI::App& app)
         if (o->featureAngle > 0) check.featureAngle = o->featureAngle;
         clock.reset();
         SurfaceReport r = checkSurface(s, check);
-        if (std::any_of(r.problems.begin(), r.problems.end(), [](const SurfaceProblem& p) { return p.kind == "open-edges"; })) {
-            // as `eikomesh mesh` reads it: T-junctions split exactly (surface/TJunctions.h)
-            const TJunctionRepair t = closeTJunctions(s, 10 * ReadOptions{}.weldTolerance * s.diagonal());
-            if (t.faces) {
-                logInfo(std::to_string(t.points) + " points on a neighbouring face's edge (T-junctions): " +
-                        std::to_string(t.faces) + " faces split at them, as eikomesh mesh does");
-                r = checkSurface(s, check);
-            }
-        }
+        closeTJunctionsAsRead(s, o->surface, ReadOptions{}, r, check); // as `eikomesh mesh` reads it
         logInfo("checks: " + std::to_string(clock.seconds()) + " s");
         if (o->json) {
             nlohmann::json j = r.toJson();

@@ -609,19 +609,21 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     // TetGen takes input points closer than its tolerance (-T, 1e-8 of the PLC's size) for one point and
     // drops the second: with a farfield box 50 times the body, 7e-5 apart on a 120-long OpenSCAD logo. Our
     // checks passed the surface, so the run is made again with a tolerance near round-off.
-    auto keptInputPoints = [&](const TetOutput& o) {
-        if (o.numberofpoints < static_cast<int>(pts.size())) return false;
+    // The first input point TetGen did not give back unchanged in its place: -1 when all came back,
+    // pts.size() when it gave back fewer points.
+    auto movedInputPoint = [&](const TetOutput& o) -> std::ptrdiff_t {
+        if (o.numberofpoints < static_cast<int>(pts.size())) return static_cast<std::ptrdiff_t>(pts.size());
         for (std::size_t i = 0; i < pts.size(); ++i)
             for (int k = 0; k < 3; ++k)
-                if (o.pointlist[3 * i + k] != pts[i][k]) return false;
-        return true;
+                if (o.pointlist[3 * i + k] != pts[i][k]) return static_cast<std::ptrdiff_t>(i);
+        return -1;
     };
-    if (out.status == 0 && !split && !keptInputPoints(out)) {
+    if (out.status == 0 && !split && movedInputPoint(out) >= 0) {
         tetgenio again;
         fillPlc(again, seededOut);
         TetOutput retry = runTetgen(switches + "T1e-15", again, bg);
         retry.bind();
-        if (retry.status == 0 && keptInputPoints(retry)) {
+        if (retry.status == 0 && movedInputPoint(retry) < 0) {
             logInfo("core fill: TetGen merged input points closer than its tolerance; run again with -T1e-15");
             out = std::move(retry);
             out.bind();
@@ -629,12 +631,11 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         }
     }
     // --- map TetGen's points: the input ones must come back unchanged, in order -------------------
-    if (out.numberofpoints < static_cast<int>(pts.size()))
-        throw MeshingError("core fill: TetGen dropped input points (duplicated core points?)");
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        for (int k = 0; k < 3; ++k)
-            if (out.pointlist[3 * i + k] != pts[i][k])
-                throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + formatPoint(pts[i]));
+    if (const std::ptrdiff_t i = movedInputPoint(out); i >= 0) {
+        if (i == static_cast<std::ptrdiff_t>(pts.size()))
+            throw MeshingError("core fill: TetGen dropped input points (duplicated core points?)");
+        throw MeshingError("core fill: TetGen moved input point " + std::to_string(i) + " at " + formatPoint(pts[std::size_t(i)]));
+    }
     const int numPlcPoints = static_cast<int>(pts.size());
     // The fluid tets of a TetGen output, slivers removed: tetPts (TetGen's points, plus those sliver
     // removal adds) and kept (positively oriented). Throws MeshingError when -Y was not honoured.
@@ -754,7 +755,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         TetOutput plain = runTetgen(switches, plainPlc(), bg);
         plain.bind();
         if (tetgenSeconds) *tetgenSeconds += again.seconds();
-        if (plain.status == 0 && keptInputPoints(plain)) {
+        if (plain.status == 0 && movedInputPoint(plain) < 0) {
             std::vector<Vec3> pts2;
             std::vector<std::array<std::int32_t, 4>> kept2;
             const SliverReport r2 = fluidTets(plain, pts2, kept2);

@@ -34,6 +34,21 @@ std::string fatalProblems(const SurfaceReport& r)
 
 } // namespace
 
+void closeTJunctionsAsRead(Surface& s, const std::string& path, const ReadOptions& read, SurfaceReport& report,
+                           const CheckOptions& check)
+{
+    // Points on a neighbour's open edge (an exporter that split one side of an edge only): the face split
+    // there, exactly; a surface open for any other reason stays open and is reported.
+    if (read.weldTolerance < 0 ||
+        std::none_of(report.problems.begin(), report.problems.end(), [](const SurfaceProblem& p) { return p.kind == "open-edges"; }))
+        return;
+    const TJunctionRepair t = closeTJunctions(s, 10 * std::max(read.weldTolerance, 1e-9) * s.diagonal());
+    if (!t.faces) return;
+    logInfo(path + ": " + std::to_string(t.points) + " points lay on an edge of a neighbouring face not split there " +
+            "(T-junctions): " + std::to_string(t.faces) + " faces split at them (surface/TJunctions.h)");
+    report = checkSurface(s, check);
+}
+
 Surface prepareSurface(const std::string& path, const PrepareOptions& options, SurfaceReport* report)
 {
     Surface s = readSurface(path, options.read);
@@ -50,16 +65,7 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         auto has = [&](const char* kind) {
             return std::any_of(before.problems.begin(), before.problems.end(), [&](const SurfaceProblem& p) { return p.kind == kind; });
         };
-        if (has("open-edges") && options.read.weldTolerance >= 0) {
-            // Points on a neighbour's open edge (an exporter that split one side of an edge only): the face
-            // split there, exactly; a surface open for any other reason stays open and is reported below.
-            const TJunctionRepair t = closeTJunctions(s, 10 * std::max(options.read.weldTolerance, 1e-9) * s.diagonal());
-            if (t.faces) {
-                logInfo(path + ": " + std::to_string(t.points) + " points lay on an edge of a neighbouring face not split there " +
-                        "(T-junctions): " + std::to_string(t.faces) + " faces split at them (surface/TJunctions.h)");
-                before = checkSurface(s, CheckOptions{false, check.featureAngle});
-            }
-        }
+        closeTJunctionsAsRead(s, path, options.read, before, CheckOptions{false, check.featureAngle});
         const bool wanted = options.fixOrientation && (!before.oriented || !before.outward) && !has("non-manifold-edges");
         if (wanted || has("inward-shells")) {
             const std::size_t flipped = fixOrientation(s);

@@ -85,6 +85,12 @@ struct PrepareOptions {
     bool remeshSlivers = false;
 };
 
+/// T-junctions closed as eikomesh reads a surface (surface/TJunctions.h, at 10 x the weld tolerance of `read`):
+/// when `report`, a check of `surface`, has open edges; said in the log, and `report` checked again with `check`
+/// when a face was split. Implemented in src/io/SurfacePrepare.cpp.
+void closeTJunctionsAsRead(Surface& surface, const std::string& path, const ReadOptions& read, SurfaceReport& report,
+                           const CheckOptions& check);
+
 /// readSurface + checkSurface (+ fixes when asked); throws InputError(path, report summary with counts and
 /// first locations + hints) when the result is not meshable. Logs warnings (several shells) via logWarning.
 /// Implemented in src/io/SurfacePrepare.cpp: link eiko_io to use it.

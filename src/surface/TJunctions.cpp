@@ -3,6 +3,8 @@
 #include "surface/TJunctions.h"
 #include "surface/AabbTree.h"
 
+#include "common/Keys.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -22,15 +24,11 @@ TJunctionRepair closeTJunctions(Surface& s, double tol)
         };
         std::unordered_map<std::uint64_t, Use> uses;
         uses.reserve(3 * s.numFaces());
-        auto key = [](std::int32_t a, std::int32_t b) {
-            if (a > b) std::swap(a, b);
-            return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-        };
         for (std::size_t f = 0; f < s.numFaces(); ++f) {
             const Surface::Face& F = s.faces[f];
             const int m = Surface::arity(F);
             for (int k = 0; k < m; ++k) {
-                Use& u = uses[key(F[k], F[(k + 1) % m])];
+                Use& u = uses[edgeKey(F[k], F[(k + 1) % m])];
                 if (u.count++ == 0) u.face = std::int32_t(f), u.k = k;
             }
         }

@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <tuple>
 #include <vector>
 
@@ -155,21 +154,13 @@ std::size_t weldPoints(Surface& s, double tol, std::size_t* dropped)
     const std::size_t n = s.points.size();
     if (n == 0) return 0;
     UnionFind uf(n);
-    std::vector<std::int32_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
     using Key = std::array<std::int64_t, 3>;
     Vec3 lo, hi;
     s.bounds(lo, hi);
     // Cell keys must fit in 64 bits; a tolerance that small is identical coordinates anyway.
     if (!(std::isfinite(tol) && (hi - lo).maxCoeff() / tol <= 1e14)) tol = 0;
     if (!(tol > 0)) {
-        auto less = [&](std::int32_t a, std::int32_t b) {
-            const Vec3 &p = s.points[a], &q = s.points[b];
-            return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
-        };
-        std::sort(order.begin(), order.end(), less);
-        for (std::size_t i = 1; i < n; ++i)
-            if (s.points[order[i]] == s.points[order[i - 1]]) uf.unite(order[i], order[i - 1]);
+        identicalOnly(s, uf, std::vector<char>(n, 1));
     } else {
         // Cells of 16 tol, sorted: a point only looks into a neighbouring cell along the axes where
         // it lies within tol of the cell's side, so almost every point meets only its own cell.
