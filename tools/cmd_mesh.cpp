@@ -218,6 +218,7 @@ bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
 /// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
 struct RepairHint {
     bool remeshed = false;      ///< the surface was remeshed already
+    bool remeshedAround = false; ///< the first attempt's surface was remeshed around its slivers
     bool remeshKept = false;    ///< the automatic remeshing was tried and failed (the surface kept as it was)
     std::size_t quads = 0;      ///< quads in the surface as meshed
     double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
@@ -251,7 +252,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     SurfaceReport srep;
     logInfo("reading " + a.surface);
     Surface surface = prepareSurface(a.surface, prep, &srep);
-    if (repair) repair->remeshed = srep.remeshed, repair->remeshKept = srep.remeshKept, repair->quads = surface.numQuads(); // known before a later stage can fail
+    if (repair) // known before a later stage can fail
+        repair->remeshed = srep.remeshed, repair->remeshedAround = srep.remeshedAround, repair->remeshKept = srep.remeshKept,
+        repair->quads = surface.numQuads();
     if (!a.writeSurfaceTo.empty()) {
         writeSurface(surface, a.writeSurfaceTo);
         logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
@@ -377,7 +380,9 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
         // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 91 %). Remeshed
         // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
-        if (repair && a.remesh == "needed" && !srep.remeshed && stack.thicknessReached < 0.75) {
+        // (Not after the remeshing around slivers, which leaves no triangle past 100 : 1: what limits the
+        // layers there is the geometry, a lattice's thin walls, say, as on a surface remeshed all.)
+        if (repair && a.remesh == "needed" && !srep.remeshed && !srep.remeshedAround && stack.thicknessReached < 0.75) {
             const double worst = worstTriangleAspect(surface);
             // At four times the thickness (the thin spots' recovery, LayerOptions::maxThicknessSlope), but at most
             // 16 times the faces: two layers 0.005 thick on a 146-triangle solid 2 across gave 173k cells at 4 T.
@@ -712,10 +717,12 @@ int runMesh(const MeshArgs& a)
     RepairHint hint;
     int rc = 0;
     MeshArgs meshable = a; // the last surface a mesh was made from: what a failed repair falls back to
-    bool remeshedFirst = false; // the first attempt remeshed the input (its slivers): as it is, never meshed
+    bool remeshedFirst = false; // the first attempt remeshed the input (or around its slivers): as it is, never meshed
     try {
         rc = runMeshOnce(a, &hint, total, false);
-        remeshedFirst = hint.remeshed;
+        // Remeshed around its slivers too: a gyroid lattice's 23 slivers (42,483 : 1) carried no needle as they
+        // were, the faces remeshed around them 13, and the repairs 4 (lattices sweep seed 12, s01).
+        remeshedFirst = hint.remeshed || hint.remeshedAround;
     } catch (const ResourceError&) {
         throw;
     } catch (const MeshingError& e) {
@@ -900,7 +907,9 @@ void registerMesh(CLI::App& app)
                     "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces, more "
                     "while the enclosed volume would move by over 1 %) keeping creases, corners and patches: for "
                     "sliver triangles no cell can fix. 'needed' "
-                    "(the default) does 'auto' when the surface has sliver triangles, and when the mesh has cells "
+                    "(the default) remeshes around sliver triangles (the faces past 100 : 1 and two rings of neighbours, each "
+                    "part at the length of the edges around it; all of the surface at 'auto' when that is over half of "
+                    "it), does 'auto' when the mesh has cells "
                     "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
                     "the layers are thick where the layers thin out across them (in the repairs also triangles across gaps "
                     "of the fluid narrower than 1/50 of their size); 'off' never")

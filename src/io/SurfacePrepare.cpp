@@ -98,17 +98,34 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     if (slivers) // remesh was set to 0 (auto) for them above
         logWarning(path + ": " + std::to_string(slivers) + " sliver triangles (longest edge over " +
                    std::to_string(static_cast<int>(kSliverAspect)) +
-                   " x altitude; every cell on one fails checkMesh): remeshing the surface (--remesh auto; "
-                   "--remesh off keeps it as it is, --write-surface FILE saves what is meshed)");
+                   " x altitude; every cell on one fails checkMesh): remeshing around them, or all of the surface when "
+                   "its other triangles are long too (--remesh auto remeshes all of it, --remesh off keeps it as it "
+                   "is, --write-surface FILE saves what is meshed)");
     // Remeshing first: it cuts long slivers into pieces whose short edges the collapses can then take.
-    bool remeshed = false;
+    bool remeshed = false, remeshedAround = false, triedAround = false;
     if (remesh >= 0) {
         RemeshOptions ro;
         ro.targetLength = remesh;
         if (options.featureAngle > 0) ro.featureAngle = options.featureAngle;
+        // A few slivers in a surface made with care: the rest keeps its triangles, its grading and its
+        // volume (remeshed all at one length, a scan's fine detail coarsens and curved parts lose volume).
+        // The region takes every face past 100 : 1, not only the slivers: a lattice's faces of 100-1000 : 1
+        // left beside it thinned its layers to 1.3 % of their thickness and its core to aspect ratio 1.2e4.
+        if (slivers) ro.region = sliverRegion(s, 100);
         const RemeshReport r = remeshIsotropic(s, ro);
         std::ostringstream m;
-        if (r.kept) {
+        if (r.regions) {
+            // Not `remeshed`: the repairs may still remesh all of it.
+            remeshedAround = !r.kept, triedAround = true;
+            m << path << ": --remesh around the slivers: ";
+            if (r.kept) m << "every attempt made the surface cut through itself or left a flat face; meshing the surface as it was";
+            else
+                m << r.regionFaces << " faces in " << r.regions << " parts at lengths from " << r.targetLength << ", "
+                  << r.facesBefore << " -> " << r.facesAfter << " faces, worst triangle aspect " << r.worstAspectBefore
+                  << " -> " << r.worstAspectAfter << ", the two surfaces' points within " << r.maxDistance
+                  << " of the other, the enclosed volume changed by " << 100 * r.volumeChange << " %";
+            (r.kept ? logWarning : logInfo)(m.str());
+        } else if (r.kept) {
             m << path << ": --remesh: every attempt (down to length " << r.targetLength
               << ") made the surface cut through itself or left a flat face; meshing the surface as it was";
             logWarning(m.str());
@@ -148,9 +165,10 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
     }
     SurfaceReport r = checkSurface(s, check);
     r.remeshed = remeshed;
-    r.remeshKept = remesh >= 0 && !remeshed;
+    r.remeshedAround = remeshedAround;
+    r.remeshKept = remesh >= 0 && !remeshed && !triedAround; // a failure around the slivers says nothing of all of it
     for (SurfaceProblem& p : r.problems)
-        if (remeshed && p.kind == "sliver-triangles") // the default repair ran already: what is left is a feature's
+        if ((remeshed || remeshedAround) && p.kind == "sliver-triangles") // the default repair ran already: what is left is a feature's
             p.hint = "left by the remeshing along feature edges (a strip narrower than its triangles: a tiny step or "
                      "chamfer); --defeature LENGTH collapses it";
     for (const SurfaceProblem& p : r.problems)

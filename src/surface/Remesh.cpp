@@ -6,8 +6,10 @@
 #include "surface/SurfaceCheck.h"
 
 #include "surface/SelfIntersection.h"
+#include "surface/UnionFind.h"
 
 #include "common/Error.h"
+#include "common/Keys.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -92,7 +94,67 @@ double autoRemeshLength(const Surface& s)
     return std::max(std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))), s.diagonal() / 1000.0);
 }
 
+std::vector<std::uint8_t> sliverRegion(const Surface& s, double aspect, int rings)
+{
+    std::vector<std::uint8_t> in(s.numFaces(), 0);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) in[f] = triangleAspect(s, f) > aspect;
+    std::vector<std::uint8_t> touched(s.numPoints());
+    for (int ring = 0; ring < rings; ++ring) {
+        std::fill(touched.begin(), touched.end(), 0);
+        for (std::size_t f = 0; f < s.numFaces(); ++f)
+            if (in[f])
+                for (int k = 0; k < Surface::arity(s.faces[f]); ++k) touched[s.faces[f][k]] = 1;
+        for (std::size_t f = 0; f < s.numFaces(); ++f)
+            for (int k = 0; k < Surface::arity(s.faces[f]) && !in[f]; ++k) in[f] = touched[s.faces[f][k]];
+    }
+    return in;
+}
+
 namespace {
+
+/// The region's parts (faces sharing a point are in one part: a collapse in one part then never touches
+/// another's faces), each as its faces.
+std::vector<std::vector<std::size_t>> regionParts(const Surface& s, const std::vector<std::uint8_t>& region)
+{
+    UnionFind uf(s.numPoints());
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (region[f])
+            for (int k = 1; k < Surface::arity(s.faces[f]); ++k) uf.unite(s.faces[f][0], s.faces[f][k]);
+    std::vector<std::int32_t> partOf(s.numPoints(), -1);
+    std::vector<std::vector<std::size_t>> parts;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        if (!region[f]) continue;
+        std::int32_t& id = partOf[uf.find(s.faces[f][0])];
+        if (id < 0) id = static_cast<std::int32_t>(parts.size()), parts.emplace_back();
+        parts[id].push_back(f);
+    }
+    return parts;
+}
+
+/// The length a part is remeshed at: the median length of its border edges (those it shares with faces it
+/// leaves as they were), so that it meets its surroundings at their own size; a part with no border (a
+/// whole shell) at autoRemeshLength's equal-area length of its faces.
+double partLength(const Surface& s, const std::vector<std::size_t>& part)
+{
+    std::unordered_set<std::uint64_t> inner; // edges of the part's faces, seen once so far
+    std::vector<std::uint64_t> edges;
+    for (const std::size_t f : part)
+        for (int k = 0, m = Surface::arity(s.faces[f]); k < m; ++k) {
+            const std::uint64_t e = edgeKey(s.faces[f][k], s.faces[f][(k + 1) % m]);
+            if (!inner.insert(e).second) inner.erase(e); // interior to the part: twice
+        }
+    std::vector<double> border;
+    for (const std::uint64_t e : inner)
+        border.push_back((s.points[static_cast<std::int32_t>(e >> 32)] - s.points[static_cast<std::int32_t>(e & 0xffffffffu)]).norm());
+    if (!border.empty()) {
+        std::nth_element(border.begin(), border.begin() + border.size() / 2, border.end());
+        return border[border.size() / 2];
+    }
+    double area = 0;
+    std::size_t n = 0;
+    for (const std::size_t f : part) area += s.faceArea(f), n += Surface::arity(s.faces[f]) - 2;
+    return n ? std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))) : 0;
+}
 
 /// Points CGAL's first split pass would add on the edges of slivers (faces of aspect over 100): every
 /// such edge longer than 4/3 L cut into pieces of at most 4/3 L. On well-shaped faces they stay.
@@ -112,13 +174,26 @@ double pointsSplitsAddOnSlivers(const Surface& s, double L)
     return n;
 }
 
-RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
+/// With options.region, `partScale` times each part's partLength when `automatic`, else options.targetLength.
+RemeshReport remeshOnce(Surface& s, const RemeshOptions& options, bool automatic = false, double partScale = 1)
 {
     RemeshReport rep;
     rep.facesBefore = s.numFaces();
     rep.worstAspectBefore = worstTriangleAspect(s);
     rep.targetLength = options.targetLength > 0 ? options.targetLength : autoRemeshLength(s);
     if (!(rep.targetLength > 0) || s.numFaces() == 0) return rep;
+    const bool regional = options.region.size() == s.numFaces();
+    std::vector<std::vector<std::size_t>> parts;
+    std::vector<double> partLengths;
+    if (regional) {
+        parts = regionParts(s, options.region);
+        for (const auto& part : parts) {
+            rep.regionFaces += part.size();
+            partLengths.push_back(automatic ? partScale * partLength(s, part) : options.targetLength);
+        }
+        rep.regions = parts.size();
+        if (!parts.empty()) rep.targetLength = *std::min_element(partLengths.begin(), partLengths.end());
+    }
 
     // CGAL splits before it collapses: on a surface of slivers every long edge becomes long/L points that
     // the collapses then merge back across the strips, superlinearly (NACA0012, 16k faces of 1-long strips:
@@ -127,7 +202,8 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
     // surface/Defeature.h), which leaves it the points it would keep anyway. The input stays the reference.
     Surface collapsed;
     const Surface* in = &s;
-    if (options.collapseFirst && pointsSplitsAddOnSlivers(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
+    // (Not in a region: the collapses would renumber its faces; remeshIsotropic remeshes all of such a surface.)
+    if (!regional && options.collapseFirst && pointsSplitsAddOnSlivers(s, rep.targetLength) > static_cast<double>(s.numPoints())) {
         collapsed = s;
         rep.preCollapsed = collapseShortEdges(collapsed, 0.3 * rep.targetLength, options.featureAngle, 60.0, true).collapsed;
         if (rep.preCollapsed) in = &collapsed;
@@ -145,7 +221,10 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
                                            std::to_string(c) + " do not form a manifold oriented surface");
         patch[f] = pid;
     };
+    std::vector<std::uint32_t> firstFace; // input face f is CGAL's faces firstFace[f] .. firstFace[f + 1] - 1
+    firstFace.reserve(in->numFaces() + 1);
     for (std::size_t f = 0; f < in->numFaces(); ++f) {
+        firstFace.push_back(static_cast<std::uint32_t>(mesh.number_of_faces()));
         const auto& F = in->faces[f];
         const int pid = in->facePatch.size() == in->numFaces() ? in->facePatch[f] : 0;
         if (!Surface::isQuad(F)) {
@@ -190,8 +269,11 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
         if (corner) constrainedVertex[v] = true, ++rep.corners;
     }
 
+    firstFace.push_back(static_cast<std::uint32_t>(mesh.number_of_faces()));
+
     namespace PMP = CGAL::Polygon_mesh_processing;
-    PMP::isotropic_remeshing(mesh.faces(), rep.targetLength, mesh,
+    auto remesh = [&](const auto& faces, double length) {
+        PMP::isotropic_remeshing(faces, length, mesh,
                              CGAL::parameters::number_of_iterations(options.iterations)
                                  .edge_is_constrained_map(constrainedEdge)
                                  .vertex_is_constrained_map(constrainedVertex)
@@ -202,6 +284,19 @@ RemeshReport remeshOnce(Surface& s, const RemeshOptions& options)
                                  // shrank by 0.8 L): they stay, new ones go on the input's crease edges.
                                  .relax_constraints(false)
                                  .number_of_relaxation_steps(1));
+    };
+    if (!regional) {
+        remesh(mesh.faces(), rep.targetLength);
+    } else {
+        // CGAL keeps the border of a face range as a polyline (split and collapsed along itself, the faces
+        // outside split with it), so the parts stay conforming with the faces they leave as they were.
+        for (std::size_t p = 0; p < parts.size(); ++p) {
+            std::vector<FD> range;
+            for (const std::size_t f : parts[p])
+                for (std::uint32_t i = firstFace[f]; i < firstFace[f + 1]; ++i) range.push_back(FD(i));
+            remesh(range, partLengths[p]);
+        }
+    }
     mesh.collect_garbage();
 
     Surface out;
@@ -284,8 +379,26 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     // walls a coarse target can fold the surface through itself: then finer, and else the input as it was.
     const bool cleanBefore = findSelfIntersections(s).pairs.empty();
     RemeshOptions o = options;
+    const bool automatic = !(o.targetLength > 0);
+    if (o.region.size() != s.numFaces()) o.region.clear();
+    if (!o.region.empty()) {
+        // A region of most of the surface is the surface; one of long slivers would be split into many
+        // more points than it has (remeshOnce collapses those first, on a whole surface only). And a surface
+        // whose faces outside the region are long too (a coarse CAD tessellation's fans: lever.stl, 14.6 % of
+        // its faces past 100 : 1) is remeshed all: its layers thin out across those faces (remeshed around
+        // its three slivers only, full thickness on 60 % of its faces instead of 93 %).
+        std::size_t n = 0, longOutside = 0;
+        double shortest = std::numeric_limits<double>::infinity();
+        for (const auto& part : regionParts(s, o.region))
+            n += part.size(), shortest = std::min(shortest, automatic ? partLength(s, part) : o.targetLength);
+        for (std::size_t f = 0; f < s.numFaces(); ++f) longOutside += !o.region[f] && triangleAspect(s, f) > 100;
+        if (2 * n > s.numFaces() || 100 * longOutside > s.numFaces() ||
+            (options.collapseFirst && pointsSplitsAddOnSlivers(s, shortest) > static_cast<double>(s.numPoints())))
+            o.region.clear();
+    }
+    const bool regional = !o.region.empty();
     std::size_t shells = 1;
-    const std::vector<std::int32_t> shellOf = o.targetLength > 0 ? std::vector<std::int32_t>() : faceShells(s, &shells);
+    const std::vector<std::int32_t> shellOf = o.targetLength > 0 || regional ? std::vector<std::int32_t>() : faceShells(s, &shells);
     if (!(o.targetLength > 0)) o.targetLength = autoRemeshLength(s);
     // CGAL also leaves a flat cap now and then along a constrained crease (a cheese.off rotated and
     // stretched 0.34 x 2.37 x 1.12: aspect 1051 -> 9.7e14; a Manifold CSG box cut by a 96-gon cylinder:
@@ -300,7 +413,7 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     bool haveFar = false;
     for (int attempt = 0; attempt < 3; ++attempt, o.targetLength *= 0.5, scale *= 0.5) {
         Surface trial = s;
-        rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o);
+        rep = shells > 1 ? remeshShells(trial, shellOf, shells, o, scale) : remeshOnce(trial, o, automatic, scale);
         rep.attempts = attempt + 1;
         if (rep.worstAspectAfter > 1e4) { // flipFlatCaps' own bound: caps less flat are left as they are
             rep.capFlips = flipFlatCaps(trial);
@@ -316,7 +429,7 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
         // round instead of the input's 30, -4.6 % of the volume).
         const double v0 = s.signedVolume();
         rep.volumeChange = v0 != 0 ? (trial.signedVolume() - v0) / v0 : 0;
-        if (!(options.targetLength > 0) && attempt < 2 &&
+        if (automatic && attempt < 2 &&
             (rep.maxDistance > 0.01 * s.diagonal() || std::abs(rep.volumeChange) > 0.01)) {
             if (!haveFar) far = std::move(trial), farRep = rep, haveFar = true;
             continue;

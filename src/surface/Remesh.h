@@ -20,6 +20,8 @@
 #include "surface/Surface.h"
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace eiko {
 
@@ -28,6 +30,10 @@ struct RemeshOptions {
     double featureAngle = 30;  ///< dihedral (degrees) above which an edge is kept as a crease
     unsigned iterations = 5;   ///< split/collapse/flip/relax/project rounds
     bool collapseFirst = true; ///< on a surface of slivers, collapse the short edges before CGAL (false: CGAL alone)
+    /// Faces to remesh (one flag per face; empty: every face). The others keep their triangles but where an
+    /// edge they share with the region is split or collapsed; with the automatic length each connected part
+    /// of the region at the equal-area length of its own well-shaped faces (so a fine part stays fine).
+    std::vector<std::uint8_t> region;
 };
 
 struct RemeshReport {
@@ -43,18 +49,23 @@ struct RemeshReport {
     double maxDistance = 0;    ///< largest distance of a point of either surface from the other (vertex Hausdorff)
     Vec3 maxDistanceAt = Vec3::Zero(); ///< where
     double volumeChange = 0;   ///< (enclosed volume after - before) / before
+    std::size_t regionFaces = 0, regions = 0; ///< with RemeshOptions::region: its faces and connected parts
 };
 
 /// Equal-area equilateral edge: sqrt(4 A / (√3 N)) for total area A and N faces, so the face count stays
 /// about the same; at least diagonal / 1000.
 double autoRemeshLength(const Surface& surface);
 
+/// The faces within `rings` rings (faces sharing a point) of a face whose triangleAspect is over `aspect`:
+/// where remeshing removes slivers, with the neighbours their long edges need to be cut against.
+std::vector<std::uint8_t> sliverRegion(const Surface& surface, double aspect, int rings = 2);
+
 /// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first); with
 /// the automatic length (targetLength 0) each shell at its own autoRemeshLength.
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
 /// never comes back cutting itself nor with a flat face (aspect over kFlatAspect, once the remesher's flat
 /// caps are flipped): such an attempt is redone at half the length, twice, and then the surface is left
-/// unchanged (`kept`). With the automatic length an attempt whose surface is further than 1 % of the
+/// unchanged (`kept`). With a region (RemeshOptions::region) only its faces are remeshed. With the automatic length an attempt whose surface is further than 1 % of the
 /// diagonal from the input is redone at half the length too (kept when no finer attempt is good). Throws InputError(surface.source)
 /// when the remesher cannot run on it (not a valid polygon mesh).
 RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});

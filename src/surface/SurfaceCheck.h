@@ -39,6 +39,7 @@ struct SurfaceReport {
     std::vector<Patch> patches;
     std::vector<SurfaceProblem> problems;
     bool remeshed = false; ///< prepareSurface remeshed the surface (PrepareOptions::remesh / remeshSlivers)
+    bool remeshedAround = false; ///< prepareSurface remeshed the faces around its slivers only (remeshSlivers)
     bool remeshKept = false; ///< prepareSurface tried to remesh it, and every try failed: the surface is as it was
     bool meshable() const; ///< no fatal problem
     nlohmann::json toJson() const; ///< keys include triangles, vertices, patches, closed, manifold, oriented, outward, self_intersections, volume, problems

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace eiko;
@@ -196,4 +197,47 @@ TEST(Remesh, TheAutomaticLengthKeepsTheVolumeWithinOnePercent)
     EXPECT_LE(std::abs(s.signedVolume() - v0), 0.01 * v0);
     EXPECT_NEAR(r.volumeChange, (s.signedVolume() - v0) / v0, 1e-12);
     EXPECT_LT(r.targetLength, fixed.targetLength);
+}
+
+TEST(Remesh, AroundTheSliversOnlyTheRestKeepsItsPoints)
+{
+    // An icosphere with one edge split 1e-4 of its length from an end: two needles (aspect ~1e4) in a
+    // surface of well-shaped triangles.
+    Surface s = icosphere(4);
+    const auto F = s.faces[0];
+    const std::int32_t a = F[0], b = F[1], c = F[2];
+    std::size_t g = 1;
+    for (; g < s.numFaces(); ++g) // the face across edge a-b: (b, a, d)
+        for (int k = 0; k < 3; ++k)
+            if (s.faces[g][k] == b && s.faces[g][(k + 1) % 3] == a) goto found;
+found:
+    ASSERT_LT(g, s.numFaces());
+    std::int32_t d = -1;
+    for (int k = 0; k < 3; ++k)
+        if (s.faces[g][k] != a && s.faces[g][k] != b) d = s.faces[g][k];
+    const auto p = static_cast<std::int32_t>(s.points.size());
+    s.points.push_back(s.points[a] + 1e-4 * (s.points[b] - s.points[a]));
+    s.faces[0] = {a, p, c, -1};
+    s.faces[g] = {p, a, d, -1};
+    s.faces.push_back({p, b, c, -1});
+    s.faces.push_back({b, p, d, -1});
+    expectSound(s);
+    ASSERT_GT(worstTriangleAspect(s), 1000.0);
+    const Surface input = s;
+
+    RemeshOptions o;
+    o.region = sliverRegion(s, 1000);
+    const RemeshReport r = remeshIsotropic(s, o);
+    expectSound(s);
+    EXPECT_FALSE(r.kept);
+    EXPECT_EQ(r.regions, 1u);
+    EXPECT_LT(r.regionFaces, input.numFaces() / 10);
+    EXPECT_LT(worstTriangleAspect(s), 100.0);
+    // Away from the needles every point is where it was (remeshed all, nearly none would be).
+    std::size_t kept = 0;
+    for (const Vec3& q : input.points)
+        kept += std::any_of(s.points.begin(), s.points.end(), [&](const Vec3& x) { return x == q; });
+    EXPECT_GT(kept, input.numPoints() * 9 / 10);
+    EXPECT_NEAR(static_cast<double>(s.numFaces()), static_cast<double>(input.numFaces()), 0.05 * input.numFaces());
+    EXPECT_LT(std::abs(r.volumeChange), 1e-3);
 }
