@@ -382,17 +382,21 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     const bool automatic = !(o.targetLength > 0);
     if (o.region.size() != s.numFaces()) o.region.clear();
     if (!o.region.empty()) {
-        // A region of most of the surface is the surface; one of long slivers would be split into many
-        // more points than it has (remeshOnce collapses those first, on a whole surface only). And a surface
-        // whose faces outside the region are long too (a coarse CAD tessellation's fans: lever.stl, 14.6 % of
-        // its faces past 100 : 1) is remeshed all: its layers thin out across those faces (remeshed around
-        // its three slivers only, full thickness on 60 % of its faces instead of 93 %).
-        std::size_t n = 0, longOutside = 0;
+        // Only a well-shaped surface is remeshed around its slivers: where more than a quarter of it is the
+        // region, or more than 4 % of its faces are past 10 : 1 (CAD and CSG tessellations' fans; marching
+        // tetrahedra's lattices, 5.6-7.4 %, whose tiny edges made the parts 1.5-10 times finer than the
+        // surface remeshed all; the sample scans and gmsh surfaces have 0-3.6 %), all of it is. On such surfaces a part takes in long fans at the short length of the edges around
+        // them and its border splits the long faces outside into slivers (OpenSCAD's example010: 9,542 ->
+        // 109,348 faces and 392 slivers instead of 7; lever.stl's layers at full thickness on 60 % of its
+        // faces instead of 93 %), and the gain is small: they have no grading to keep. One of long slivers
+        // would also be split into many more points than it has (remeshOnce collapses those first, on a
+        // whole surface only).
+        std::size_t n = 0, longFaces = 0;
         double shortest = std::numeric_limits<double>::infinity();
         for (const auto& part : regionParts(s, o.region))
             n += part.size(), shortest = std::min(shortest, automatic ? partLength(s, part) : o.targetLength);
-        for (std::size_t f = 0; f < s.numFaces(); ++f) longOutside += !o.region[f] && triangleAspect(s, f) > 100;
-        if (2 * n > s.numFaces() || 100 * longOutside > s.numFaces() ||
+        for (std::size_t f = 0; f < s.numFaces(); ++f) longFaces += triangleAspect(s, f) > 10;
+        if (4 * n > s.numFaces() || 25 * longFaces > s.numFaces() ||
             (options.collapseFirst && pointsSplitsAddOnSlivers(s, shortest) > static_cast<double>(s.numPoints())))
             o.region.clear();
     }

@@ -65,7 +65,9 @@ std::vector<std::uint8_t> sliverRegion(const Surface& surface, double aspect, in
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself
 /// never comes back cutting itself nor with a flat face (aspect over kFlatAspect, once the remesher's flat
 /// caps are flipped): such an attempt is redone at half the length, twice, and then the surface is left
-/// unchanged (`kept`). With a region (RemeshOptions::region) only its faces are remeshed. With the automatic length an attempt whose surface is further than 1 % of the
+/// unchanged (`kept`). With a region (RemeshOptions::region) only its faces are remeshed, if the surface is
+/// well-shaped: all of it is where the region is over a quarter of it or over 4 % of its faces
+/// are past 10 : 1 (a CAD or CSG tessellation). With the automatic length an attempt whose surface is further than 1 % of the
 /// diagonal from the input is redone at half the length too (kept when no finer attempt is good). Throws InputError(surface.source)
 /// when the remesher cannot run on it (not a valid polygon mesh).
 RemeshReport remeshIsotropic(Surface& surface, const RemeshOptions& options = {});
