@@ -318,7 +318,46 @@ def foam_layers(args):
     print("T-junction cube: " + (said[0].split("eikomesh: ")[-1][:140] if said else "FAIL: no T-junction split"))
     ok &= bool(said) and check_mesh(case, "T-junction cube, 3 layers")
     run([args.eikomesh, "check", case, "--surface", tcube])
+    # A well-shaped scan with three needles (an edge split 1e-4 of its length from an end: two faces of aspect
+    # ~1e4 each) is remeshed around them only (surface/Remesh.h): the rest keeps its points, the mesh passes.
+    pts, faces = read_off(model(args, "elephant.off"))
+    for f0 in (0, len(faces) // 3, 2 * len(faces) // 3):
+        a, b, c = faces[f0]
+        g = next(i for i, F in enumerate(faces) if any(F[k] == b and F[(k + 1) % 3] == a for k in range(3)))
+        d = next(v for v in faces[g] if v not in (a, b))
+        pts.append(tuple(pa + 1e-4 * (pb - pa) for pa, pb in zip(pts[a], pts[b])))
+        q = len(pts) - 1
+        faces[f0], faces[g] = (a, q, c), (q, a, d)
+        faces += [(q, b, c), (b, q, d)]
+    needled = os.path.join(args.work, "elephant_needles.off")
+    with open(needled, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(pts), len(faces)) + "".join("%.17g %.17g %.17g\n" % p for p in pts) +
+                "".join("3 %d %d %d\n" % F for F in faces))
+    case = os.path.join(args.work, "layers_elephant_needles")
+    meshed = case + "_surface.off"
+    p = run([args.eikomesh, "mesh", needled, "-o", case, "--json", "--layers", "3", "--write-surface", meshed])
+    said = [l for l in p.stdout.splitlines() if "around the slivers" in l]
+    kept = set(pts) & set(read_off(meshed)[0])
+    print("elephant, 3 needles: %s; %d of %d points kept" % (said[0].split(": ", 2)[-1][:100] if said else
+                                                           "FAIL: not remeshed around them", len(kept), len(pts)))
+    ok &= bool(said) and len(kept) > 0.9 * len(pts) and check_mesh(case, "elephant with 3 needles, 3 layers")
+    ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
     return ok
+
+
+def read_off(path):
+    """Points (tuples) and triangles of an OFF file as eikomesh writes them and the samples are."""
+    words = open(path).read().split()
+    assert words[0] == "OFF", path
+    n, m = int(words[1]), int(words[2])
+    nums = words[4:]
+    pts = [tuple(float(x) for x in nums[3 * i:3 * i + 3]) for i in range(n)]
+    faces, i = [], 3 * n
+    for _ in range(m):
+        assert nums[i] == "3", path + ": triangles only"
+        faces.append(tuple(int(x) for x in nums[i + 1:i + 4]))
+        i += 4
+    return pts, faces
 
 
 def foam_external(args):
