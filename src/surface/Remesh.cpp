@@ -137,7 +137,6 @@ std::vector<std::vector<std::size_t>> regionParts(const Surface& s, const std::v
 double partLength(const Surface& s, const std::vector<std::size_t>& part)
 {
     std::unordered_set<std::uint64_t> inner; // edges of the part's faces, seen once so far
-    std::vector<std::uint64_t> edges;
     for (const std::size_t f : part)
         for (int k = 0, m = Surface::arity(s.faces[f]); k < m; ++k) {
             const std::uint64_t e = edgeKey(s.faces[f][k], s.faces[f][(k + 1) % m]);
@@ -383,14 +382,14 @@ RemeshReport remeshIsotropic(Surface& s, const RemeshOptions& options)
     if (o.region.size() != s.numFaces()) o.region.clear();
     if (!o.region.empty()) {
         // Only a well-shaped surface is remeshed around its slivers: where more than a quarter of it is the
-        // region, or more than 4 % of its faces are past 10 : 1 (CAD and CSG tessellations' fans; marching
-        // tetrahedra's lattices, 5.6-7.4 %, whose tiny edges made the parts 1.5-10 times finer than the
-        // surface remeshed all; the sample scans and gmsh surfaces have 0-3.6 %), all of it is. On such surfaces a part takes in long fans at the short length of the edges around
-        // them and its border splits the long faces outside into slivers (OpenSCAD's example010: 9,542 ->
-        // 109,348 faces and 392 slivers instead of 7; lever.stl's layers at full thickness on 60 % of its
-        // faces instead of 93 %), and the gain is small: they have no grading to keep. One of long slivers
-        // would also be split into many more points than it has (remeshOnce collapses those first, on a
-        // whole surface only).
+        // region, or more than 4 % of its faces are past 10 : 1, all of it is. Those are CAD and CSG
+        // tessellations' fans, where a part takes in long fans at the short length of the edges around them
+        // and its border splits the long faces outside into slivers (OpenSCAD's example010: 9,542 -> 109,348
+        // faces and 392 slivers instead of 7; lever.stl's layers at full thickness on 60 % of its faces
+        // instead of 93 %), and marching tetrahedra's lattices (5.6-7.4 %), whose tiny edges made the parts
+        // 1.5-10 times finer than the surface remeshed all; the sample scans and meshed CAD models have
+        // 0-3.6 %. One of long slivers would also be split into many more points than it has (remeshOnce
+        // collapses those first, on a whole surface only).
         std::size_t n = 0, longFaces = 0;
         double shortest = std::numeric_limits<double>::infinity();
         for (const auto& part : regionParts(s, o.region))
