@@ -380,7 +380,7 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
         // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 91 %). Remeshed
         // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
-        // (Not after the remeshing around slivers, which leaves no triangle past 100 : 1: what limits the
+        // (Not after the remeshing around slivers, which remeshed every triangle past 100 : 1: what limits the
         // layers there is the geometry, a lattice's thin walls, say, as on a surface remeshed all.)
         if (repair && a.remesh == "needed" && !srep.remeshed && !srep.remeshedAround && stack.thicknessReached < 0.75) {
             const double worst = worstTriangleAspect(surface);
