@@ -199,28 +199,41 @@ TEST(Remesh, TheAutomaticLengthKeepsTheVolumeWithinOnePercent)
     EXPECT_LT(r.targetLength, fixed.targetLength);
 }
 
-TEST(Remesh, AroundTheSliversOnlyTheRestKeepsItsPoints)
+namespace {
+
+/// Splits the edge a-b of face f (a, b, c) 1e-4 of its length from a, in f and in the face across it: two
+/// needles of aspect ~1e4 in place of two faces.
+void addNeedle(Surface& s, std::size_t f)
 {
-    // An icosphere with one edge split 1e-4 of its length from an end: two needles (aspect ~1e4) in a
-    // surface of well-shaped triangles.
-    Surface s = icosphere(4);
-    const auto F = s.faces[0];
+    const auto F = s.faces[f];
     const std::int32_t a = F[0], b = F[1], c = F[2];
-    std::size_t g = 1;
-    for (; g < s.numFaces(); ++g) // the face across edge a-b: (b, a, d)
+    std::size_t g = 0;
+    auto across = [&](std::size_t h) {
         for (int k = 0; k < 3; ++k)
-            if (s.faces[g][k] == b && s.faces[g][(k + 1) % 3] == a) goto found;
-found:
+            if (s.faces[h][k] == b && s.faces[h][(k + 1) % 3] == a) return true;
+        return false;
+    };
+    while (g < s.numFaces() && !across(g)) ++g;
     ASSERT_LT(g, s.numFaces());
     std::int32_t d = -1;
     for (int k = 0; k < 3; ++k)
         if (s.faces[g][k] != a && s.faces[g][k] != b) d = s.faces[g][k];
     const auto p = static_cast<std::int32_t>(s.points.size());
     s.points.push_back(s.points[a] + 1e-4 * (s.points[b] - s.points[a]));
-    s.faces[0] = {a, p, c, -1};
+    s.faces[f] = {a, p, c, -1};
     s.faces[g] = {p, a, d, -1};
     s.faces.push_back({p, b, c, -1});
     s.faces.push_back({b, p, d, -1});
+    if (s.facePatch.size() + 2 == s.faces.size()) s.facePatch.push_back(s.facePatch[f]), s.facePatch.push_back(s.facePatch[g]);
+}
+
+} // namespace
+
+TEST(Remesh, AroundTheSliversOnlyTheRestKeepsItsPoints)
+{
+    // An icosphere with one edge split near an end: two needles in a surface of well-shaped triangles.
+    Surface s = icosphere(4);
+    addNeedle(s, 0);
     expectSound(s);
     ASSERT_GT(worstTriangleAspect(s), 1000.0);
     const Surface input = s;
@@ -240,4 +253,20 @@ found:
     EXPECT_GT(kept, input.numPoints() * 9 / 10);
     EXPECT_NEAR(static_cast<double>(s.numFaces()), static_cast<double>(input.numFaces()), 0.05 * input.numFaces());
     EXPECT_LT(std::abs(r.volumeChange), 1e-3);
+}
+
+TEST(Remesh, ATessellationOfLongFacesIsRemeshedAll)
+{
+    // The strips of sliveredBox (aspect ~40, as CAD fans are) with a needle: remeshed around it, a part
+    // would take in strips at the short length of their ends and split the strips outside it into slivers.
+    Surface s = sliveredBox(40);
+    addNeedle(s, 5);
+    expectSound(s);
+    RemeshOptions o;
+    o.region = sliverRegion(s, 100);
+    ASSERT_LT(4 * std::count(o.region.begin(), o.region.end(), 1), static_cast<long>(s.numFaces())); // small
+    const RemeshReport r = remeshIsotropic(s, o);
+    expectSound(s);
+    EXPECT_EQ(r.regions, 0u); // all of it
+    EXPECT_LT(worstTriangleAspect(s), 20.0);
 }
