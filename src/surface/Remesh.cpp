@@ -82,16 +82,22 @@ double worstTriangleAspect(const Surface& s)
     return w;
 }
 
+namespace {
+
+/// Edge of the equilateral triangle of area `area / triangles`: 0 for no triangles.
+double equalAreaLength(double area, std::size_t triangles)
+{
+    return triangles ? std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(triangles))) : 0;
+}
+
+} // namespace
+
 double autoRemeshLength(const Surface& s)
 {
     double area = 0;
     std::size_t n = 0;
-    for (std::size_t f = 0; f < s.numFaces(); ++f) {
-        area += s.faceArea(f);
-        n += Surface::arity(s.faces[f]) - 2;
-    }
-    if (n == 0) return 0;
-    return std::max(std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))), s.diagonal() / 1000.0);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) area += s.faceArea(f), n += Surface::arity(s.faces[f]) - 2;
+    return n ? std::max(equalAreaLength(area, n), s.diagonal() / 1000.0) : 0;
 }
 
 std::vector<std::uint8_t> sliverRegion(const Surface& s, double aspect, int rings)
@@ -152,7 +158,7 @@ double partLength(const Surface& s, const std::vector<std::size_t>& part)
     double area = 0;
     std::size_t n = 0;
     for (const std::size_t f : part) area += s.faceArea(f), n += Surface::arity(s.faces[f]) - 2;
-    return n ? std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(n))) : 0;
+    return equalAreaLength(area, n);
 }
 
 /// Points CGAL's first split pass would add on the edges of slivers (faces of aspect over 100): every

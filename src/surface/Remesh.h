@@ -32,7 +32,7 @@ struct RemeshOptions {
     bool collapseFirst = true; ///< on a surface of slivers, collapse the short edges before CGAL (false: CGAL alone)
     /// Faces to remesh (one flag per face; empty: every face). The others keep their triangles but where an
     /// edge they share with the region is split or collapsed; with the automatic length each connected part
-    /// of the region at the equal-area length of its own well-shaped faces (so a fine part stays fine).
+    /// of the region at the median length of its border edges (so it meets its surroundings at their size).
     std::vector<std::uint8_t> region;
 };
 
