@@ -77,6 +77,7 @@ eiko_stage(quality  DEPS eiko_mesh)
 eiko_stage(layers   DEPS eiko_field eiko_mesh TBB::tbb)
 eiko_stage(core     DEPS eiko_layers eiko_mesh eiko_quality eiko_tetgen TBB::tbb)
 target_link_libraries(eiko_core PRIVATE CGAL::CGAL) # core/PlaneCuts.cpp only
+eiko_stage(pipeline DEPS eiko_io eiko_field eiko_layers eiko_core eiko_mesh eiko_quality)
 target_compile_definitions(eiko_common PUBLIC EIKO_VERSION="${PROJECT_VERSION}")
 # CGNS (.cgns output and reading) is optional (libcgns-dev): without it, .cgns is refused with a message.
 find_path(CGNS_INCLUDE_DIR cgnslib.h)
@@ -91,7 +92,7 @@ else()
 endif()
 
 add_library(eikomesh_lib INTERFACE)
-target_link_libraries(eikomesh_lib INTERFACE eiko_io eiko_field eiko_layers eiko_core eiko_mesh eiko_quality)
+target_link_libraries(eikomesh_lib INTERFACE eiko_pipeline eiko_io eiko_field eiko_layers eiko_core eiko_mesh eiko_quality)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 add_executable(eikomesh ${cli_srcs})

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // eikomesh — scale_stages: the first stages of `eikomesh mesh` (surface -> field -> layers, optionally
-// the TetGen core) with the same defaults as tools/cmd_mesh.cpp, measuring per stage the wall time, the
+// the TetGen core) with the same defaults as `eikomesh mesh` (src/pipeline/MeshPipeline.cpp), measuring per stage the wall time, the
 // CPU time of the process (all threads; on a loaded machine this is the figure that scales), the
 // stage's own peak RSS (VmHWM reset between stages through /proc/self/clear_refs) and the RSS after
 // it. The core runs TetGen in a forked child: its CPU and peak come from RUSAGE_CHILDREN. Used by

@@ -1,30 +1,17 @@
-// `eikomesh mesh`: the whole pipeline — surface -> distance field -> prism layers -> TetGen core ->
-// hybrid mesh -> quality -> writers (+ report). Every stage lives in src/; this file only wires them.
+// `eikomesh mesh`: the whole pipeline (pipeline/MeshPipeline.h) — surface -> distance field -> prism
+// layers -> TetGen core -> hybrid mesh -> quality, with its repairs — then the writers and the summary.
+// This file only parses the options, calls meshSurface and writes what it returns.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "cli.h"
 #include "common/AtomicFile.h"
-#include "common/Release.h"
 #include "common/Text.h"
 
-#include "core/Core.h"
-#include "field/DistanceField.h"
 #include "io/MeshIO.h"
-#include "io/SurfaceIO.h"
-#include "layers/Layers.h"
-#include "quality/FoamCriteria.h"
-#include "quality/Quality.h"
+#include "pipeline/MeshPipeline.h"
 #include "quality/Report.h"
-#include "surface/Refine.h"
-#include "surface/Remesh.h"
-#include "surface/SurfaceCheck.h"
-#include "surface/ThinGaps.h"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <fstream>
-#include <map>
-#include <iomanip>
 #include <sstream>
 
 namespace eiko::cli {
@@ -32,32 +19,11 @@ namespace eiko::cli {
 namespace {
 
 struct MeshArgs {
-    std::string surface, output, format, report, config, side = "auto", farfield = "auto", writeSurfaceTo;
-    std::vector<std::string> noLayers;
-    int layers = 5, threads = 0;
-    double firstHeight = 0, growth = 1.2, thickness = 0, voxel = 0, maxSize = 0, featureAngle = -1;
-    double defeature = 0;
-    std::string remesh = "needed";
-    std::size_t subdomainFaces = CoreOptions{}.subdomainFaces;
-    double padding = 0, collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
-    bool scaleLayers = false, keepQuads = false;
-    bool fixOrientation = false, json = false, noSelfIntersections = false, noCoreSeeds = false, verboseCore = false;
-    /// Set by the repairs, never by an option: split triangles across thin gaps (splitAcrossThinGaps) first.
-    bool thinGaps = false;
-    /// Set by the repairs: the fingerprint of the surface the last attempt meshed (surfaceFingerprint); an
-    /// attempt whose repairs leave that same surface stops before the field (kSameSurface).
-    std::uint64_t lastSurface = 0;
-    /// Set by the repairs: an earlier attempt's automatic remeshing failed on this input (it is deterministic).
-    bool remeshFailed = false;
+    MeshJob job;
+    std::string output, format, report, config, side = "auto", farfield = "auto";
+    double padding = 0;
+    bool json = false, noSelfIntersections = false, noCoreSeeds = false;
 };
-
-std::string fmt(double v, int prec = 4)
-{
-    std::ostringstream s;
-    s.precision(prec);
-    s << v;
-    return s.str();
-}
 
 /// --config case.json: keys are the long option names (e.g. "first-height", "no-layers"); a value given on
 /// the command line wins over the file.
@@ -100,195 +66,9 @@ void applyConfig(CLI::App* cmd, const std::string& path)
     }
 }
 
-/// Returned by runMeshOnce when it stopped before writing so that the surface can be repaired.
-constexpr int kRepairAndRetry = -1;
-/// Returned by runMeshOnce when its repairs left the surface the last attempt meshed (MeshArgs::lastSurface):
-/// the same mesh would follow (a remesher that kept the surface, say).
-constexpr int kSameSurface = -2;
-
-/// FNV-1a over the points' coordinates, the faces and their patches: equal for the same surface.
-std::uint64_t surfaceFingerprint(const Surface& s)
+/// --side and --farfield: an external farfield implies outward layers, and vice versa.
+void resolveDomain(const MeshArgs& a, MeshJob& job)
 {
-    std::uint64_t h = 1469598103934665603ull;
-    auto mix = [&](const void* data, std::size_t n) {
-        const auto* b = static_cast<const unsigned char*>(data);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    };
-    mix(s.points.data(), s.points.size() * sizeof(Vec3));
-    mix(s.faces.data(), s.faces.size() * sizeof(Surface::Face));
-    mix(s.facePatch.data(), s.facePatch.size() * sizeof(std::int32_t));
-    return h;
-}
-/// Above this many cells the summary leaves out checkMesh's face skewness (its face index: ~40 B per cell).
-constexpr std::size_t kFoamCriteriaMaxCells = 20000000;
-/// A layer needle whose base triangle is longer than this many times its altitude is the surface's.
-constexpr double kStripAspect = 10;
-
-/// Triangle (p0, p1, p2) as a strip of the surface: its width (the shortest altitude) and whether its
-/// longest edge is over kStripAspect times that.
-struct Strip {
-    double width = 0;
-    bool thin = false;
-};
-Strip stripOf(const Vec3& p0, const Vec3& p1, const Vec3& p2)
-{
-    const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
-    const double altitude = (p1 - p0).cross(p2 - p0).norm() / longest;
-    return {altitude, longest > kStripAspect * altitude};
-}
-
-/// The most faces a repair may give a surface of `faces` before meshing it costs more than it helps: 20
-/// times as many, at least 100,000 and at most 2 million.
-double repairFaceBudget(std::size_t faces) { return std::min(std::max(20.0 * double(faces), 1e5), 2e6); }
-
-/// Wall triangles larger than the layers are thick, one of whose corners a thin gap or a layer end holds
-/// down, tilt their whole layer top (raw CSG and CAD exports: a box face in two triangles): refined there
-/// (layers/Layers.h, refineWhereLayersThin), said, and the surface written again.
-void refineWhereLayersThin(Surface& surface, LayerStack& stack, const DistanceField& field, const LayerOptions& lo,
-                           const MeshArgs& a)
-{
-    const LayerRefinement r = refineWhereLayersThin(surface, stack, field, lo);
-    if (!r.edgesSplit) return;
-    logInfo("layers: the surface refined where its triangles are larger than the layers are thick and the layers "
-            "thin out across them (--remesh off keeps it as it is): " + std::to_string(r.edgesSplit) + " edges split in " +
-            std::to_string(r.rounds) + (r.rounds == 1 ? " round, " : " rounds, ") + std::to_string(r.facesBefore) +
-            " -> " + std::to_string(r.facesAfter) + " faces; full thickness on " + fmt(100 * r.fullBefore, 4) + "% -> " +
-            fmt(100 * stack.wallFacesFullThickness, 4) + "% of wall faces, thickness reached " +
-            fmt(100 * r.reachedBefore, 4) + "% -> " + fmt(100 * stack.thicknessReached, 4) + "%");
-    if (!a.writeSurfaceTo.empty()) {
-        writeSurface(surface, a.writeSurfaceTo);
-        logInfo("wrote the surface as meshed (refined) to " + a.writeSurfaceTo);
-    }
-}
-
-/// A first layer thinner than 1/1000 of its wall triangles (an explicit --first-height: 0.0003 on triangles 0.64
-/// long) makes prisms past checkMesh's aspect ratio 1000 (about half the edge over the height): the wall edges
-/// longer than `maxLength` are split (surface/Refine.h: the input's geometry exactly), if the surface stays of
-/// a size to mesh (at most 20 times its faces, 2 million).
-std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const std::vector<std::string>& noLayers)
-{
-    std::vector<char> wall(std::max<std::size_t>(surface.numPatches(), 1), 1);
-    for (const auto& n : noLayers)
-        if (const int p = surface.patchIndex(n); p >= 0) wall[static_cast<std::size_t>(p)] = 0;
-    const std::size_t before = surface.numFaces();
-    const LongEdgeSplit r = splitEdgesLongerThan(surface, maxLength, wall, repairFaceBudget(before));
-    if (r.refused)
-        logWarning("the first layer " + fmt(maxLength / 1000, 3) + " thick is under 1/1000 of wall triangles " +
-                   fmt(r.longest, 3) + " long: their prisms can fail checkMesh's aspect ratio 1000; splitting them "
-                   "would make ~" + fmt(r.projectedFaces, 3) + " faces (a larger --first-height keeps them within it)");
-    if (r.split)
-        logInfo("surface: " + std::to_string(r.split) + " wall edges longer than 1000 first layers (" + fmt(maxLength, 3) +
-                ") split at their midpoints, " + std::to_string(before) + " -> " + std::to_string(surface.numFaces()) +
-                " faces: the prisms on them stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
-    return r.split;
-}
-
-/// Facing triangles across a thin gap of the fluid larger than kThinGapRatio times it (coarse CAD or CSG
-/// exports: two box faces 0.001 apart in two triangles each) leave the core only tetrahedra about as flat as
-/// L / gap (checkMesh fails past 1000): split there (surface/ThinGaps.h), if the surface stays of a size to
-/// mesh, and said. Only in the repairs' attempts: up front it cost cheese.off, whose holes come within
-/// 2e-6 of its surface, 7 points of full thickness and 3.6 times the time for a mesh it made anyway. 50
-/// keeps those tets near the core's sliver target (aspect ratio 100) with the layers in the gap taking up to
-/// half of it; 8 made 70 times the faces on a channel 0.001 high, and the sliver removal spent minutes on
-/// the tets along its rims.
-constexpr double kThinGapRatio = 50;
-/// A gap the rounds cannot bring within kThinGapRatio is still split as far as they go while that brings it
-/// within this ratio, the cells across it then within checkMesh's aspect ratio 1000 (two 12-triangle cubes
-/// 1e-4 apart: 6 rounds leave triangles 220 times the gap); past it the faces are in contact, not a gap.
-constexpr double kThinGapLimit = 400;
-bool splitAcrossThinGaps(Surface& surface, Side side, double diag)
-{
-    const std::size_t before = surface.numFaces();
-    const ThinGapRefinement r =
-        refineAcrossThinGaps(surface, side == Side::Out, kThinGapRatio, repairFaceBudget(before), 1e-5 * diag, 6, kThinGapLimit);
-    if (r.budgetHit)
-        logWarning("surface: triangles facing each other across gaps as narrow as " + fmt(r.narrowest, 3) +
-                   " are larger than " + fmt(kThinGapRatio) + " times the gap, and splitting them further would take the "
-                   "surface past " + fmt(repairFaceBudget(before), 3) + " faces: the cells in the gap can fail checkMesh's "
-                   "aspect ratio (--remesh LENGTH, or a finer surface there)");
-    if (!r.edgesSplit) return false;
-    logInfo("surface: " + std::to_string(r.edgesSplit) + " edges split in " + std::to_string(r.rounds) +
-            (r.rounds == 1 ? " round" : " rounds") + " where triangles face each other across gaps of the fluid narrower " +
-            "than 1/" + fmt(kThinGapRatio) + " of their size (narrowest " + fmt(r.narrowest, 3) + "), " +
-            std::to_string(before) + " -> " + std::to_string(r.facesAfter) +
-            " faces: the cells in the gaps stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
-    return true;
-}
-
-/// What a first attempt found that checkMesh would fail (runMeshOnce with `repair`).
-struct RepairHint {
-    bool remeshed = false;      ///< the surface was remeshed already
-    bool remeshedAround = false; ///< the first attempt's surface was remeshed around its slivers
-    bool remeshKept = false;    ///< the automatic remeshing was tried and failed (the surface kept as it was)
-    std::size_t quads = 0;      ///< quads in the surface as meshed
-    double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
-    double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
-    std::uint64_t surface = 0;  ///< surfaceFingerprint of the surface meshed
-    std::string where;
-};
-
-/// The pipeline once. With `repair`, a mesh with cells past checkMesh's aspect ratio 1000 is not
-/// written: the function returns kRepairAndRetry and fills `repair`. `repeat`: an earlier attempt ran
-/// (its time is reported, what it logged about the options is not logged again).
-int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, bool repeat)
-{
-    std::vector<std::pair<std::string, double>> timings;
-    if (repeat) timings.emplace_back("earlier attempts (surface repair)", total.seconds());
-    Stopwatch sw;
-
-    // 1. Surface: read, weld, check, optional fixes and feature-angle patches.
-    PrepareOptions prep;
-    prep.fixOrientation = a.fixOrientation;
-    prep.featureAngle = a.featureAngle;
-    prep.checkSelfIntersections = !a.noSelfIntersections;
-    prep.defeature = a.defeature;
-    prep.splitQuads = !a.keepQuads;
-    prep.remeshSlivers = a.remesh == "needed";
-    prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
-    if (a.remeshFailed && prep.remesh <= 0) {
-        prep.remesh = -1, prep.remeshSlivers = false;
-        logInfo("surface: not remeshed (its automatic remeshing failed in an earlier attempt)");
-    }
-    SurfaceReport srep;
-    logInfo("reading " + a.surface);
-    Surface surface = prepareSurface(a.surface, prep, &srep);
-    if (repair) // known before a later stage can fail
-        repair->remeshed = srep.remeshed, repair->remeshedAround = srep.remeshedAround, repair->remeshKept = srep.remeshKept,
-        repair->quads = surface.numQuads();
-    if (!a.writeSurfaceTo.empty()) {
-        writeSurface(surface, a.writeSurfaceTo);
-        logInfo("wrote the surface as meshed to " + a.writeSurfaceTo);
-    }
-    timings.emplace_back("surface", sw.seconds());
-    logInfo("surface: " + std::to_string(surface.numFaces()) + " faces, " +
-            std::to_string(surface.numPatches()) + " patches (" + fmt(sw.seconds(), 3) + " s)");
-
-    const double diag = surface.diagonal();
-    // --no-layers names: spaces around them ("inlet, outlet") dropped; a name that matches no patch
-    // exactly but one patch without regard to case is that patch.
-    std::vector<std::string> noLayers;
-    for (std::string p : a.noLayers) {
-        p.erase(0, p.find_first_not_of(" \t"));
-        p.erase(p.find_last_not_of(" \t") + 1);
-        if (p.empty()) continue;
-        if (surface.patchIndex(p) < 0) {
-            std::vector<std::string> like;
-            for (const auto& n : surface.patchNames)
-                if (lowerAscii(n) == lowerAscii(p)) like.push_back(n);
-            if (like.size() == 1) {
-                if (!repeat) logInfo("--no-layers " + p + ": the patch '" + like[0] + "'");
-                p = like[0];
-            } else {
-                std::string names;
-                for (const auto& n : surface.patchNames) names += (names.empty() ? "" : ", ") + n;
-                throw InputError(a.surface, "--no-layers names patch '" + p +
-                                                "', which the surface does not have (patches: " + names + ")");
-            }
-        }
-        noLayers.push_back(p);
-    }
-
-    // 2. Side and farfield: an external farfield implies outward layers, and vice versa.
     FarfieldOptions far;
     Side side = Side::In;
     if (a.side != "auto") side = parseSide(a.side);
@@ -303,352 +83,69 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
     if (side == Side::In && far.kind != FarfieldOptions::Kind::None)
         throw CLI::ValidationError("--farfield", "a farfield needs external flow (--side out)");
     if (a.padding > 0) far.padding = a.padding;
+    job.side = side;
+    job.farfield = far;
+}
 
-    // 3. Layer distances.
-    LayerOptions lo;
-    lo.layers = a.layers;
-    lo.growth = a.growth;
-    lo.thickness = a.thickness;
-    lo.firstHeight = a.firstHeight;
-    if (lo.firstHeight <= 0 && lo.thickness <= 0) {
-        lo.firstHeight = defaultFirstHeight(surface, noLayers, side);
-    }
-    lo.side = side;
-    lo.noLayers = noLayers;
-    lo.collapseAngle = a.collapseAngle;
-    lo.collapseRatio = a.collapseRatio;
-    lo.collapseSkewness = a.collapseSkewness;
-    lo.keepFirstHeight = !a.scaleLayers;
-    lo.threads = a.threads;
-    std::vector<double> d;
-    try {
-        d = layerDistances(lo);
-    } catch (const std::invalid_argument& e) {
-        std::string m = e.what();
-        if (m.rfind("layers: ", 0) == 0) m.erase(0, 8); // ValidationError adds the name
-        throw CLI::ValidationError("layers", m);
-    }
-    const double T = d.empty() ? 0.0 : d.back();
-    bool refined = a.thinGaps && a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
-    refined = (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers)) || refined;
-    if (refined && !a.writeSurfaceTo.empty()) writeSurface(surface, a.writeSurfaceTo);
-    if (repair) {
-        repair->surface = surfaceFingerprint(surface);
-        if (repair->surface == a.lastSurface) {
-            logWarning("the repairs left the surface as the last attempt meshed it: not meshed again");
-            return kSameSurface;
-        }
-    }
+int runMesh(const MeshArgs& a)
+{
+    const Stopwatch total;
+    // Outputs that could never be written are refused before any meshing.
+    requireWritable(a.output, meshFormatFor(a.output, a.format) == "foam");
+    if (!a.report.empty()) requireWritable(a.report, false);
+    if (!a.job.writeSurfaceTo.empty()) requireWritable(a.job.writeSurfaceTo, false);
+    MeshJob job = a.job;
+    resolveDomain(a, job);
+    job.checkSelfIntersections = !a.noSelfIntersections;
+    job.seedCore = !a.noCoreSeeds;
+    MeshResult r = meshSurface(job);
+    const HybridMesh& mesh = r.mesh;
+    auto& timings = r.timings;
 
-    // 4. Distance field, only as far out as the layers need.
-    LayerStack stack;
-    FieldStats fstats;
-    double voxel = a.voxel > 0 ? a.voxel : srep.suggestedVoxel;
-    if (!(voxel > 0)) voxel = diag / 256;
-    // Inside, a band deeper than usefulBandDepth holds nothing, and coarsening the voxel for it would only
-    // blur the field where the layers collide (a pipe 1 across asked for 495 of layers: voxel 7.7 before).
-    const double depth = usefulBandDepth(surface, side, T);
-    if (!(a.voxel > 0) && lo.layers > 0 && depth > kMaxBandDepth * voxel) {
-        const double coarse = depth / kMaxBandDepth;
-        logWarning("the layers' total thickness " + fmt(T) + " is " + fmt(T / diag, 3) + " times the surface's diagonal" +
-                   (depth < T ? ", its band " + fmt(depth) + " deep inside" : std::string()) + " (" +
-                   fmt(depth / voxel, 3) + " voxels of " + fmt(voxel) + "): the distance field is solved at voxel " +
-                   fmt(coarse) + ", as a band that deep grows with its cube (--voxel sets it)");
-        voxel = coarse;
-    }
-    if (lo.layers > 0) {
-        sw.reset();
-        FieldOptions fo;
-        fo.voxel = voxel;
-        fo.band = depth + kBandMarginVoxels * voxel;
-        fo.side = side;
-        fo.threads = a.threads;
-        logInfo("distance field: voxel " + fmt(voxel) + ", band " + fmt(fo.band) + " (" + sideName(side) + ")");
-        DistanceField field = computeDistanceField(surface, fo);
-        fstats = field.stats();
-        timings.emplace_back("field", sw.seconds());
-        logInfo("distance field: " + std::to_string(fstats.activeVoxels) + " active voxels, " +
-                std::to_string(fstats.iterations) + " sweep cycles (" + fmt(sw.seconds(), 3) + " s)");
-
-        sw.reset();
-        logInfo("layers: " + std::to_string(lo.layers) + " layers, first height " + fmt(d.front()) +
-                ", total " + fmt(T));
-        stack = growLayers(surface, field, lo);
-        if (a.remesh != "off") refineWhereLayersThin(surface, stack, field, lo, a);
-        timings.emplace_back("layers", sw.seconds());
-        // Under 3/4 of the thickness on a surface of long thin triangles (raw CSG and CAD exports, aspect 450 but
-        // under the sliver bound): the prisms on them are invalid at any height until the limiter has collapsed
-        // most of the wall (a Manifold CSG box: 2.4 % of the thickness reached; remeshed at 4 T: 91 %). Remeshed
-        // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
-        // (Not after the remeshing around slivers, which remeshed every triangle past 100 : 1: what limits the
-        // layers there is the geometry, a lattice's thin walls, say, as on a surface remeshed all.)
-        if (repair && a.remesh == "needed" && !srep.remeshed && !srep.remeshedAround && stack.thicknessReached < 0.75) {
-            const double worst = worstTriangleAspect(surface);
-            // At four times the thickness (the thin spots' recovery, LayerOptions::maxThicknessSlope), but at most
-            // 16 times the faces: two layers 0.005 thick on a 146-triangle solid 2 across gave 173k cells at 4 T.
-            const double automatic = autoRemeshLength(surface);
-            const double length = std::min(automatic, std::max(4 * T, 0.25 * automatic));
-            const double faces = srep.area / (0.433 * length * length);
-            if (worst > 20 && faces <= repairFaceBudget(surface.numFaces())) {
-                repair->remeshed = false;
-                repair->remeshLength = length;
-                repair->where = "the layers reached " + fmt(100 * stack.thicknessReached, 3) +
-                                "% of their thickness on a surface of triangles up to " + fmt(worst, 3) +
-                                " : 1 (prisms on long thin triangles are invalid at any height)";
-                return kRepairAndRetry;
-            }
-        }
-        logInfo("layers: " + std::to_string(stack.cells.numCells()) + " cells; all layers on " +
-                fmt(100 * stack.wallFacesAllLayers, 4) + "% of wall faces, full thickness on " +
-                fmt(100 * stack.wallFacesFullThickness, 4) + "%, thickness reached " +
-                fmt(100 * stack.thicknessReached, 4) + "% (" + fmt(sw.seconds(), 3) + " s)");
-    } else {
-        stack = growLayers(surface, FieldSampler{}, lo);
-    }
-
-    // 5. Core.
-    sw.reset();
-    CoreOptions co;
-    co.maxSize = a.maxSize;
-    co.farfield = far;
-    co.seedInterior = !a.noCoreSeeds;
-    co.subdomainFaces = a.subdomainFaces;
-    co.verbose = a.verboseCore;
-    logInfo("core: TetGen");
-    CoreReport coreReport;
-    HybridMesh mesh = buildHybridMesh(surface, std::move(stack), co, &coreReport);
-    const double tetgenSeconds = coreReport.tetgenSeconds;
-    timings.emplace_back("core", sw.seconds());
-    timings.emplace_back("core (TetGen alone)", tetgenSeconds);
-    logInfo("core: " + std::to_string(mesh.count(CellType::Tet)) + " tetrahedra (" + fmt(sw.seconds(), 3) + " s)");
-    // The mesh took the cells and points; only the stack's statistics are used below (issue #7: at 10 M
-    // triangles its geometry is GBs).
-    stack.core = Surface{};
-    release(stack.points, stack.corePointId, stack.coreFaceIsBoundary, stack.boundaryFaces, stack.boundaryPatch,
-            stack.nodeThicknessRatio);
-
-    // 6. Quality.
-    sw.reset();
-    std::vector<CellQuality> q = cellQuality(mesh);
-    const QualityReport qr = summarizeQuality(mesh, q);
-    timings.emplace_back("quality", sw.seconds());
-    logInfo("quality: " + std::to_string(q.size()) + " cells (" + fmt(sw.seconds(), 3) + " s)");
-
-    std::size_t invalid = 0, needles = 0, worstNeedle = 0;
-    for (std::size_t c = 0; c < q.size(); ++c) {
-        invalid += q[c].minJacobian <= 0;
-        if (q[c].foamAspect > FoamCriteria::kMaxAspect) ++needles;
-        if (q[c].foamAspect > q[worstNeedle].foamAspect) worstNeedle = c;
-    }
-    if (invalid > 0)
-        throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
-    if (needles) {
-        // Valid, but OpenFOAM's checkMesh fails the mesh on them.
-        const std::int32_t* v = mesh.cell(worstNeedle);
-        const int n = cellNodeCount(mesh.cellType[worstNeedle]);
-        double shortest = std::numeric_limits<double>::infinity(), longest = 0;
-        Vec3 c = Vec3::Zero();
-        for (int i = 0; i < n; ++i) {
-            c += mesh.points[v[i]] / n;
-            for (int j = i + 1; j < n; ++j) {
-                const double l = (mesh.points[v[i]] - mesh.points[v[j]]).norm();
-                shortest = std::min(shortest, l), longest = std::max(longest, l);
-            }
-        }
-        const std::string where = std::to_string(needles) + " cells past checkMesh's aspect ratio 1000, worst " +
-                                  fmt(q[worstNeedle].foamAspect, 4) + " at " + formatPoint(c);
-        // The surface's own features make core needles (a cell on a 100 : 1 bevel strip is one whatever
-        // the core does): the caller remeshes, then collapses the edges about as short as the needle's
-        // shortest one. A layer cell's thinness is the first height's, unless its base triangle is a
-        // strip itself (a step 0.002 high on a face 0.1 wide): then the strip's width is what to collapse.
-        const CellType worstType = mesh.cellType[worstNeedle];
-        double width = shortest;
-        bool surfaceMade = mesh.cellRegion[worstNeedle] == kCoreRegion;
-        if (!surfaceMade && worstType == CellType::Wedge) {
-            const Strip base = stripOf(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]]);
-            surfaceMade = base.thin;
-            width = base.width;
-        }
-        if (repair && surfaceMade) {
-            repair->remeshed = srep.remeshed;
-            repair->defeatureLength = std::min(2 * width, 0.005 * diag);
-            repair->where = where;
-            return kRepairAndRetry;
-        }
-        if (repair && worstType != CellType::Hex) { // not surfaceMade: returned above
-            // A pyramid or tetrahedron where the layers end is about as flat as the layer is thin over its
-            // wall triangle (an explicit --first-height under ~1/1000 of the triangles, s13 of the random
-            // CAD sweep), and a prism as flat where the layers were thinned (a thin gap: 0.00065 thick on
-            // triangles 1.42 long): triangles short enough to bring the worst to ~600, if the surface stays
-            // of a size to mesh (at most 20 times its faces, 2 million).
-            const double length = longest * 600.0 / q[worstNeedle].foamAspect;
-            const double faces = srep.area / (0.433 * length * length); // srep: the surface as meshed
-            if (faces <= repairFaceBudget(surface.numFaces())) {
-                repair->remeshed = srep.remeshed;
-                repair->remeshLength = length;
-                repair->where = where + (worstType == CellType::Wedge ? ": a prism of layers thinned there"
-                                                                        : ": a cell where the layers end") +
-                                ", as thin as the layers over wall triangles too long for them";
-                return kRepairAndRetry;
-            }
-        }
-        if (mesh.cellRegion[worstNeedle] != kCoreRegion)
-            // a layer cell on a wall triangle of normal shape: its thinness is the layer height's (with
-            // an explicit --first-height below 1/1000 of the triangles, the pyramids and tetrahedra where
-            // the layers end are ~2x flatter than the prisms by checkMesh's measure)
-            logWarning(where + ": a " + cellTypeName(worstType) + " of the layers, " + fmt(shortest, 3) +
-                       " thick on a wall triangle " + fmt(longest, 3) + " long; a larger --first-height, or a surface of "
-                       "smaller triangles (--remesh LENGTH), keeps the layer cells within it");
-        else
-            logWarning(where + ", next to surface features far thinner than their neighbours (bevels, steps): "
-                       "--remesh auto and --defeature LENGTH change the surface there");
-    }
-    // checkMesh also fails a mesh on one face past skewness 4. The layers end theirs below that; what
-    // the core's sliver removal cannot bring down stands on the surface as it is (a core tet on a small
-    // wall triangle where the layers end, leaning on the layer tops around it): repaired the same way.
-    const SliverReport& sl = coreReport.slivers;
-    if (sl.worstSkewness > FoamCriteria::kMaxSkewness) {
-        const std::string where = "a core face of checkMesh skewness " + fmt(sl.worstSkewness, 4) + " (past " +
-                                  fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(sl.worstSkewnessAt);
-        if (repair) {
-            repair->remeshed = srep.remeshed;
-            repair->defeatureLength = std::min(2 * sl.worstSkewnessEdge, 0.005 * diag);
-            repair->where = where;
-            return kRepairAndRetry;
-        }
-        logWarning(where + ": --remesh auto and --defeature LENGTH change the surface there");
-    }
-    // checkMesh's two bounds over every cell and face, as `eikomesh check` computes them: the verdict the
-    // solver's checkMesh will give, in the summary. Its face index costs ~40 B per cell: skipped on the
-    // largest meshes (issue #7), where the per-cell aspect ratio above still stands.
-    FoamCriteria fc;
-    const bool fcDone = mesh.numCells() <= kFoamCriteriaMaxCells;
-    if (fcDone) {
-        sw.reset();
-        fc = foamCriteria(mesh);
-        timings.emplace_back("checkMesh bounds", sw.seconds());
-        if (fc.skewFaces && fc.maxSkewnessOnBoundary && fc.maxSkewnessFaceSize == 3) {
-            // A wall triangle as thin as a strip (a cap: one corner a hair from the opposite edge, left by the
-            // remeshing on a flat face) under a cell whose centre is off it sideways by more than that hair
-            // (lever.stl outside, 10 layers: 0.41 long, 0.001 wide, skewness 4.42): collapsed like the needles.
-            const auto& p = fc.maxSkewnessFace;
-            const Strip face = stripOf(p[0], p[1], p[2]);
-            if (repair && face.thin) {
-                repair->remeshed = srep.remeshed;
-                repair->defeatureLength = std::min(2 * face.width, 0.005 * diag);
-                repair->where = "a wall face of checkMesh skewness " + fmt(fc.maxSkewness, 4) + " (past " +
-                                fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(fc.maxSkewnessAt) +
-                                ", a strip " + fmt(face.width, 3) + " wide";
-                return kRepairAndRetry;
-            }
-        }
-        if (fc.skewFaces && repair && fc.maxSkewnessFaceSize >= 3) {
-            // The worst face far smaller than the surface's triangles: a cluster of tiny wall faces (a CAD
-            // sliver face gmsh meshed at 1/500 of its neighbours' size) under cells the size of the core's,
-            // whose centres line misses the tiny face (a recombined CAD surface, cad_sweep --quads s01:
-            // 107 faces past 4, worst 7.56). Remeshed, then collapsed at twice that face's size, as the needles.
-            double longest = 0;
-            for (int i = 0; i < fc.maxSkewnessFaceSize; ++i)
-                longest = std::max(longest, (fc.maxSkewnessFace[i] - fc.maxSkewnessFace[(i + 1) % fc.maxSkewnessFaceSize]).norm());
-            const double median = srep.medianEdge; // srep: the surface as meshed
-            if (longest < 0.1 * median) {
-                repair->remeshed = srep.remeshed;
-                repair->defeatureLength = std::min(2 * longest, 0.005 * diag);
-                repair->where = std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4, worst " + fmt(fc.maxSkewness, 4) +
-                                " at " + formatPoint(fc.maxSkewnessAt) + " on a face " + fmt(longest, 3) +
-                                " across (the surface's edges: " + fmt(median, 3) + ")";
-                return kRepairAndRetry;
-            }
-        }
-        if (fc.wrongPyramids && fc.wrongPyramidCell >= 0) {
-            // A cell whose OpenFOAM centre falls outside one of its faces: a prism on a wall strip (a step
-            // 1e-3 high left by a CSG cut, remeshed into triangles 0.37 long: Manifold sweep, seed 2004)
-            // or a cell as flat among tiny wall faces. Collapsed at the strip's width, as the needles.
-            const auto c = static_cast<std::size_t>(fc.wrongPyramidCell);
-            const std::int32_t* v = mesh.cell(c);
-            const int n = cellNodeCount(mesh.cellType[c]);
-            double width = std::numeric_limits<double>::infinity();
-            bool surfaceMade = false;
-            if (mesh.cellType[c] == CellType::Wedge) {
-                const Strip base = stripOf(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]]);
-                surfaceMade = base.thin, width = base.width;
-            } else {
-                for (int i = 0; i < n; ++i)
-                    for (int j = i + 1; j < n; ++j) width = std::min(width, (mesh.points[v[i]] - mesh.points[v[j]]).norm());
-                surfaceMade = width < 0.1 * srep.medianEdge;
-            }
-            const std::string where = std::to_string(fc.wrongPyramids) + " inverted face pyramids (checkMesh's "
-                                      "\"incorrectly oriented\" faces) of a " + cellTypeName(mesh.cellType[c]) + " at " +
-                                      formatPoint(fc.wrongPyramidAt);
-            if (repair && surfaceMade) {
-                repair->remeshed = srep.remeshed;
-                repair->defeatureLength = std::min(2 * width, 0.005 * diag);
-                repair->where = where + ", on surface features " + fmt(width, 3) + " wide";
-                return kRepairAndRetry;
-            }
-            logWarning(where + ": checkMesh will fail the mesh; --remesh auto and --defeature LENGTH change the surface there");
-        }
-        if (fc.skewFaces)
-            logWarning(std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4 (worst " + fmt(fc.maxSkewness, 4) +
-                       " at " + formatPoint(fc.maxSkewnessAt) + "): checkMesh will fail the mesh");
-    }
-
-    // 7. Write.
-    sw.reset();
-    // Built in place: a braced list of the four arrays would copy them (32 B per cell more at the write).
-    std::vector<std::pair<std::string, std::vector<double>>> cellData;
-    for (const char* name : {"layer", "NES", "aspect_ratio", "volume"}) cellData.emplace_back(name, std::vector<double>(q.size()));
-    std::vector<double>&layer = cellData[0].second, &nes = cellData[1].second, &ar = cellData[2].second,
-                        &vol = cellData[3].second;
-    for (std::size_t c = 0; c < mesh.numCells(); ++c) {
-        layer[c] = mesh.cellRegion[c];
-        nes[c] = q[c].nes;
-        ar[c] = q[c].aspectRatio;
-        vol[c] = q[c].volume;
-    }
-    release(q); // 40 B per cell, no longer needed once copied (issue #7)
-    writeMesh(mesh, a.output, a.format, cellData);
+    Stopwatch sw;
+    writeMesh(mesh, a.output, a.format, r.cellData);
     timings.emplace_back("write", sw.seconds());
     logInfo("wrote " + a.output);
 
+    const bool layered = r.layers > 0;
+    const double T = r.distances.empty() ? 0.0 : r.distances.back();
+    const bool fcDone = r.foamCriteriaDone;
     std::vector<std::pair<std::string, std::string>> rows = {
-        {"surface", a.surface},
+        {"surface", job.surface},
         {"cells", std::to_string(mesh.numCells())},
         {"prisms", std::to_string(mesh.count(CellType::Wedge))},
         {"hexahedra", std::to_string(mesh.count(CellType::Hex))},
         {"tetrahedra", std::to_string(mesh.count(CellType::Tet))},
         {"points", std::to_string(mesh.numPoints())},
-        {"layers", std::to_string(lo.layers)},
-        {"first height", fmt(d.empty() ? 0.0 : d.front())},
+        {"layers", std::to_string(r.layers)},
+        {"first height", fmt(r.distances.empty() ? 0.0 : r.distances.front())},
         {"total thickness requested", fmt(T)},
-        {"wall faces with all layers", lo.layers ? fmt(100 * stack.wallFacesAllLayers, 4) + " %" : "-"},
-        {"wall faces with full thickness", lo.layers ? fmt(100 * stack.wallFacesFullThickness, 4) + " %" : "-"},
-        {"thickness reached (area-weighted)", lo.layers ? fmt(100 * stack.thicknessReached, 4) + " %" : "-"},
-        {"side", sideName(side)},
-        {"voxel", fmt(voxel)},
+        {"wall faces with all layers", layered ? fmt(100 * r.wallFacesAllLayers, 4) + " %" : "-"},
+        {"wall faces with full thickness", layered ? fmt(100 * r.wallFacesFullThickness, 4) + " %" : "-"},
+        {"thickness reached (area-weighted)", layered ? fmt(100 * r.thicknessReached, 4) + " %" : "-"},
+        {"side", sideName(r.side)},
+        {"voxel", fmt(r.voxel)},
         {"peak memory", fmt(peakRssBytes() / 1048576.0, 4) + " MiB"},
-        {"cells past checkMesh's aspect ratio 1000", std::to_string(needles)},
-        {"faces past checkMesh's skewness 4", fcDone ? std::to_string(fc.skewFaces) : "not computed"},
-        {"max face skewness (checkMesh's)", fcDone ? fmt(fc.maxSkewness, 4) : "not computed"},
-        {"inverted face pyramids (checkMesh's)", fcDone ? std::to_string(fc.wrongPyramids) : "not computed"},
+        {"cells past checkMesh's aspect ratio 1000", std::to_string(r.needles)},
+        {"faces past checkMesh's skewness 4", fcDone ? std::to_string(r.foam.skewFaces) : "not computed"},
+        {"max face skewness (checkMesh's)", fcDone ? fmt(r.foam.maxSkewness, 4) : "not computed"},
+        {"inverted face pyramids (checkMesh's)", fcDone ? std::to_string(r.foam.wrongPyramids) : "not computed"},
     };
 
     if (!a.report.empty()) {
         sw.reset();
         ReportInput ri;
-        ri.title = "eikomesh: " + a.surface;
+        ri.title = "eikomesh: " + job.surface;
         ri.mesh = &mesh;
-        ri.nes = nes;
-        ri.aspectRatio = ar;
-        ri.volume = vol;
+        ri.nes = r.cellData[1].second;
+        ri.aspectRatio = r.cellData[2].second;
+        ri.volume = r.cellData[3].second;
         ri.timings = timings;
         ri.summary = rows;
-        ri.tablesText = qr.tables();
-        Vec3 lo3, hi3;
-        surface.bounds(lo3, hi3);
-        ri.cutPoint = 0.5 * (lo3 + hi3);
+        ri.tablesText = r.quality.tables();
+        ri.cutPoint = 0.5 * (r.lo + r.hi);
         // Cut across the thinnest extent, so an elongated body (a pipe) shows its length.
-        const Vec3 ext = hi3 - lo3;
+        const Vec3 ext = r.hi - r.lo;
         int axis = 0;
         for (int k = 1; k < 3; ++k)
             if (ext[k] < ext[axis]) axis = k;
@@ -668,31 +165,28 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
                       {"tet", mesh.count(CellType::Tet)},
                       {"pyramid", mesh.count(CellType::Pyramid)}};
         j["points"] = mesh.numPoints();
-        j["surface"] = {{"file", a.surface},
-                        {"triangles", surface.numTriangles()},
-                        {"quads", surface.numQuads()},
-                        {"patches", surface.patchNames}};
-        j["layers"] = {{"requested", lo.layers},
-                       {"distances", d},
-                       {"wall_faces_full_thickness", stack.wallFacesFullThickness},
-                       {"wall_faces_all_layers", stack.wallFacesAllLayers},
-                       {"nodes_layers_end", stack.collapsedNodes},
-                       {"thickness_reached", stack.thicknessReached},
-                       {"min_thickness_ratio", stack.minThicknessRatio}};
-        j["field"] = {{"voxel", voxel},
-                      {"active_voxels", fstats.activeVoxels},
-                      {"memory_bytes", fstats.memoryBytes},
-                      {"iterations", fstats.iterations}};
+        j["surface"] = {{"file", job.surface}, {"triangles", r.triangles}, {"quads", r.quads}, {"patches", r.patches}};
+        j["layers"] = {{"requested", r.layers},
+                       {"distances", r.distances},
+                       {"wall_faces_full_thickness", r.wallFacesFullThickness},
+                       {"wall_faces_all_layers", r.wallFacesAllLayers},
+                       {"nodes_layers_end", r.collapsedNodes},
+                       {"thickness_reached", r.thicknessReached},
+                       {"min_thickness_ratio", r.minThicknessRatio}};
+        j["field"] = {{"voxel", r.voxel},
+                      {"active_voxels", r.field.activeVoxels},
+                      {"memory_bytes", r.field.memoryBytes},
+                      {"iterations", r.field.iterations}};
         for (const auto& [k, v] : timings) j["timings"][k] = v;
         j["timings"]["total"] = total.seconds();
         j["peak_rss_bytes"] = peakRssBytes();
-        j["quality"] = qr.toJson();
-        j["invalid_cells"] = invalid;
-        if (fcDone) j["checkmesh_bounds"] = fc.toJson();
+        j["quality"] = r.quality.toJson();
+        j["invalid_cells"] = r.invalidCells;
+        if (fcDone) j["checkmesh_bounds"] = r.foam.toJson();
         j["output"] = a.output;
         printJson(j);
     } else {
-        std::cout << qr.tables() << "\n";
+        std::cout << r.quality.tables() << "\n";
         std::cout << "Summary\n";
         for (const auto& [k, v] : rows) std::cout << "  " << k << ": " << v << "\n";
         std::cout << "Timings (s)\n";
@@ -700,146 +194,6 @@ int runMeshOnce(const MeshArgs& a, RepairHint* repair, const Stopwatch& total, b
         std::cout << "  total: " << fmt(total.seconds(), 3) << std::endl;
     }
     return kExitOk;
-}
-
-/// The pipeline, repairing the surface where checkMesh would fail (the default, --remesh needed,
-/// without --defeature): a mesh with cells past its aspect ratio 1000 is made again from the surface
-/// remeshed (unless it was already), then with the edges shorter than about the needles' width
-/// collapsed too. The last attempt is written whatever it holds; each step says what it changed.
-int runMesh(const MeshArgs& a)
-{
-    const Stopwatch total;
-    // Outputs that could never be written are refused before any meshing.
-    requireWritable(a.output, meshFormatFor(a.output, a.format) == "foam");
-    if (!a.report.empty()) requireWritable(a.report, false);
-    if (!a.writeSurfaceTo.empty()) requireWritable(a.writeSurfaceTo, false);
-    if (a.remesh != "needed" || a.defeature > 0) return runMeshOnce(a, nullptr, total, false);
-    RepairHint hint;
-    int rc = 0;
-    MeshArgs meshable = a; // the last surface a mesh was made from: what a failed repair falls back to
-    bool remeshedFirst = false; // the first attempt remeshed the input (or around its slivers): as it is, never meshed
-    try {
-        rc = runMeshOnce(a, &hint, total, false);
-        // Remeshed around its slivers too: a gyroid lattice's 23 slivers (42,483 : 1) carried no needle as they
-        // were, the faces remeshed around them 13, and the repairs 4 (lattices sweep seed 12, s01).
-        remeshedFirst = hint.remeshed || hint.remeshedAround;
-    } catch (const ResourceError&) {
-        throw;
-    } catch (const MeshingError& e) {
-        // The layers or the core failed on the surface as it is. Quads kept (--keep-quads) are split first
-        // (the same surface; the layers can end on triangles), then the remeshed surface is one more chance
-        // (TetGen rejecting a PLC of needle-thin triangles, say) before the error stands. The mesh made goes
-        // through the same repairs (double-torus-example.off's folded fan: remeshed, then two core needles at
-        // aspect ratio 5740 next to a bevel, which were written as they were).
-        if (hint.remeshed) throw;
-        std::string failed = e.what();
-        bool made = false;
-        if (hint.quads > 0) {
-            logWarning(failed + ": meshing again with the surface's " + std::to_string(hint.quads) +
-                       " quads split into triangles (as without --keep-quads)");
-            meshable.keepQuads = false;
-            RepairHint second;
-            try {
-                rc = runMeshOnce(meshable, &second, total, true);
-                hint = second;
-                made = true;
-            } catch (const ResourceError&) {
-                throw;
-            } catch (const std::runtime_error& again) { // MeshingError, or InputError on the split surface
-                if (second.remeshed) throw MeshingError(failed + "; with the quads split: " + again.what());
-                failed += std::string("; with the quads split: ") + again.what();
-            }
-        }
-        if (!made) {
-            logWarning(failed + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps the surface "
-                       "as it is)");
-            meshable.remesh = "auto";
-            meshable.thinGaps = true;
-            meshable.remeshFailed = hint.remeshKept;
-            meshable.lastSurface = hint.surface; // 0 when the failure came before the surface was done
-            RepairHint second;
-            try {
-                rc = runMeshOnce(meshable, &second, total, true);
-            } catch (const ResourceError&) {
-                throw;
-            } catch (const std::runtime_error& again) {
-                throw MeshingError(failed + "; and from the surface remeshed: " + again.what());
-            }
-            if (rc == kSameSurface) throw MeshingError(failed + " (the surface could not be remeshed)");
-            meshable.lastSurface = 0;
-            hint = second;
-        }
-    }
-    if (rc != kRepairAndRetry) return rc;
-    // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
-    // then the surface it was made from is meshed again and written, needles and all.
-    auto attempt = [&](MeshArgs b, RepairHint* next) {
-        try {
-            b.remeshFailed = b.remeshFailed || (hint.remeshKept && b.remesh == "auto");
-            if (!next) return runMeshOnce(b, nullptr, total, true);
-            b.lastSurface = hint.surface;
-            const int rc = runMeshOnce(b, next, total, true);
-            if (rc != kSameSurface) return rc;
-            *next = hint; // what the last attempt found stands
-            return kRepairAndRetry;
-        } catch (const std::runtime_error& e) { // InputError, MeshingError
-            logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
-                       "); writing the mesh of the surface as it was");
-            return runMeshOnce(meshable, nullptr, total, true);
-        }
-    };
-    MeshArgs b = meshable;
-    b.remesh = "auto";
-    b.thinGaps = true;
-    if (hint.remeshLength > 0) {
-        std::ostringstream len;
-        len << std::setprecision(17) << hint.remeshLength;
-        logWarning(hint.where + "; meshing again from the surface remeshed at edge length " + fmt(hint.remeshLength, 3) +
-                   " (--remesh " + fmt(hint.remeshLength, 3) + "; --remesh off keeps the surface as it is)");
-        b.remesh = len.str();
-        RepairHint second;
-        rc = attempt(b, &second);
-        if (rc != kRepairAndRetry) return rc;
-        hint = second;
-        if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
-            logWarning(hint.where + ": written as it is (--remesh LENGTH and --defeature LENGTH change the surface there)");
-            return attempt(b, nullptr);
-        }
-    } else if (!hint.remeshed) {
-        logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
-                   "the surface as it is)");
-        RepairHint second;
-        rc = attempt(b, &second);
-        if (rc != kRepairAndRetry) return rc;
-        hint = second;
-    }
-    logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
-               " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +
-               " --defeature " + fmt(hint.defeatureLength, 3) + "; --remesh off keeps the surface as it is)");
-    b.defeature = hint.defeatureLength;
-    if (!remeshedFirst) return attempt(b, nullptr);
-    // Remeshed for its slivers and repaired, the mesh still has cells checkMesh rejects (a core tet of
-    // aspect ratio 1.1e5 in a gap 0.0044 wide between two bodies, Manifold sweep seed 4024): the surface as
-    // it is, never meshed so far, is the last try; the repaired mesh is written if that fails too.
-    RepairHint third;
-    rc = attempt(b, &third);
-    if (rc != kRepairAndRetry) return rc;
-    logWarning(third.where + ": meshing the surface as it is (--remesh off), whose slivers were the reason to remesh it");
-    MeshArgs given = a;
-    given.remesh = "off";
-    RepairHint fourth;
-    try {
-        rc = runMeshOnce(given, &fourth, total, true);
-    } catch (const ResourceError&) {
-        throw;
-    } catch (const std::runtime_error& e) {
-        logWarning(std::string("the surface as it is could not be meshed (") + e.what() + ")");
-        rc = kRepairAndRetry;
-    }
-    if (rc != kRepairAndRetry) return rc;
-    logWarning(fourth.where.empty() ? std::string("writing the mesh of the repaired surface")
-                                    : fourth.where + " as it is too: writing the mesh of the repaired surface");
-    return attempt(b, nullptr);
 }
 
 } // namespace
@@ -850,60 +204,60 @@ void registerMesh(CLI::App& app)
     CLI::App* cmd = addCommand(app, "mesh",
                                "the whole pipeline: prism layers on the walls, TetGen tetrahedra in the core",
                                [a]() { return runMesh(*a); });
-    cmd->add_option("surface", a->surface, "closed surface: .stl .obj .off .ply");
+    cmd->add_option("surface", a->job.surface, "closed surface: .stl .obj .off .ply");
     cmd->add_option("-o,--output", a->output,
                     "output mesh: .vtu .msh (Gmsh 4.1) .msh2 .su2, or a directory for an OpenFOAM polyMesh");
     cmd->add_option("--format", a->format, "vtu (binary) | vtu-ascii | msh | msh2 | su2 | foam | cgns (default: from the extension)");
-    cmd->add_option("--layers", a->layers, "number of prism layers N (0: tetrahedra only)")
+    cmd->add_option("--layers", a->job.layers, "number of prism layers N (0: tetrahedra only)")
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
-    cmd->add_option("--first-height", a->firstHeight,
+    cmd->add_option("--first-height", a->job.firstHeight,
                     "first layer height h1 (default: 5e-4 x the layered walls' bounding-box diagonal, inside at most 1e-2 x the hydraulic diameter 4V/A, at least 1/500 of the walls' longest edge)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--growth", a->growth, "geometric growth ratio r of the layer heights")
+    cmd->add_option("--growth", a->job.growth, "geometric growth ratio r of the layer heights")
         ->check(CLI::Range(0.5, 10.0))
         ->capture_default_str();
-    cmd->add_option("--thickness", a->thickness, "total layer thickness T (with two of N, h1, r)")
+    cmd->add_option("--thickness", a->job.thickness, "total layer thickness T (with two of N, h1, r)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--side", a->side, "in: fluid inside the surface; out: external flow (default: in, or out with --farfield)")
         ->check(CLI::IsMember({"auto", "in", "out"}));
-    cmd->add_option("--no-layers", a->noLayers, "patches without layers, e.g. inlet,outlet")->delimiter(',');
-    cmd->add_option("--collapse-angle", a->collapseAngle,
+    cmd->add_option("--no-layers", a->job.noLayers, "patches without layers, e.g. inlet,outlet")->delimiter(',');
+    cmd->add_option("--collapse-angle", a->job.collapseAngle,
                     "end the layers at wall edges where the surface normal turns by more than this (degrees; "
                     "0: never). Thin prisms across sharper edges fail checkMesh's skewness")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
-    cmd->add_option("--collapse-ratio", a->collapseRatio,
+    cmd->add_option("--collapse-ratio", a->job.collapseRatio,
                     "end the layers where collisions would leave less than this share of the thickness (0: never)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    cmd->add_option("--collapse-skewness", a->collapseSkewness,
+    cmd->add_option("--collapse-skewness", a->job.collapseSkewness,
                     "thin, then end, the layers where OpenFOAM's face skewness of a layer face is above this (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    cmd->add_flag("--keep-quads", a->keepQuads,
+    cmd->add_flag("--keep-quads", a->job.keepQuads,
                   "keep the surface's quads: hexahedral layers over them (by default each quad is split into two "
                   "triangles on its shorter diagonal; split anyway when the layers or the core fail on them)");
-    cmd->add_flag("--scale-layers", a->scaleLayers,
+    cmd->add_flag("--scale-layers", a->job.scaleLayers,
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
-    cmd->add_option("--voxel", a->voxel, "distance-field voxel size (default: from the surface)")
+    cmd->add_option("--voxel", a->job.voxel, "distance-field voxel size (default: from the surface)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--max-size", a->maxSize, "largest tetrahedron edge in the core (default: from the surface)")
+    cmd->add_option("--max-size", a->job.maxSize, "largest tetrahedron edge in the core (default: from the surface)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--farfield", a->farfield, "external flow domain: box | sphere | none")
         ->check(CLI::IsMember({"auto", "box", "sphere", "none"}));
     cmd->add_option("--farfield-padding", a->padding, "farfield distance from the body, x bounding-box diagonal")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--feature-angle", a->featureAngle,
+    cmd->add_option("--feature-angle", a->job.featureAngle,
                     "split a surface without patches into patches at edges sharper than DEG")
         ->check(CLI::Range(0.0, 180.0));
-    cmd->add_flag("--fix-orientation", a->fixOrientation, "fix inconsistent or inside-out orientation");
+    cmd->add_flag("--fix-orientation", a->job.fixOrientation, "fix inconsistent or inside-out orientation");
     cmd->add_flag("--no-self-intersections", a->noSelfIntersections, "skip the self-intersection check");
-    cmd->add_option("--defeature", a->defeature,
+    cmd->add_option("--defeature", a->job.defeature,
                     "collapse surface edges shorter than this length (tiny chamfers and steps; moves the surface "
                     "by up to it)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--remesh", a->remesh,
+    cmd->add_option("--remesh", a->job.remesh,
                     "remesh the surface isotropically to edge length LENGTH (or 'auto': about as many faces, more "
                     "while the enclosed volume would move by over 1 %) keeping creases, corners and patches: for "
                     "sliver triangles no cell can fix. 'needed' "
@@ -924,19 +278,19 @@ void registerMesh(CLI::App& app)
             }
             return "--remesh takes a positive length, 'auto', 'needed' or 'off', not '" + v + "'";
         });
-    cmd->add_option("--write-surface", a->writeSurfaceTo,
+    cmd->add_option("--write-surface", a->job.writeSurfaceTo,
                     "also write the surface as meshed (after cap flips, --defeature and --remesh): .stl .obj .off .ply, for "
                     "`eikomesh check --surface`");
     cmd->add_flag("--no-core-seeds", a->noCoreSeeds,
                   "let TetGen's refinement place every core point (slower on large cores) instead of inserting "
                   "a lattice at the graded size first");
-    cmd->add_option("--core-subdomain-faces", a->subdomainFaces,
+    cmd->add_option("--core-subdomain-faces", a->job.subdomainFaces,
                     "mesh a core of more than 4 N surface triangles in subdomains of about N cut by planes, two TetGen "
                     "runs at a time (large surfaces: TetGen's refinement slows down and its memory grows with the "
                     "mesh); 0: one run")
         ->capture_default_str();
-    cmd->add_flag("--verbose-core", a->verboseCore, "TetGen's own phase report and the core's sizing on stdout");
-    cmd->add_option("--threads", a->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_flag("--verbose-core", a->job.verboseCore, "TetGen's own phase report and the core's sizing on stdout");
+    cmd->add_option("--threads", a->job.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--report", a->report, "write an HTML report: quality histograms, layers, a cut through the mesh");
     cmd->add_option("--config", a->config, "JSON case file of option: value (the command line wins)");
     cmd->add_flag("--json", a->json, "machine-readable summary on stdout");
@@ -946,7 +300,7 @@ void registerMesh(CLI::App& app)
     cmd->preparse_callback([](std::size_t) {});
     cmd->parse_complete_callback([cmd, a]() {
         if (!a->config.empty()) applyConfig(cmd, a->config);
-        if (a->surface.empty()) throw CLI::RequiredError("surface");
+        if (a->job.surface.empty()) throw CLI::RequiredError("surface");
         if (a->output.empty()) throw CLI::RequiredError("--output");
         // T fixes one of (N, h1, r): all four given is a contradiction the growth used to lose silently
         if (cmd->count("--thickness") && cmd->count("--layers") && cmd->count("--first-height") && cmd->count("--growth"))

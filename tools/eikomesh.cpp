@@ -63,6 +63,9 @@ int main(int argc, char** argv)
     } catch (const CLI::ParseError& e) {
         app.exit(e);
         return kExitUsage;
+    } catch (const UsageError& e) { // contradictory options found by the library: as CLI11's own
+        std::cerr << e.what() << "\nRun with --help for more information." << std::endl;
+        return kExitUsage;
     } catch (const InputError& e) {
         std::cerr << "eikomesh: error: " << e.what() << std::endl;
         return kExitBadInput;

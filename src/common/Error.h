@@ -17,6 +17,12 @@ struct InputError : std::runtime_error {
     std::string file;
 };
 
+/// The options contradict each other or ask for what cannot be (exit 2, as the CLI's own parse
+/// errors). what() starts with the option: "--farfield: a farfield needs external flow (--side out)".
+struct UsageError : std::invalid_argument {
+    UsageError(const std::string& option, const std::string& problem) : std::invalid_argument(option + ": " + problem) {}
+};
+
 /// A pipeline stage could not produce a valid result (exit 3). what() says where.
 struct MeshingError : std::runtime_error {
     using std::runtime_error::runtime_error;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cctype>
+#include <sstream>
 #include <string>
 
 namespace eiko {
@@ -12,6 +13,15 @@ inline std::string lowerAscii(std::string s)
 {
     for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
+}
+
+/// `v` with `prec` significant digits, as the progress messages and summaries print numbers.
+inline std::string fmt(double v, int prec = 4)
+{
+    std::ostringstream s;
+    s.precision(prec);
+    s << v;
+    return s.str();
 }
 
 } // namespace eiko

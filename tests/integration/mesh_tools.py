@@ -252,7 +252,7 @@ def foam_layers(args):
     ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
     # Raw CSG (Manifold, tests/data): wall triangles ~1 across under layers 0.033 thick, held down at thin spots.
     # csg_refine_box.obj: their edges are split where the layers thin out and the layers grown again
-    # (tools/cmd_mesh.cpp, refineWhereLayersThin): more of the thickness on exactly the input's geometry.
+    # (src/pipeline/MeshPipeline.cpp, refineWhereLayersThin): more of the thickness on exactly the input's geometry.
     csg = os.path.join(TEST_DATA, "csg_refine_box.obj")
     case = os.path.join(args.work, "layers_csg_refine_box")
     p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])

@@ -1,0 +1,170 @@
+// Tests of meshSurface (pipeline/MeshPipeline.h), the whole pipeline as a library call: a valid,
+// conforming mesh whose boundary is the input surface, internal and external; the layer cells the
+// options ask for; the repair ladder changing what checkMesh would fail; errors by kind.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "common/Error.h"
+#include "common/Log.h"
+#include "io/SurfaceIO.h"
+#include "mesh/MeshCheck.h"
+#include "mesh_io/ScratchDir.h"
+#include "pipeline/MeshPipeline.h"
+#include "surface/Primitives.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace {
+
+using namespace eiko;
+
+std::string written(const Surface& s, const std::string& name)
+{
+    const std::string path = (test::scratchDir("pipeline") / name).string();
+    writeSurface(s, path);
+    return path;
+}
+
+/// The cell data the writers take: one value per cell, the layer index that of the cell's region.
+void expectCellData(const MeshResult& r)
+{
+    ASSERT_EQ(r.cellData.size(), 4u);
+    const char* names[] = {"layer", "NES", "aspect_ratio", "volume"};
+    for (std::size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(r.cellData[i].first, names[i]);
+        EXPECT_EQ(r.cellData[i].second.size(), r.mesh.numCells());
+    }
+    for (std::size_t c = 0; c < r.mesh.numCells(); ++c) {
+        ASSERT_EQ(r.cellData[0].second[c], r.mesh.cellRegion[c]);
+        ASSERT_GT(r.cellData[3].second[c], 0) << "cell " << c;
+    }
+}
+
+TEST(Pipeline, ASphereInsideGetsEveryLayerOnEveryFaceAndABoundaryEqualToIt)
+{
+    setQuiet(true);
+    const Surface sphere = icosphere(3, 1.0); // 1280 triangles
+    MeshJob job;
+    job.surface = written(sphere, "sphere.stl");
+    job.layers = 4;
+    job.firstHeight = 0.01;
+    const MeshResult r = meshSurface(job);
+
+    EXPECT_EQ(r.mesh.count(CellType::Wedge), 4 * sphere.numFaces()); // no layer ends on a smooth body
+    EXPECT_GT(r.mesh.count(CellType::Tet), 0u);
+    EXPECT_EQ(r.distances.size(), 4u);
+    EXPECT_NEAR(r.distances.front(), 0.01, 1e-12);
+    EXPECT_NEAR(r.distances.back(), 0.01 * (1 + 1.2 + 1.44 + 1.728), 1e-9);
+    EXPECT_DOUBLE_EQ(r.wallFacesFullThickness, 1.0);
+    EXPECT_EQ(r.side, Side::In);
+    EXPECT_EQ(r.invalidCells, 0u);
+    EXPECT_EQ(r.needles, 0u);
+    ASSERT_TRUE(r.foamCriteriaDone);
+    EXPECT_EQ(r.foam.skewFaces, 0u);
+    EXPECT_EQ(r.foam.wrongPyramids, 0u);
+    EXPECT_EQ(r.triangles, sphere.numFaces());
+    expectCellData(r);
+
+    MeshCheckOptions o;
+    o.surface = &sphere;
+    const MeshCheckReport check = checkMesh(r.mesh, o);
+    EXPECT_TRUE(check.ok()) << check.text();
+    EXPECT_NEAR(check.cellVolume, sphere.signedVolume(), 1e-6 * sphere.signedVolume());
+}
+
+TEST(Pipeline, ACubeOutsideInABoxFarfieldFillsTheBoxMinusTheCube)
+{
+    setQuiet(true);
+    const Surface cube = cubeSurface(4, 1.0, false, true);
+    MeshJob job;
+    job.surface = written(cube, "cube.obj");
+    job.side = Side::Out;
+    job.farfield.kind = FarfieldOptions::Kind::Box;
+    job.farfield.padding = 1.0;
+    job.layers = 3;
+    const MeshResult r = meshSurface(job);
+
+    EXPECT_EQ(r.side, Side::Out);
+    EXPECT_GT(r.mesh.count(CellType::Wedge), 0u);
+    MeshCheckOptions o;
+    o.surface = &cube;
+    const MeshCheckReport check = checkMesh(r.mesh, o);
+    EXPECT_TRUE(check.external);
+    EXPECT_TRUE(check.ok()) << check.text();
+    // The box is the cube's bounding box grown by at least padding x its diagonal on every side (to whole
+    // farfield triangles).
+    const double side = 1 + 2 * std::sqrt(3.0);
+    EXPECT_GE(check.cellVolume, side * side * side - 1);
+    EXPECT_LE(check.cellVolume, std::pow(1.05 * side, 3) - 1);
+    expectCellData(r);
+}
+
+TEST(Pipeline, NoLayersIsTetrahedraOnly)
+{
+    setQuiet(true);
+    MeshJob job;
+    job.surface = written(icosphere(2, 1.0), "coarse.off");
+    job.layers = 0;
+    const MeshResult r = meshSurface(job);
+    EXPECT_EQ(r.mesh.count(CellType::Wedge), 0u);
+    EXPECT_EQ(r.mesh.numCells(), r.mesh.count(CellType::Tet));
+    EXPECT_TRUE(checkMesh(r.mesh).ok());
+}
+
+TEST(Pipeline, TheRepairsRemeshASurfaceOfLongThinTrianglesTheLayersCannotCover)
+{
+    // Raw CSG: an 8-gon cylinder cut by boxes, triangles up to 551 : 1. As it is, the layers reach
+    // under 3/4 of their thickness; the ladder meshes it again remeshed at the layers' scale.
+    setQuiet(true);
+    MeshJob job;
+    job.surface = std::string(EIKO_SOURCE_DIR) + "/tests/data/csg_step_box.obj";
+    MeshJob asIs = job;
+    asIs.remesh = "off";
+    const MeshResult kept = meshSurface(asIs);
+    const MeshResult repaired = meshSurface(job);
+    EXPECT_LT(kept.thicknessReached, 0.75);
+    EXPECT_GT(repaired.thicknessReached, 0.9);
+    EXPECT_GT(repaired.triangles, kept.triangles);
+    EXPECT_EQ(repaired.needles, 0u);
+    EXPECT_EQ(repaired.foam.skewFaces, 0u);
+    EXPECT_EQ(repaired.foam.wrongPyramids, 0u);
+    EXPECT_GT(repaired.timings.size(), 0u);
+    EXPECT_EQ(repaired.timings.front().first, "earlier attempts (surface repair)");
+    EXPECT_TRUE(checkMesh(repaired.mesh).ok());
+}
+
+TEST(Pipeline, ContradictoryOptionsAreUsageErrorsAndBadFilesInputErrors)
+{
+    setQuiet(true);
+    MeshJob job;
+    job.surface = written(icosphere(1, 1.0), "small.stl");
+    MeshJob out = job;
+    out.side = Side::Out; // no farfield
+    EXPECT_THROW(meshSurface(out), UsageError);
+    MeshJob far = job;
+    far.farfield.kind = FarfieldOptions::Kind::Sphere; // inside
+    EXPECT_THROW(meshSurface(far), UsageError);
+    MeshJob layers = job;
+    layers.thickness = 0.001, layers.firstHeight = 0.01;
+    EXPECT_THROW(meshSurface(layers), UsageError);
+    MeshJob patch = job;
+    patch.noLayers = {"inlet"};
+    EXPECT_THROW(meshSurface(patch), InputError);
+    MeshJob missing = job;
+    missing.surface = (test::scratchDir("pipeline") / "none.stl").string();
+    try {
+        meshSurface(missing);
+        FAIL() << "a missing file meshed";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("none.stl"), std::string::npos) << e.what();
+    }
+    Surface open = icosphere(1, 1.0);
+    open.faces.pop_back();
+    open.facePatch.pop_back();
+    MeshJob hole = job;
+    hole.surface = written(open, "open.stl");
+    EXPECT_THROW(meshSurface(hole), InputError);
+}
+
+} // namespace
