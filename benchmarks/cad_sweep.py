@@ -122,6 +122,8 @@ def run_case(a, name, stl, side_args):
         p = subprocess.run(cmd + side_args + a.extra.split(), capture_output=True, text=True, timeout=a.timeout)
     except subprocess.TimeoutExpired:
         return None, "timed out", time.time() - t0
+    with open(case + ".log", "w") as log:  # what the run said (its repairs), beside the case
+        log.write(p.stderr)
     if p.returncode:
         err = [l for l in p.stderr.strip().splitlines() if "error" in l] or p.stderr.strip().splitlines() or [""]
         return None, "exit %d: %s" % (p.returncode, err[-1][:150]), time.time() - t0

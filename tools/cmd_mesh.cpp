@@ -263,8 +263,8 @@ void registerMesh(CLI::App& app)
                     "sliver triangles no cell can fix. 'needed' "
                     "(the default) remeshes around sliver triangles (the faces past 100 : 1 and two rings of neighbours, each "
                     "part at the length of the edges around it; all of the surface at 'auto' when that is over a quarter "
-                    "of it or its faces are a CAD tessellation's, over 4 % past 10 : 1), does 'auto' when the mesh has cells "
-                    "checkMesh would fail (then with --defeature at their width too), and splits wall triangles far larger than "
+                    "of it or its faces are a CAD tessellation's, over 4 % past 10 : 1), remeshes where the mesh has cells "
+                    "checkMesh would fail, then 'auto' (then with --defeature at their width too), and splits wall triangles far larger than "
                     "the layers are thick where the layers thin out across them (in the repairs also triangles across gaps "
                     "of the fluid narrower than 1/50 of their size); 'off' never")
         ->capture_default_str()

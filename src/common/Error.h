@@ -2,8 +2,10 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #pragma once
 
+#include <array>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace eiko {
 
@@ -26,6 +28,10 @@ struct UsageError : std::invalid_argument {
 /// A pipeline stage could not produce a valid result (exit 3). what() says where.
 struct MeshingError : std::runtime_error {
     using std::runtime_error::runtime_error;
+    /// Where it failed, when a stage knows (points, and how far around each): the surface there is what
+    /// the repairs of pipeline/ remesh first.
+    std::vector<std::array<double, 3>> at;
+    std::vector<double> radius;
 };
 
 /// What the options ask for cannot fit this machine (a core of 10^10 tetrahedra): no repair of the

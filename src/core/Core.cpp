@@ -679,17 +679,26 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         if (kept.empty()) throw MeshingError("core fill: TetGen produced no tetrahedra in the fluid region [" + where + "]");
         std::size_t missing = 0;
         std::string firstMissing;
+        std::vector<std::array<double, 3>> missingAt;
+        std::vector<double> missingSize;
         for (const auto& tr : tris) {
             auto it = faceUse.find(triKey(tr[0], tr[1], tr[2]));
             if (it == faceUse.end() || it->second != 1) {
-                if (!missing) firstMissing = formatPoint((pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0);
+                const Vec3 c = (pts[tr[0]] + pts[tr[1]] + pts[tr[2]]) / 3.0;
+                if (!missing) firstMissing = formatPoint(c);
                 ++missing;
+                missingAt.push_back({c.x(), c.y(), c.z()});
+                missingSize.push_back(std::max({(pts[tr[1]] - pts[tr[0]]).norm(), (pts[tr[2]] - pts[tr[1]]).norm(),
+                                                (pts[tr[0]] - pts[tr[2]]).norm()}));
             }
         }
-        if (missing)
-            throw MeshingError("core fill: " + std::to_string(missing) +
-                               " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
-                               firstMissing + (where.empty() ? "" : " [" + where + "]"));
+        if (missing) {
+            MeshingError e("core fill: " + std::to_string(missing) +
+                           " core surface triangles are not exactly one tet face (TetGen -Y not honoured), first at " +
+                           firstMissing + (where.empty() ? "" : " [" + where + "]"));
+            e.at = std::move(missingAt), e.radius = std::move(missingSize);
+            throw e;
+        }
 
         // --- slivers TetGen leaves against the kept surface (core/Slivers.h) ---------------------------
         tetPts.resize(out.numberofpoints);

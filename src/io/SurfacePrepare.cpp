@@ -112,12 +112,24 @@ Surface prepareSurface(const std::string& path, const PrepareOptions& options, S
         // The region takes every face past 100 : 1, not only the slivers: a lattice's faces of 100-1000 : 1
         // left beside it thinned its layers to 1.3 % of their thickness and its core to aspect ratio 1.2e4.
         if (slivers) ro.region = sliverRegion(s, 100);
+        // Where an earlier attempt's mesh had cells checkMesh would fail (the repairs): there only, too.
+        bool spots = false;
+        if (!options.remeshAround.empty()) {
+            std::vector<std::uint8_t> near = regionAround(s, options.remeshAround, options.remeshAroundRadius);
+            spots = std::find(near.begin(), near.end(), 1) != near.end();
+            if (spots && ro.region.empty()) ro.region = std::move(near);
+            else if (spots)
+                for (std::size_t f = 0; f < near.size(); ++f) ro.region[f] |= near[f];
+        }
         const RemeshReport r = remeshIsotropic(s, ro);
         std::ostringstream m;
         if (r.regions) {
             // Not `remeshed`: the repairs may still remesh all of it.
             remeshedAround = !r.kept, triedAround = true;
-            m << path << ": --remesh around the slivers: ";
+            m << path << ": --remesh around "
+              << (spots ? slivers ? "the slivers and the cells checkMesh would fail" : "the cells checkMesh would fail"
+                        : "the slivers")
+              << ": ";
             if (r.kept) m << "every attempt made the surface cut through itself or left a flat face; meshing the surface as it was";
             else
                 m << r.regionFaces << " faces in " << r.regions << " parts at lengths from " << r.targetLength << ", "

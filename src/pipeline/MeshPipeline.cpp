@@ -38,6 +38,9 @@ struct Attempt : MeshJob {
     std::uint64_t lastSurface = 0;
     /// An earlier attempt's automatic remeshing failed on this input (it is deterministic).
     bool remeshFailed = false;
+    /// Remesh only around these points (PrepareOptions::remeshAround), if the surface is remeshed.
+    std::vector<Vec3> remeshAround;
+    std::vector<double> remeshAroundRadius;
 };
 
 /// runMeshOnce made the mesh (the result is filled).
@@ -168,6 +171,10 @@ struct RepairHint {
     double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
     std::uint64_t surface = 0;  ///< surfaceFingerprint of the surface meshed
     std::string where;
+    /// Where the cells checkMesh would fail stand, and how far around each the surface made them: what a
+    /// repair remeshes first (PrepareOptions::remeshAround).
+    std::vector<Vec3> around;
+    std::vector<double> aroundRadius;
 };
 
 /// The pipeline once: kDone with `out` filled. With `repair`, a mesh checkMesh would fail is not returned:
@@ -187,6 +194,8 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     prep.defeature = a.defeature;
     prep.splitQuads = !a.keepQuads;
     prep.remeshSlivers = a.remesh == "needed";
+    prep.remeshAround = a.remeshAround;
+    prep.remeshAroundRadius = a.remeshAroundRadius;
     prep.remesh = a.remesh == "needed" || a.remesh == "off" ? -1 : a.remesh == "auto" ? 0 : std::stod(a.remesh);
     if (a.remeshFailed && prep.remesh <= 0) {
         prep.remesh = -1, prep.remeshSlivers = false;
@@ -352,7 +361,13 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     co.verbose = a.verboseCore;
     logInfo("core: TetGen");
     CoreReport coreReport;
-    HybridMesh mesh = buildHybridMesh(surface, std::move(stack), co, &coreReport);
+    HybridMesh mesh;
+    try {
+        mesh = buildHybridMesh(surface, std::move(stack), co, &coreReport);
+    } catch (MeshingError& e) {
+        for (double& r : e.radius) r += T; // on the layer tops: as far from the wall as the layers reach
+        throw;
+    }
     const double tetgenSeconds = coreReport.tetgenSeconds;
     timings.emplace_back("core", sw.seconds());
     timings.emplace_back("core (TetGen alone)", tetgenSeconds);
@@ -378,6 +393,24 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     }
     if (invalid > 0)
         throw MeshingError(std::to_string(invalid) + " cells with a non-positive Jacobian; no mesh written");
+    // Where a repair remeshes first (RepairHint::around): about a failing cell's centre, as far as the layers
+    // reach (a core cell stands on the layer tops, not on the wall) and twice its size.
+    auto around = [&](const Vec3& at, double size) {
+        if (!repair) return;
+        repair->around.push_back(at);
+        repair->aroundRadius.push_back(T + 2 * size);
+    };
+    if (needles && repair)
+        for (std::size_t c = 0; c < q.size(); ++c) {
+            if (!(q[c].foamAspect > FoamCriteria::kMaxAspect)) continue;
+            const std::int32_t* v = mesh.cell(c);
+            const int n = cellNodeCount(mesh.cellType[c]);
+            Vec3 centre = Vec3::Zero();
+            double size = 0;
+            for (int i = 0; i < n; ++i) centre += mesh.points[v[i]] / n;
+            for (int i = 0; i < n; ++i) size = std::max(size, (mesh.points[v[i]] - centre).norm());
+            around(centre, size);
+        }
     if (needles) {
         // Valid, but OpenFOAM's checkMesh fails the mesh on them.
         const std::int32_t* v = mesh.cell(worstNeedle);
@@ -447,6 +480,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
         const std::string where = "a core face of checkMesh skewness " + fmt(sl.worstSkewness, 4) + " (past " +
                                   fmt(FoamCriteria::kMaxSkewness) + ") at " + formatPoint(sl.worstSkewnessAt);
         if (repair) {
+            around(sl.worstSkewnessAt, std::max(2 * sl.worstSkewnessEdge, srep.medianEdge));
             repair->remeshed = srep.remeshed;
             repair->defeatureLength = std::min(2 * sl.worstSkewnessEdge, 0.005 * diag);
             repair->where = where;
@@ -470,6 +504,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
             const auto& p = fc.maxSkewnessFace;
             const Strip face = stripOf(p[0], p[1], p[2]);
             if (repair && face.thin) {
+                around(fc.maxSkewnessAt, std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()}));
                 repair->remeshed = srep.remeshed;
                 repair->defeatureLength = std::min(2 * face.width, 0.005 * diag);
                 repair->where = "a wall face of checkMesh skewness " + fmt(fc.maxSkewness, 4) + " (past " +
@@ -488,6 +523,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
                 longest = std::max(longest, (fc.maxSkewnessFace[i] - fc.maxSkewnessFace[(i + 1) % fc.maxSkewnessFaceSize]).norm());
             const double median = srep.medianEdge; // srep: the surface as meshed
             if (longest < 0.1 * median) {
+                around(fc.maxSkewnessAt, median);
                 repair->remeshed = srep.remeshed;
                 repair->defeatureLength = std::min(2 * longest, 0.005 * diag);
                 repair->where = std::to_string(fc.skewFaces) + " faces past checkMesh's skewness 4, worst " + fmt(fc.maxSkewness, 4) +
@@ -517,6 +553,9 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
                                       "\"incorrectly oriented\" faces) of a " + cellTypeName(mesh.cellType[c]) + " at " +
                                       formatPoint(fc.wrongPyramidAt);
             if (repair && surfaceMade) {
+                double size = 0;
+                for (int i = 0; i < n; ++i) size = std::max(size, (mesh.points[v[i]] - fc.wrongPyramidAt).norm());
+                around(fc.wrongPyramidAt, size);
                 repair->remeshed = srep.remeshed;
                 repair->defeatureLength = std::min(2 * width, 0.005 * diag);
                 repair->where = where + ", on surface features " + fmt(width, 3) + " wide";
@@ -611,6 +650,37 @@ int runMesh(const Attempt& a, MeshResult& out)
                 failed += std::string("; with the quads split: ") + again.what();
             }
         }
+        if (!made && !e.at.empty()) {
+            // Where the stage said it failed (TetGen not keeping 2 of cheese.off's layer-top triangles): the surface
+            // remeshed there first, the rest of it kept (all of it for a CAD tessellation, remeshIsotropic).
+            Attempt local = meshable;
+            local.remesh = "auto";
+            local.thinGaps = true;
+            local.remeshFailed = hint.remeshKept;
+            local.lastSurface = hint.surface;
+            for (std::size_t i = 0; i < e.at.size(); ++i) {
+                local.remeshAround.emplace_back(e.at[i][0], e.at[i][1], e.at[i][2]);
+                local.remeshAroundRadius.push_back(i < e.radius.size() ? 2 * e.radius[i] : 0.0);
+            }
+            logWarning(failed + ": meshing again from the surface remeshed where it failed, the rest kept as it is unless "
+                       "the surface is a CAD tessellation (--remesh off keeps it all as it is)");
+            RepairHint second;
+            try {
+                rc = runMeshOnce(local, &second, total, true, out);
+                if (rc != kSameSurface) {
+                    made = true;
+                    local.lastSurface = 0;
+                    meshable = local;
+                    hint = second;
+                }
+            } catch (const ResourceError&) {
+                throw;
+            } catch (const std::runtime_error& again) {
+                if (second.remeshed) // it was remeshed all: no other surface to try
+                    throw MeshingError(failed + "; and from the surface remeshed: " + again.what());
+                failed += std::string("; remeshed where it failed: ") + again.what();
+            }
+        }
         if (!made) {
             logWarning(failed + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps the surface "
                        "as it is)");
@@ -652,27 +722,58 @@ int runMesh(const Attempt& a, MeshResult& out)
     Attempt b = meshable;
     b.remesh = "auto";
     b.thinGaps = true;
+    const Attempt earlier = b; // where a repair remeshed already (remeshAround), if it did
+    b.remeshAround.clear(), b.remeshAroundRadius.clear();
+    // Remeshed around the cells checkMesh would fail first, the rest of the surface kept face for face (a
+    // scan keeps its detail, a graded surface its grading, a curved part its volume); all of it when that is
+    // not enough. kSameSurface: the attempt remeshed all of it anyway (a CAD tessellation: remeshIsotropic).
+    auto aroundFirst = [&](const Attempt& all, const std::string& how) {
+        if (hint.around.empty()) return kRepairAndRetry;
+        Attempt local = all; // where an earlier repair remeshed, and there
+        local.remeshAround = earlier.remeshAround;
+        local.remeshAroundRadius = earlier.remeshAroundRadius;
+        local.remeshAround.insert(local.remeshAround.end(), hint.around.begin(), hint.around.end());
+        local.remeshAroundRadius.insert(local.remeshAroundRadius.end(), hint.aroundRadius.begin(), hint.aroundRadius.end());
+        logWarning(hint.where + "; meshing again from the surface remeshed " + how + (how.empty() ? "" : " ") + "where " +
+                   (hint.around.size() == 1 ? std::string("that cell stands") : "those " + std::to_string(hint.around.size()) + " cells stand") +
+                   ", the rest kept as it is unless the surface is a CAD tessellation (--remesh off keeps it all as it is)");
+        RepairHint second;
+        const int rc = attempt(local, &second);
+        if (rc != kRepairAndRetry) return rc;
+        hint = second;
+        return second.remeshed ? kSameSurface : kRepairAndRetry;
+    };
     if (hint.remeshLength > 0) {
         std::ostringstream len;
         len << std::setprecision(17) << hint.remeshLength;
-        logWarning(hint.where + "; meshing again from the surface remeshed at edge length " + fmt(hint.remeshLength, 3) +
-                   " (--remesh " + fmt(hint.remeshLength, 3) + "; --remesh off keeps the surface as it is)");
         b.remesh = len.str();
-        RepairHint second;
-        rc = attempt(b, &second);
-        if (rc != kRepairAndRetry) return rc;
-        hint = second;
+        const std::string at = "at edge length " + fmt(hint.remeshLength, 3);
+        rc = aroundFirst(b, at);
+        if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
+        if (rc == kRepairAndRetry) {
+            logWarning(hint.where + "; meshing again from " + (hint.around.empty() ? "the" : "all of the") +
+                       " surface remeshed " + at + " (--remesh " + fmt(hint.remeshLength, 3) +
+                       "; --remesh off keeps the surface as it is)");
+            RepairHint second;
+            rc = attempt(b, &second);
+            if (rc != kRepairAndRetry) return rc;
+            hint = second;
+        }
         if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
             logWarning(hint.where + ": written as it is (--remesh LENGTH and --defeature LENGTH change the surface there)");
             return attempt(b, nullptr);
         }
     } else if (!hint.remeshed) {
-        logWarning(hint.where + ": meshing again from the surface remeshed (--remesh auto; --remesh off keeps "
-                   "the surface as it is)");
-        RepairHint second;
-        rc = attempt(b, &second);
-        if (rc != kRepairAndRetry) return rc;
-        hint = second;
+        rc = aroundFirst(b, "");
+        if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
+        if (rc == kRepairAndRetry) {
+            logWarning(hint.where + ": meshing again from " + (hint.around.empty() ? "the" : "all of the") +
+                       " surface remeshed (--remesh auto; --remesh off keeps the surface as it is)");
+            RepairHint second;
+            rc = attempt(b, &second);
+            if (rc != kRepairAndRetry) return rc;
+            hint = second;
+        }
     }
     logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
                " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +

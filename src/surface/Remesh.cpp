@@ -1,7 +1,9 @@
 // eikomesh — isotropic remeshing through CGAL (see Remesh.h).
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Remesh.h"
+#include "surface/AabbTree.h"
 #include "surface/Caps.h"
+#include "surface/ClosestPoints.h"
 #include "surface/Defeature.h"
 #include "surface/SurfaceCheck.h"
 
@@ -100,10 +102,11 @@ double autoRemeshLength(const Surface& s)
     return n ? std::max(equalAreaLength(area, n), s.diagonal() / 1000.0) : 0;
 }
 
-std::vector<std::uint8_t> sliverRegion(const Surface& s, double aspect, int rings)
+namespace {
+
+/// `in` grown by `rings` rings of faces sharing a point with it.
+void growRegion(const Surface& s, std::vector<std::uint8_t>& in, int rings)
 {
-    std::vector<std::uint8_t> in(s.numFaces(), 0);
-    for (std::size_t f = 0; f < s.numFaces(); ++f) in[f] = triangleAspect(s, f) > aspect;
     std::vector<std::uint8_t> touched(s.numPoints());
     for (int ring = 0; ring < rings; ++ring) {
         std::fill(touched.begin(), touched.end(), 0);
@@ -113,6 +116,46 @@ std::vector<std::uint8_t> sliverRegion(const Surface& s, double aspect, int ring
         for (std::size_t f = 0; f < s.numFaces(); ++f)
             for (int k = 0; k < Surface::arity(s.faces[f]) && !in[f]; ++k) in[f] = touched[s.faces[f][k]];
     }
+}
+
+} // namespace
+
+std::vector<std::uint8_t> sliverRegion(const Surface& s, double aspect, int rings)
+{
+    std::vector<std::uint8_t> in(s.numFaces(), 0);
+    for (std::size_t f = 0; f < s.numFaces(); ++f) in[f] = triangleAspect(s, f) > aspect;
+    growRegion(s, in, rings);
+    return in;
+}
+
+std::vector<std::uint8_t> regionAround(const Surface& s, const std::vector<Vec3>& points, const std::vector<double>& radii,
+                                       int rings)
+{
+    std::vector<std::uint8_t> in(s.numFaces(), 0);
+    if (points.empty() || s.numFaces() == 0) return in;
+    std::vector<AabbBox> boxes(s.numFaces());
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const Vec3& a = s.points[s.faces[f][0]];
+        boxes[f] = {a, a};
+        for (int k = 1; k < Surface::arity(s.faces[f]); ++k) {
+            const Vec3& q = s.points[s.faces[f][k]];
+            boxes[f].lo = boxes[f].lo.cwiseMin(q), boxes[f].hi = boxes[f].hi.cwiseMax(q);
+        }
+    }
+    const AabbTree tree(std::move(boxes));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec3& p = points[i];
+        const double r = i < radii.size() ? radii[i] : 0.0;
+        const AabbBox q{p - Vec3::Constant(r), p + Vec3::Constant(r)};
+        tree.anyOverlapping(q, [&](std::int32_t f) {
+            const auto& face = s.faces[static_cast<std::size_t>(f)];
+            // Triangles, and a quad as its two halves.
+            for (int h = 0; h + 2 < Surface::arity(face) && !in[f]; ++h)
+                in[f] = (closestOnTriangle(p, s.points[face[0]], s.points[face[h + 1]], s.points[face[h + 2]]) - p).norm() <= r;
+            return false;
+        });
+    }
+    growRegion(s, in, rings);
     return in;
 }
 

@@ -60,6 +60,11 @@ double autoRemeshLength(const Surface& surface);
 /// where remeshing removes slivers, with the neighbours their long edges need to be cut against.
 std::vector<std::uint8_t> sliverRegion(const Surface& surface, double aspect, int rings = 2);
 
+/// The faces within radii[i] of points[i] (exact point-triangle distance), for any i, and `rings` rings of
+/// neighbours: where a mesh's failing cells stand, to remesh there only (the repairs of pipeline/).
+std::vector<std::uint8_t> regionAround(const Surface& surface, const std::vector<Vec3>& points,
+                                       const std::vector<double>& radii, int rings = 2);
+
 /// Remeshes the closed, oriented, manifold `surface` in place (quads are split into triangles first); with
 /// the automatic length (targetLength 0) each shell at its own autoRemeshLength.
 /// Patches and patch names are kept; points and faces are renumbered. A surface that did not cut itself

@@ -84,6 +84,11 @@ struct PrepareOptions {
     /// With remesh < 0: remesh at the auto length anyway when the surface has sliver triangles (kSliverAspect),
     /// since no cell on them can pass checkMesh's aspect-ratio bound.
     bool remeshSlivers = false;
+    /// With remesh >= 0: remesh only the faces within remeshAroundRadius[i] of remeshAround[i] and two rings
+    /// around them (with the sliver region, if any) — where a mesh had cells checkMesh would fail. Still all
+    /// of it where remeshIsotropic takes all (a CAD tessellation's fans), or when no face is that near.
+    std::vector<Vec3> remeshAround;
+    std::vector<double> remeshAroundRadius;
 };
 
 /// T-junctions closed as eikomesh reads a surface (surface/TJunctions.h, at 10 x the weld tolerance of `read`):

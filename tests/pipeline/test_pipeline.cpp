@@ -9,9 +9,11 @@
 #include "mesh_io/ScratchDir.h"
 #include "pipeline/MeshPipeline.h"
 #include "surface/Primitives.h"
+#include "surface/SurfaceCheck.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -132,6 +134,38 @@ TEST(Pipeline, TheRepairsRemeshASurfaceOfLongThinTrianglesTheLayersCannotCover)
     EXPECT_GT(repaired.timings.size(), 0u);
     EXPECT_EQ(repaired.timings.front().first, "earlier attempts (surface repair)");
     EXPECT_TRUE(checkMesh(repaired.mesh).ok());
+}
+
+TEST(Pipeline, TheRepairsRemeshWhereTheCellsFailedAndKeepTheRest)
+{
+    // What a repair asks of the surface stage (PrepareOptions::remeshAround, the automatic length): the
+    // faces near the failing cells remeshed, every point away from them where it was.
+    setQuiet(true);
+    const Surface input = icosphere(4, 1.0); // 5120 triangles
+    PrepareOptions o;
+    o.remesh = 0;
+    o.remeshAround = {Vec3(0, 0, 1.01)};
+    o.remeshAroundRadius = {0.1};
+    SurfaceReport report;
+    const Surface s = prepareSurface(written(input, "sphere_spot.off"), o, &report);
+    EXPECT_TRUE(report.remeshedAround);
+    EXPECT_FALSE(report.remeshed);
+    EXPECT_TRUE(report.meshable());
+    std::size_t kept = 0;
+    for (const Vec3& q : input.points)
+        kept += std::any_of(s.points.begin(), s.points.end(), [&](const Vec3& x) { return (x - q).norm() < 1e-12; });
+    EXPECT_GT(kept, input.numPoints() * 9 / 10);
+    EXPECT_LT(kept, input.numPoints()); // the faces at the pole were remeshed
+    for (const Vec3& q : s.points) EXPECT_NEAR(q.norm(), 1.0, 0.01); // on the sphere still
+
+    // Without the points the same call remeshes all of it.
+    o.remeshAround.clear(), o.remeshAroundRadius.clear();
+    const Surface all = prepareSurface(written(input, "sphere_all.off"), o, &report);
+    EXPECT_TRUE(report.remeshed);
+    std::size_t keptAll = 0;
+    for (const Vec3& q : input.points)
+        keptAll += std::any_of(all.points.begin(), all.points.end(), [&](const Vec3& x) { return (x - q).norm() < 1e-12; });
+    EXPECT_LT(keptAll, input.numPoints() / 2);
 }
 
 TEST(Pipeline, ContradictoryOptionsAreUsageErrorsAndBadFilesInputErrors)

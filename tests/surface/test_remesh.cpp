@@ -270,3 +270,36 @@ TEST(Remesh, ATessellationOfLongFacesIsRemeshedAll)
     EXPECT_EQ(r.regions, 0u); // all of it
     EXPECT_LT(worstTriangleAspect(s), 20.0);
 }
+
+TEST(Remesh, TheRegionAroundPointsIsTheFacesWithinTheirRadiiAndTwoRings)
+{
+    // The unit icosphere (5120 faces): a point 0.05 outside the north pole with radius 0.1 takes the faces
+    // within 0.05 of the pole and their two rings; a point whose radius reaches no face takes none.
+    const Surface s = icosphere(4);
+    const Vec3 pole(0, 0, 1);
+    const std::vector<std::uint8_t> none = regionAround(s, {Vec3(0, 0, 3)}, {0.5});
+    ASSERT_EQ(none.size(), s.numFaces());
+    EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
+
+    const std::vector<std::uint8_t> near = regionAround(s, {1.05 * pole}, {0.1}, 0);
+    const std::vector<std::uint8_t> ringed = regionAround(s, {1.05 * pole}, {0.1});
+    std::size_t inNear = 0, inRinged = 0;
+    for (std::size_t f = 0; f < s.numFaces(); ++f) {
+        const auto& F = s.faces[f];
+        const Vec3 c = (s.points[F[0]] + s.points[F[1]] + s.points[F[2]]) / 3;
+        // Every face whose points are all within 0.05 of the pole is in; none is with all beyond 0.16 (the
+        // edges are ~0.06 long: the closest point of a face is within one edge of its corners).
+        const double far = std::min({(s.points[F[0]] - pole).norm(), (s.points[F[1]] - pole).norm(), (s.points[F[2]] - pole).norm()});
+        if ((c - pole).norm() < 0.04) EXPECT_TRUE(near[f]) << "face " << f;
+        if (far > 0.16) EXPECT_FALSE(near[f]) << "face " << f;
+        if (near[f]) EXPECT_TRUE(ringed[f]) << "face " << f;
+        inNear += near[f], inRinged += ringed[f];
+    }
+    EXPECT_GT(inNear, 0u);
+    EXPECT_GT(inRinged, inNear);
+    EXPECT_LT(inRinged, s.numFaces() / 20);
+
+    // Two points: the union of their regions.
+    const std::vector<std::uint8_t> both = regionAround(s, {1.05 * pole, -1.05 * pole}, {0.1, 0.1});
+    EXPECT_EQ(std::count(both.begin(), both.end(), 1), 2 * std::count(ringed.begin(), ringed.end(), 1));
+}
