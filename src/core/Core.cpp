@@ -688,8 +688,8 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
                 if (!missing) firstMissing = formatPoint(c);
                 ++missing;
                 missingAt.push_back({c.x(), c.y(), c.z()});
-                missingSize.push_back(std::max({(pts[tr[1]] - pts[tr[0]]).norm(), (pts[tr[2]] - pts[tr[1]]).norm(),
-                                                (pts[tr[0]] - pts[tr[2]]).norm()}));
+                missingSize.push_back(2 * std::max({(pts[tr[1]] - pts[tr[0]]).norm(), (pts[tr[2]] - pts[tr[1]]).norm(),
+                                                    (pts[tr[0]] - pts[tr[2]]).norm()}));
             }
         }
         if (missing) {

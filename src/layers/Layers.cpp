@@ -1545,10 +1545,14 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             if (levelRound(true, stepRounds)) continue;
         }
         if (nb == 0) break;
-        if (it >= opt.maxIterations)
-            throw MeshingError("layers: no valid prism layer after " + std::to_string(it) +
-                               " thickness reductions; still invalid near " + formatPoint(where) + " on patch '" +
-                               s.patchNames[wherePatch] + "'");
+        if (it >= opt.maxIterations) {
+            MeshingError e("layers: no valid prism layer after " + std::to_string(it) +
+                           " thickness reductions; still invalid near " + formatPoint(where) + " on patch '" +
+                           s.patchNames[wherePatch] + "'");
+            for (int w = 0; w < W.nW; ++w) // where the repairs remesh first (MeshingError::at)
+                if (bad[w]) e.at.push_back({W.guide[w].x0.x(), W.guide[w].x0.y(), W.guide[w].x0.z()}), e.radius.push_back(2 * W.T);
+            throw e;
+        }
         std::fill(changed.begin(), changed.end(), 0);
         if (opt.dropRatio > 0) {
             std::vector<int> hopeless;
@@ -1599,11 +1603,13 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                 changed[w] = 1;
                 continue;
             }
-            if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9))
-                throw MeshingError("layers: prisms stay invalid near " + formatPoint(W.guide[w].x0) + " on patch '" +
-                                   s.patchNames[wherePatch] + "' even with the thickness reduced to " +
-                                   std::to_string(W.alpha[w] * W.T) +
-                                   " (folded or self-intersecting surface there?)");
+            if (W.alpha[w] <= opt.minThicknessRatio * (1 + 1e-9)) {
+                MeshingError e("layers: prisms stay invalid near " + formatPoint(W.guide[w].x0) + " on patch '" +
+                               s.patchNames[wherePatch] + "' even with the thickness reduced to " +
+                               std::to_string(W.alpha[w] * W.T) + " (folded or self-intersecting surface there?)");
+                e.at.push_back({W.guide[w].x0.x(), W.guide[w].x0.y(), W.guide[w].x0.z()}), e.radius.push_back(2 * W.T);
+                throw e;
+            }
             W.alpha[w] = std::max(cut * W.alpha[w], opt.minThicknessRatio);
             changed[w] = 1;
             if (++badCount[w] >= 3) W.strict[w] = 1;

@@ -51,6 +51,8 @@ constexpr int kRepairAndRetry = -1;
 /// Returned by runMeshOnce when its repairs left the surface the last attempt meshed (Attempt::lastSurface):
 /// the same mesh would follow (a remesher that kept the surface, say).
 constexpr int kSameSurface = -2;
+/// A repair attempt that threw (the ladder's `attempt`): the ladder goes on with what the last attempt found.
+constexpr int kAttemptFailed = -3;
 
 /// FNV-1a over the points' coordinates, the faces and their patches: equal for the same surface.
 std::uint64_t surfaceFingerprint(const Surface& s)
@@ -660,7 +662,7 @@ int runMesh(const Attempt& a, MeshResult& out)
             local.lastSurface = hint.surface;
             for (std::size_t i = 0; i < e.at.size(); ++i) {
                 local.remeshAround.emplace_back(e.at[i][0], e.at[i][1], e.at[i][2]);
-                local.remeshAroundRadius.push_back(i < e.radius.size() ? 2 * e.radius[i] : 0.0);
+                local.remeshAroundRadius.push_back(i < e.radius.size() ? e.radius[i] : 0.0);
             }
             logWarning(failed + ": meshing again from the surface remeshed where it failed, the rest kept as it is unless "
                        "the surface is a CAD tessellation (--remesh off keeps it all as it is)");
@@ -702,23 +704,42 @@ int runMesh(const Attempt& a, MeshResult& out)
         }
     }
     if (rc != kRepairAndRetry) return rc;
-    // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made:
-    // then the surface it was made from is meshed again and written, needles and all.
-    auto attempt = [&](Attempt b, RepairHint* next) {
+    // A repair that fails (a remeshed surface TetGen rejects, say) must not cost the mesh already made: a
+    // repair attempt that throws is kAttemptFailed (the ladder goes on, what the last attempt found stands),
+    // and the attempt written last falls back to `fallback`, then to the surface a mesh was made from.
+    auto written = [&](const Attempt& c, const Attempt* fallback) {
         try {
-            b.remeshFailed = b.remeshFailed || (hint.remeshKept && b.remesh == "auto");
-            if (!next) return runMeshOnce(b, nullptr, total, true, out);
-            b.lastSurface = hint.surface;
+            return runMeshOnce(c, nullptr, total, true, out);
+        } catch (const std::runtime_error& e) { // InputError, MeshingError (ResourceError too: a smaller surface may fit)
+            logWarning(std::string("the repaired surface could not be meshed (") + e.what() + "); writing the mesh of " +
+                       (fallback ? "the next surface" : "the surface as it was"));
+        }
+        if (fallback) {
+            try {
+                return runMeshOnce(*fallback, nullptr, total, true, out);
+            } catch (const std::runtime_error& e) {
+                logWarning(std::string("that surface could not be meshed either (") + e.what() +
+                           "); writing the mesh of the surface as it was");
+            }
+        }
+        return runMeshOnce(meshable, nullptr, total, true, out);
+    };
+    auto attempt = [&](Attempt b, RepairHint* next, const Attempt* fallback = nullptr) {
+        b.remeshFailed = b.remeshFailed || (hint.remeshKept && b.remesh == "auto");
+        if (!next) return written(b, fallback);
+        b.lastSurface = hint.surface;
+        try {
             const int rc = runMeshOnce(b, next, total, true, out);
             if (rc != kSameSurface) return rc;
-            *next = hint; // what the last attempt found stands
-            return kRepairAndRetry;
-        } catch (const std::runtime_error& e) { // InputError, MeshingError
-            logWarning(std::string("the repaired surface could not be meshed (") + e.what() +
-                       "); writing the mesh of the surface as it was");
-            return runMeshOnce(meshable, nullptr, total, true, out);
+        } catch (const std::runtime_error& e) {
+            logWarning(std::string("the repaired surface could not be meshed (") + e.what() + ")");
+            *next = hint;
+            return kAttemptFailed;
         }
+        *next = hint; // what the last attempt found stands
+        return kRepairAndRetry;
     };
+    auto again = [](int rc) { return rc == kRepairAndRetry || rc == kAttemptFailed; };
     Attempt b = meshable;
     b.remesh = "auto";
     b.thinGaps = true;
@@ -739,7 +760,8 @@ int runMesh(const Attempt& a, MeshResult& out)
                    ", the rest kept as it is unless the surface is a CAD tessellation (--remesh off keeps it all as it is)");
         RepairHint second;
         const int rc = attempt(local, &second);
-        if (rc != kRepairAndRetry) return rc;
+        if (!again(rc)) return rc;
+        if (rc == kAttemptFailed) return kRepairAndRetry;
         hint = second;
         return second.remeshed ? kSameSurface : kRepairAndRetry;
     };
@@ -756,7 +778,8 @@ int runMesh(const Attempt& a, MeshResult& out)
                        "; --remesh off keeps the surface as it is)");
             RepairHint second;
             rc = attempt(b, &second);
-            if (rc != kRepairAndRetry) return rc;
+            if (!again(rc)) return rc;
+            if (rc == kAttemptFailed) return written(meshable, nullptr);
             hint = second;
         }
         if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
@@ -771,7 +794,7 @@ int runMesh(const Attempt& a, MeshResult& out)
                        " surface remeshed (--remesh auto; --remesh off keeps the surface as it is)");
             RepairHint second;
             rc = attempt(b, &second);
-            if (rc != kRepairAndRetry) return rc;
+            if (!again(rc)) return rc;
             hint = second;
         }
     }
@@ -779,13 +802,23 @@ int runMesh(const Attempt& a, MeshResult& out)
                " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +
                " --defeature " + fmt(hint.defeatureLength, 3) + "; --remesh off keeps the surface as it is)");
     b.defeature = hint.defeatureLength;
-    if (!remeshedFirst) return attempt(b, nullptr);
+    // The same edges collapsed on the surface as it is, never remeshed: where TetGen cannot mesh the remeshed and
+    // defeatured one (a CSG step's strip 1.4e-5 wide: TetGen asserts in add_steinerpt_in_segment on every try,
+    // Manifold sweep seed 51 s00), or its mesh still fails.
+    // At twice the length: the features are the input's own, not those the remeshing left, and their widths
+    // fall on either side of it (a strip 1.42e-5 wide: at 2.848e-5 four of its edges collapsed and a face
+    // pyramid stayed inverted, at 2.85e-5 five and "Mesh OK").
+    Attempt collapsedOnly = a;
+    collapsedOnly.remesh = "off";
+    collapsedOnly.defeature = 2 * b.defeature;
+    if (!remeshedFirst) return attempt(b, nullptr, &collapsedOnly);
     // Remeshed for its slivers and repaired, the mesh still has cells checkMesh rejects (a core tet of
     // aspect ratio 1.1e5 in a gap 0.0044 wide between two bodies, Manifold sweep seed 4024): the surface as
-    // it is, never meshed so far, is the last try; the repaired mesh is written if that fails too.
+    // it is, never meshed so far, then with those edges collapsed; the repaired mesh is written if both fail too.
     RepairHint third;
     rc = attempt(b, &third);
-    if (rc != kRepairAndRetry) return rc;
+    if (!again(rc)) return rc;
+    const bool repairedThrew = rc == kAttemptFailed;
     logWarning(third.where + ": meshing the surface as it is (--remesh off), whose slivers were the reason to remesh it");
     Attempt given = a;
     given.remesh = "off";
@@ -799,9 +832,17 @@ int runMesh(const Attempt& a, MeshResult& out)
         rc = kRepairAndRetry;
     }
     if (rc != kRepairAndRetry) return rc;
-    logWarning(fourth.where.empty() ? std::string("writing the mesh of the repaired surface")
-                                    : fourth.where + " as it is too: writing the mesh of the repaired surface");
-    return attempt(b, nullptr);
+    if (collapsedOnly.defeature > 0) {
+        logWarning((fourth.where.empty() ? std::string("so") : fourth.where + " as it is too") +
+                   ": meshing the surface as it is with the edges shorter than " + fmt(collapsedOnly.defeature, 3) +
+                   " collapsed (--remesh off --defeature " + fmt(collapsedOnly.defeature, 3) + ")");
+        if (fourth.surface) hint = fourth; // its surface is the one not to mesh again
+        RepairHint fifth;
+        rc = attempt(collapsedOnly, &fifth);
+        if (!again(rc)) return rc;
+    }
+    logWarning(std::string("writing the mesh of the ") + (repairedThrew ? "surface as it was" : "repaired surface"));
+    return repairedThrew ? written(meshable, nullptr) : attempt(b, nullptr);
 }
 
 } // namespace
