@@ -286,6 +286,16 @@ def foam_layers(args):
              "0.0065", "--max-size", "0.2"])
     print("CSG strip box: " + ("; ".join(l[:120] for l in p.stdout.splitlines() if "pyramids" in l) or "no pyramid repair"))
     ok &= check_mesh(case, "raw CSG with a step's strip, 1 layer")
+    # A strip 1.4e-5 wide that TetGen cannot mesh once remeshed and defeatured (it asserts in
+    # add_steinerpt_in_segment on every try) and whose mesh as it is keeps an inverted face pyramid: the last
+    # try, the surface as it is with its short edges collapsed, is "Mesh OK" (Manifold sweep seed 51, s00).
+    csg = os.path.join(TEST_DATA, "csg_strip_tetgen.obj")
+    case = os.path.join(args.work, "layers_csg_strip_tetgen")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "1", "--growth", "1.10",
+             "--first-height", "0.0048"])
+    said = [l for l in p.stdout.splitlines() if "meshing the surface as it is with the edges shorter than" in l]
+    print("CSG strip TetGen cannot take remeshed: " + ("as it is, its short edges collapsed" if said else "NOT meshed as it is collapsed"))
+    ok &= bool(said) and check_mesh(case, "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
