@@ -7,7 +7,7 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
                                [--random-options] [--graded] [--quads] [--manifold MODULES_DIR [--neighbours|--lattices]]
-                               [--wings]
+                               [--wings] [--openscad EXAMPLES_DIR]
 
 --manifold takes the solids from the Manifold CSG library instead (benchmarks/manifold_shapes.mjs; raw
 boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar steps), with Node.js and
@@ -20,6 +20,10 @@ CFD surface grids, sharp or blunt trailing edges, taper, sweep, twist, flat tips
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
 prints them in the operations column.
+
+--openscad renders every .scad file under EXAMPLES_DIR (Debian's openscad: /usr/share/openscad/examples) to
+STL with `openscad -o` and meshes those that are solids (--count and --seed are then unused; --only picks by
+index in the sorted list); 2-D examples and those openscad cannot render are listed and not counted as failures.
 """
 import argparse, json, os, random, shutil, subprocess, sys, tempfile, time
 
@@ -153,6 +157,7 @@ def main():
     ap.add_argument("--neighbours", action="store_true", help="with --manifold: a second body a thin gap away")
     ap.add_argument("--lattices", action="store_true", help="with --manifold: triply periodic sheets and metaballs")
     ap.add_argument("--wings", action="store_true", help="random NACA wings (benchmarks/wing_shapes.py)")
+    ap.add_argument("--openscad", default="", help="render and mesh every .scad example under this directory")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
     os.makedirs(a.work, exist_ok=True)
@@ -161,13 +166,28 @@ def main():
           "| time s | eikomesh check | checkMesh |")
     print("|---|---|---|---:|---:|---|---:|---:|---|---|")
     bad = 0
-    for i in range(a.count):
+    scads = sorted(os.path.join(d, f) for d, _, fs in os.walk(a.openscad) for f in fs
+                   if f.endswith(".scad")) if a.openscad else []
+    for i in range(len(scads) if a.openscad else a.count):
         seed = a.seed * 1000 + i
         if only and i not in only:
             continue
         g = os.path.join(a.work, "s%02d.geo" % i)
         stl = os.path.join(a.work, "s%02d.%s" % (i, "obj" if a.quads or a.manifold or a.wings else "stl"))
-        if a.wings:
+        if a.openscad:
+            ops = [os.path.relpath(scads[i], a.openscad)]
+            if os.path.exists(stl):
+                os.remove(stl)
+            try:  # from the example's folder: its include<> and import() paths are relative to it
+                p = subprocess.run(["openscad", "-o", stl, scads[i]], capture_output=True, text=True, timeout=300,
+                                   cwd=os.path.dirname(scads[i]))
+            except subprocess.TimeoutExpired:
+                p = subprocess.CompletedProcess([], 1, "", "render timed out")
+            if p.returncode or not os.path.exists(stl) or os.path.getsize(stl) == 0:
+                why = [l for l in p.stderr.splitlines() if "ERROR" in l or "WARNING" in l] or [p.stderr.strip()[-80:]]
+                print("| s%02d | %s | | not a solid: %s | | | | | | |" % (i, ops[0], why[0][:80]))
+                continue
+        elif a.wings:
             p = subprocess.run([sys.executable, os.path.join(here, "wing_shapes.py"), str(seed), stl],
                                capture_output=True, text=True, check=True)
             ops = [p.stdout.strip()]
@@ -179,7 +199,7 @@ def main():
                 print("| s%02d | | | manifold failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
                 continue
             ops = [p.stdout.strip()]
-        for finishing in (True, False) if not (a.manifold or a.wings) else ():  # a fillet OCC cannot make: the solid without it
+        for finishing in (True, False) if not (a.manifold or a.wings or a.openscad) else ():  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
             geo, ops = shape(seed, finishing, a.size, a.graded)
@@ -193,7 +213,7 @@ def main():
                     msh22_to_obj(out, stl)
                 break
         else:
-            if not (a.manifold or a.wings):
+            if not (a.manifold or a.wings or a.openscad):
                 print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
                 continue
         tris = sum(1 for l in open(stl) if l.lstrip().startswith("f " if stl.endswith(".obj") else "facet"))

@@ -41,6 +41,9 @@ struct Attempt : MeshJob {
     /// Remesh only around these points (PrepareOptions::remeshAround), if the surface is remeshed.
     std::vector<Vec3> remeshAround;
     std::vector<double> remeshAroundRadius;
+    /// Remesh at the layers' scale where they reach under 3/4 of their thickness on long thin triangles
+    /// (off once the surface so remeshed could not be meshed: the surface as it was keeps its thinned layers).
+    bool layersRemesh = true;
 };
 
 /// runMeshOnce made the mesh (the result is filled).
@@ -171,6 +174,7 @@ struct RepairHint {
     std::size_t quads = 0;      ///< quads in the surface as meshed
     double defeatureLength = 0; ///< collapse surface edges below this in the last attempt
     double remeshLength = 0;    ///< > 0: remesh at this length (layer ends as thin as the layers)
+    bool layersThin = false;    ///< remeshLength because the layers thinned out on long thin triangles
     std::uint64_t surface = 0;  ///< surfaceFingerprint of the surface meshed
     std::string where;
     /// Where the cells checkMesh would fail stand, and how far around each the surface made them: what a
@@ -329,7 +333,8 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
         // at the layers' scale before the core is built, as the needles are, if the surface stays of a size.
         // (Not after the remeshing around slivers, which remeshed every triangle past 100 : 1: what limits the
         // layers there is the geometry, a lattice's thin walls, say, as on a surface remeshed all.)
-        if (repair && a.remesh == "needed" && !srep.remeshed && !srep.remeshedAround && stack.thicknessReached < 0.75) {
+        if (repair && a.remesh == "needed" && a.layersRemesh && !srep.remeshed && !srep.remeshedAround &&
+            stack.thicknessReached < 0.75) {
             const double worst = worstTriangleAspect(surface);
             // At four times the thickness (the thin spots' recovery, LayerOptions::maxThicknessSlope), but at most
             // 16 times the faces: two layers 0.005 thick on a 146-triangle solid 2 across gave 173k cells at 4 T.
@@ -339,6 +344,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
             if (worst > 20 && faces <= repairFaceBudget(surface.numFaces())) {
                 repair->remeshed = false;
                 repair->remeshLength = length;
+                repair->layersThin = true;
                 repair->where = "the layers reached " + fmt(100 * stack.thicknessReached, 3) +
                                 "% of their thickness on a surface of triangles up to " + fmt(worst, 3) +
                                 " : 1 (prisms on long thin triangles are invalid at any height)";
@@ -765,38 +771,61 @@ int runMesh(const Attempt& a, MeshResult& out)
         hint = second;
         return second.remeshed ? kSameSurface : kRepairAndRetry;
     };
-    if (hint.remeshLength > 0) {
-        std::ostringstream len;
-        len << std::setprecision(17) << hint.remeshLength;
-        b.remesh = len.str();
-        const std::string at = "at edge length " + fmt(hint.remeshLength, 3);
-        rc = aroundFirst(b, at);
-        if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
-        if (rc == kRepairAndRetry) {
-            logWarning(hint.where + "; meshing again from " + (hint.around.empty() ? "the" : "all of the") +
-                       " surface remeshed " + at + " (--remesh " + fmt(hint.remeshLength, 3) +
-                       "; --remesh off keeps the surface as it is)");
-            RepairHint second;
-            rc = attempt(b, &second);
-            if (!again(rc)) return rc;
-            if (rc == kAttemptFailed) return written(meshable, nullptr);
-            hint = second;
+    // At most twice: once more when the surface remeshed at the layers' scale could not be meshed, from the
+    // surface as it was with its layers thinned (which cannot ask for that remeshing again).
+    for (bool layersThinKept = false;;) {
+        if (hint.remeshLength > 0) {
+            std::ostringstream len;
+            len << std::setprecision(17) << hint.remeshLength;
+            b.remesh = len.str();
+            const std::string at = "at edge length " + fmt(hint.remeshLength, 3);
+            rc = aroundFirst(b, at);
+            if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
+            if (rc == kRepairAndRetry) {
+                logWarning(hint.where + "; meshing again from " + (hint.around.empty() ? "the" : "all of the") +
+                           " surface remeshed " + at + " (--remesh " + fmt(hint.remeshLength, 3) +
+                           "; --remesh off keeps the surface as it is)");
+                RepairHint second;
+                rc = attempt(b, &second);
+                if (!again(rc)) return rc;
+                if (rc == kAttemptFailed && hint.layersThin && !layersThinKept) {
+                    // The layers' remeshing failed (Manifold sweep seed 53 s10: no valid prism in a gap 2.6e-6 wide
+                    // the remeshing left): the surface as it was, its layers thinned where they are, and the
+                    // repairs of what its mesh holds (there a core face of skewness 15.4, written as it was).
+                    logWarning("so the surface as it was, its layers thinned where they are (as with --remesh off), "
+                               "and the repairs of what its mesh holds");
+                    meshable.layersRemesh = false;
+                    RepairHint kept;
+                    rc = runMeshOnce(meshable, &kept, total, true, out);
+                    if (rc != kRepairAndRetry) return rc;
+                    hint = kept;
+                    b = meshable;
+                    b.remesh = "auto";
+                    b.thinGaps = true;
+                    b.remeshAround.clear(), b.remeshAroundRadius.clear();
+                    layersThinKept = true;
+                    continue;
+                }
+                if (rc == kAttemptFailed) return written(meshable, nullptr);
+                hint = second;
+            }
+            if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
+                logWarning(hint.where + ": written as it is (--remesh LENGTH and --defeature LENGTH change the surface there)");
+                return attempt(b, nullptr);
+            }
+        } else if (!hint.remeshed) {
+            rc = aroundFirst(b, "");
+            if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
+            if (rc == kRepairAndRetry) {
+                logWarning(hint.where + ": meshing again from " + (hint.around.empty() ? "the" : "all of the") +
+                           " surface remeshed (--remesh auto; --remesh off keeps the surface as it is)");
+                RepairHint second;
+                rc = attempt(b, &second);
+                if (!again(rc)) return rc;
+                hint = second;
+            }
         }
-        if (!(hint.defeatureLength > 0)) { // a second length would not be the last: the mesh as it is
-            logWarning(hint.where + ": written as it is (--remesh LENGTH and --defeature LENGTH change the surface there)");
-            return attempt(b, nullptr);
-        }
-    } else if (!hint.remeshed) {
-        rc = aroundFirst(b, "");
-        if (rc != kRepairAndRetry && rc != kSameSurface) return rc;
-        if (rc == kRepairAndRetry) {
-            logWarning(hint.where + ": meshing again from " + (hint.around.empty() ? "the" : "all of the") +
-                       " surface remeshed (--remesh auto; --remesh off keeps the surface as it is)");
-            RepairHint second;
-            rc = attempt(b, &second);
-            if (!again(rc)) return rc;
-            hint = second;
-        }
+        break;
     }
     logWarning(hint.where + ": meshing again with the surface edges shorter than " + fmt(hint.defeatureLength, 3) +
                " collapsed (--remesh " + (b.remesh == "auto" ? std::string("auto") : fmt(std::stod(b.remesh), 3)) +

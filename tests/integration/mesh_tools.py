@@ -296,6 +296,16 @@ def foam_layers(args):
     said = [l for l in p.stdout.splitlines() if "meshing the surface as it is with the edges shorter than" in l]
     print("CSG strip TetGen cannot take remeshed: " + ("as it is, its short edges collapsed" if said else "NOT meshed as it is collapsed"))
     ok &= bool(said) and check_mesh(case, "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
+    # Raw CSG whose layers thin out on its long thin triangles, and whose surface remeshed at the layers' scale
+    # gets no valid prism layer (a gap 2.6e-6 wide left there): the surface as it was, its layers thinned,
+    # was written with a core face of skewness 15.4; now its own repairs follow (Manifold sweep seed 53 s10).
+    csg = os.path.join(TEST_DATA, "csg_layers_remesh_fails.obj")
+    case = os.path.join(args.work, "layers_csg_layers_remesh_fails")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "3", "--growth", "1.32",
+             "--first-height", "0.0022", "--max-size", "0.28"])
+    said = [l for l in p.stdout.splitlines() if "so the surface as it was, its layers thinned where they are" in l]
+    print("CSG whose layers' remeshing fails: " + ("the surface as it was, repaired" if said else "NOT repaired as it was"))
+    ok &= bool(said) and check_mesh(case, "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
