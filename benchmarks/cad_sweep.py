@@ -184,7 +184,7 @@ def main():
             except subprocess.TimeoutExpired:
                 p = subprocess.CompletedProcess([], 1, "", "render timed out")
             if p.returncode or not os.path.exists(stl) or os.path.getsize(stl) == 0:
-                why = [l for l in p.stderr.splitlines() if "ERROR" in l or "WARNING" in l] or [p.stderr.strip()[-80:]]
+                why = [l for l in p.stderr.splitlines() if "ERROR" in l or "WARNING" in l] or [" ".join(p.stderr.split())[-80:]]
                 print("| s%02d | %s | | not a solid: %s | | | | | | |" % (i, ops[0], why[0][:80]))
                 continue
         elif a.wings:

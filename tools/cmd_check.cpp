@@ -31,7 +31,17 @@ void registerCheck(CLI::App& app)
                                    MeshCheckOptions o;
                                    o.volumeTolerance = a->tolerance;
                                    if (!a->surface.empty()) {
-                                       surface = readSurface(a->surface);
+                                       // Welded exactly first: `--write-surface` keeps every point to the last
+                                       // digit, and a surface meshed with features finer than the weld tolerance
+                                       // (OpenSCAD's logo_and_text: 30 faces) is made non-manifold by it. A
+                                       // user's STL whose corners were rounded apart is welded as for meshing.
+                                       ReadOptions exact;
+                                       exact.weldTolerance = 0;
+                                       surface = readSurface(a->surface, exact);
+                                       CheckOptions quick;
+                                       quick.selfIntersections = false;
+                                       const SurfaceReport as = checkSurface(surface, quick);
+                                       if (!as.closed || !as.manifold) surface = readSurface(a->surface);
                                        // a shell stored inside out (simpleCar.stl's body) still
                                        // encloses its volume: orient every shell outward first
                                        fixOrientation(surface);
