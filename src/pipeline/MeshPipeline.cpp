@@ -840,15 +840,18 @@ int runMesh(const Attempt& a, MeshResult& out)
     Attempt collapsedOnly = a;
     collapsedOnly.remesh = "off";
     collapsedOnly.defeature = 2 * b.defeature;
-    if (!remeshedFirst) return attempt(b, nullptr, &collapsedOnly);
-    // Remeshed for its slivers and repaired, the mesh still has cells checkMesh rejects (a core tet of
-    // aspect ratio 1.1e5 in a gap 0.0044 wide between two bodies, Manifold sweep seed 4024): the surface as
-    // it is, never meshed so far, then with those edges collapsed; the repaired mesh is written if both fail too.
+    // Repaired, the mesh still has cells checkMesh rejects: the surface as it is, never meshed so far (remeshed
+    // for its slivers first: a core tet of aspect ratio 1.1e5 in a gap 0.0044 wide between two bodies, Manifold
+    // sweep seed 4024; or split by the pipeline's own refinements, its long wall edges split at midpoints into
+    // needles whose prisms reached 1253 where the surface as it is had none past 1000: Manifold --neighbours
+    // sweep seed 55 s00), then with those edges collapsed; the repaired mesh is written if both fail too.
     RepairHint third;
     rc = attempt(b, &third);
     if (!again(rc)) return rc;
     const bool repairedThrew = rc == kAttemptFailed;
-    logWarning(third.where + ": meshing the surface as it is (--remesh off), whose slivers were the reason to remesh it");
+    logWarning(third.where + ": meshing the surface as it is (--remesh off), " +
+               (remeshedFirst ? "whose slivers were the reason to remesh it"
+                              : "without the splits and the remeshing of the repairs"));
     Attempt given = a;
     given.remesh = "off";
     RepairHint fourth;

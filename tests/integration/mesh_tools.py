@@ -306,6 +306,16 @@ def foam_layers(args):
     said = [l for l in p.stdout.splitlines() if "so the surface as it was, its layers thinned where they are" in l]
     print("CSG whose layers' remeshing fails: " + ("the surface as it was, repaired" if said else "NOT repaired as it was"))
     ok &= bool(said) and check_mesh(case, "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
+    # Raw CSG with a neighbour 0.0018 away and an explicit first height 0.00042: its wall edges longer than 1000
+    # first layers, split at their midpoints, made needles whose prisms reached checkMesh's aspect ratio 1253, and
+    # no repair removed them; the surface as it is, unsplit, has none past 1000 (Manifold sweep seed 55 s00).
+    csg = os.path.join(TEST_DATA, "csg_neighbour_split.obj")
+    case = os.path.join(args.work, "layers_csg_neighbour_split")
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "3", "--growth", "1.26",
+             "--first-height", "0.00042", "--max-size", "0.34"])
+    said = [l for l in p.stdout.splitlines() if "without the splits and the remeshing of the repairs" in l]
+    print("CSG whose long-edge splits make needles: " + ("meshed as it is" if said else "NOT meshed as it is"))
+    ok &= bool(said) and check_mesh(case, "raw CSG whose long-edge splits make needle prisms, 3 layers")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
