@@ -136,6 +136,27 @@ TEST(Pipeline, TheRepairsRemeshASurfaceOfLongThinTrianglesTheLayersCannotCover)
     EXPECT_TRUE(checkMesh(repaired.mesh).ok());
 }
 
+TEST(Pipeline, WhatNoRepairMendsIsTriedAsItIsWithoutThePipelinesSplits)
+{
+    // Raw CSG with needles 206 : 1 under an explicit first height 0.00042: the wall edges longer than 1000 first
+    // layers, split at their midpoints, leave needle prisms past checkMesh's aspect ratio 1000 that neither the
+    // remeshing (a CAD tessellation: all of it, at the same length) nor the collapse removes; the surface as it
+    // is, unsplit, has none. The ladder's last tries include it.
+    setQuiet(true);
+    MeshJob job;
+    job.surface = std::string(EIKO_SOURCE_DIR) + "/tests/data/csg_neighbour_split.obj";
+    job.fixOrientation = true;
+    job.layers = 3;
+    job.growth = 1.26;
+    job.firstHeight = 0.00042;
+    job.maxSize = 0.34;
+    const MeshResult r = meshSurface(job);
+    EXPECT_EQ(r.needles, 0u);
+    EXPECT_TRUE(r.foam.ok());
+    EXPECT_EQ(r.triangles, 64u); // the input's own triangles
+    EXPECT_TRUE(checkMesh(r.mesh).ok());
+}
+
 TEST(Pipeline, TheRepairsRemeshWhereTheCellsFailedAndKeepTheRest)
 {
     // What a repair asks of the surface stage (PrepareOptions::remeshAround, the automatic length): the
