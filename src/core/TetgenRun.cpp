@@ -123,6 +123,9 @@ struct QualityContext {
     std::unordered_map<std::array<REAL, 3>, std::int32_t, ArrayHash> plcPoint;
     std::vector<std::int32_t> facetStart{0}, facetOf;
     double radiusEdge = 0, minDihedral = 0;
+    /// Tets found bad so far, and the most that are split: see tetUnsuitable.
+    mutable long bad = 0;
+    long maxBad = 0;
 
     explicit QualityContext(const tetgenio& in)
     {
@@ -168,6 +171,13 @@ bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
 {
     const QualityContext& q = *tQuality;
     if (!failsQuality(a, b, c, d, q.radiusEdge, q.minDihedral)) return false;
+    // A bound on the refinement, which need not terminate near small input angles and can crawl: a NACA 0011
+    // wing meshed from inside (49,660 triangles, the core a thin wedge at its trailing edge) found 80-150 bad
+    // tets a second, about 10 ms each against bunny00's 10,218 in under 10 s, and was not done in 10 minutes.
+    // Past as many bad tets as half the input points (at least 20,000: the public models find at most 10,218,
+    // and at most 1.1 per input point, couplingdown's 2,194 of 1,996) none is split any more, and the core's
+    // own sliver removal takes the rest (core/Slivers.h): the wing in 6.6 minutes, checkMesh "Mesh OK".
+    if (++q.bad > q.maxBad) return false;
     const REAL* p[4] = {a, b, c, d};
     std::int32_t id[4];
     int onPlc = 0;
@@ -238,6 +248,7 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
         context = std::make_unique<QualityContext>(in);
         context->radiusEdge = qs.radiusEdge;
         context->minDihedral = qs.minDihedral;
+        context->maxBad = std::max<long>(20000, in.numberofpoints / 2);
         switches = qs.switches;
         in.tetunsuitable = tetUnsuitable;
         tQuality = context.get();
