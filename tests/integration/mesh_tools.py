@@ -286,36 +286,34 @@ def foam_layers(args):
              "0.0065", "--max-size", "0.2"])
     print("CSG strip box: " + ("; ".join(l[:120] for l in p.stdout.splitlines() if "pyramids" in l) or "no pyramid repair"))
     ok &= check_mesh(case, "raw CSG with a step's strip, 1 layer")
+    def repaired(fixture, options, said, told, label):
+        """Meshes tests/data/FIXTURE with OPTIONS: the repair whose log line holds SAID ran, checkMesh passes."""
+        case = os.path.join(args.work, "layers_" + fixture[:-4])
+        p = run([args.eikomesh, "mesh", os.path.join(TEST_DATA, fixture), "-o", case, "--fix-orientation"] + options)
+        ran = any(said in l for l in p.stdout.splitlines())
+        print(told + ": " + ("repaired as expected" if ran else "NOT repaired as expected (no \"%s\")" % said))
+        return ran and check_mesh(case, label)
+
     # A strip 1.4e-5 wide that TetGen cannot mesh once remeshed and defeatured (it asserts in
     # add_steinerpt_in_segment on every try) and whose mesh as it is keeps an inverted face pyramid: the last
     # try, the surface as it is with its short edges collapsed, is "Mesh OK" (Manifold sweep seed 51, s00).
-    csg = os.path.join(TEST_DATA, "csg_strip_tetgen.obj")
-    case = os.path.join(args.work, "layers_csg_strip_tetgen")
-    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "1", "--growth", "1.10",
-             "--first-height", "0.0048"])
-    said = [l for l in p.stdout.splitlines() if "meshing the surface as it is with the edges shorter than" in l]
-    print("CSG strip TetGen cannot take remeshed: " + ("as it is, its short edges collapsed" if said else "NOT meshed as it is collapsed"))
-    ok &= bool(said) and check_mesh(case, "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
+    ok &= repaired("csg_strip_tetgen.obj", ["--layers", "1", "--growth", "1.10", "--first-height", "0.0048"],
+                   "meshing the surface as it is with the edges shorter than",
+                   "CSG strip TetGen cannot take remeshed", "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
     # Raw CSG whose layers thin out on its long thin triangles, and whose surface remeshed at the layers' scale
     # gets no valid prism layer (a gap 2.6e-6 wide left there): the surface as it was, its layers thinned,
     # was written with a core face of skewness 15.4; now its own repairs follow (Manifold sweep seed 53 s10).
-    csg = os.path.join(TEST_DATA, "csg_layers_remesh_fails.obj")
-    case = os.path.join(args.work, "layers_csg_layers_remesh_fails")
-    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "3", "--growth", "1.32",
-             "--first-height", "0.0022", "--max-size", "0.28"])
-    said = [l for l in p.stdout.splitlines() if "so the surface as it was, its layers thinned where they are" in l]
-    print("CSG whose layers' remeshing fails: " + ("the surface as it was, repaired" if said else "NOT repaired as it was"))
-    ok &= bool(said) and check_mesh(case, "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
+    ok &= repaired("csg_layers_remesh_fails.obj",
+                   ["--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28"],
+                   "so the surface as it was, its layers thinned where they are", "CSG whose layers' remeshing fails",
+                   "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
     # Raw CSG with a neighbour 0.0018 away and an explicit first height 0.00042: its wall edges longer than 1000
     # first layers, split at their midpoints, made needles whose prisms reached checkMesh's aspect ratio 1253, and
     # no repair removed them; the surface as it is, unsplit, has none past 1000 (Manifold sweep seed 55 s00).
-    csg = os.path.join(TEST_DATA, "csg_neighbour_split.obj")
-    case = os.path.join(args.work, "layers_csg_neighbour_split")
-    p = run([args.eikomesh, "mesh", csg, "-o", case, "--fix-orientation", "--layers", "3", "--growth", "1.26",
-             "--first-height", "0.00042", "--max-size", "0.34"])
-    said = [l for l in p.stdout.splitlines() if "without the splits and the remeshing of the repairs" in l]
-    print("CSG whose long-edge splits make needles: " + ("meshed as it is" if said else "NOT meshed as it is"))
-    ok &= bool(said) and check_mesh(case, "raw CSG whose long-edge splits make needle prisms, 3 layers")
+    ok &= repaired("csg_neighbour_split.obj",
+                   ["--layers", "3", "--growth", "1.26", "--first-height", "0.00042", "--max-size", "0.34"],
+                   "without the splits and the remeshing of the repairs", "CSG whose long-edge splits make needles",
+                   "raw CSG whose long-edge splits make needle prisms, 3 layers")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
