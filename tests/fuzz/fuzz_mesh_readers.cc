@@ -25,9 +25,17 @@ void readAndCheck(const std::string& path)
 }
 
 /// Two tets sharing a face (an internal face, so owner and neighbour are both non-empty), as a case.
+/// Removed when the fuzzer exits.
 const fs::path& foamCase()
 {
-    static const fs::path dir = [] {
+    static const struct Case {
+        fs::path dir;
+        ~Case()
+        {
+            std::error_code ec;
+            fs::remove_all(dir, ec);
+        }
+    } foam{[] {
         const fs::path d = fs::temp_directory_path() / ("eiko_fuzz_foam_" + std::to_string(::getpid()));
         eiko::HybridMesh m;
         m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -39,8 +47,8 @@ const fs::path& foamCase()
         m.patchNames = {"wall"};
         eiko::writeMesh(m, d.string(), "foam");
         return d;
-    }();
-    return dir;
+    }()};
+    return foam.dir;
 }
 
 } // namespace

@@ -2,6 +2,7 @@
 // Surface readers and writers: round trips for every format, format corner cases, and the
 // errors on broken files (each must be an InputError naming the file, never a crash).
 #include "InputErrorOf.h"
+#include "mesh_io/ScratchDir.h"
 #include "io/SurfaceIO.h"
 #include "surface/Polygon.h"
 #include "surface/SurfaceCheck.h"
@@ -22,12 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path tmpDir()
-{
-    const fs::path d = fs::temp_directory_path() / ("eiko_surface_io_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path tmpDir() { return eiko::test::scratchDir("surface_io"); }
 
 std::string writeText(const std::string& name, const std::string& text)
 {
