@@ -95,6 +95,11 @@ def mesh_row(a, surf, threads, tag):
         print(f'{surf}: eikomesh exit {rc}: {se.strip()[-800:]}', file=sys.stderr)
         return r
     mesh_json_row(json.loads(so), r)
+    # A repair (the pipeline run again on a mended surface) shows in the timings as 'earlier attempts';
+    # its reason is only in the warnings, kept with the row.
+    r['warnings'] = [l for l in se.splitlines() if 'warning:' in l]
+    for l in r['warnings']:
+        print(f'{os.path.basename(surf)}: {l}', file=sys.stderr)
     r['out_mib'] = os.path.getsize(out) / 2**20 if os.path.exists(out) else 0
     if not a.keep:
         try:
