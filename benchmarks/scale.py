@@ -24,6 +24,7 @@ import argparse, csv, json, os, struct, subprocess, sys, time
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
 STAGES = ['surface', 'field', 'layers', 'core', 'quality', 'write', 'total']
+REPAIRS = 'earlier attempts (surface repair)'  # in the total: the attempts before the one the stages are of
 
 
 def run_measured(cmd, as_limit=0):
@@ -331,8 +332,8 @@ def main():
 
     def table(rs):
         print('| input | triangles | cells | peak RSS MiB (CLI / +TetGen child) | peak B/cell | field MiB | B/voxel | '
-              'B/tri | ' + ' | '.join(f'{s} s' for s in STAGES) + ' | cpu s |')
-        print('|---|' + '---:|' * (8 + len(STAGES)))
+              'B/tri | ' + ' | '.join(f'{s} s' for s in STAGES) + ' | of which repairs s | cpu s |')
+        print('|---|' + '---:|' * (9 + len(STAGES)))
         for r in rs:
             if r.get('status') != 'ok':
                 print(f"| {r['input']} | {r['status']}: {r.get('error', '')} (after {r['wall']:.0f} s, "
@@ -343,7 +344,7 @@ def main():
                   f"{r['tree_peak_rss_mib']:.0f} | {r['tree_peak_rss_mib'] * 2**20 / max(1, r['cells']):.0f} | "
                   f"{r['field_mib']:.0f} | {r['field_B_per_voxel']:.1f} | "
                   f"{r['field_B_per_tri']:.0f} | " + ' | '.join(f"{r.get('t_' + s, 0):.2f}" for s in STAGES) +
-                  f" | {cpu} |")
+                  f" | {r.get('t_' + REPAIRS, 0):.2f} | {cpu} |")
 
     if rows or extra_rows:
         table(rows + extra_rows)
