@@ -8,7 +8,8 @@ family at several levels so the slope measures size alone (homer.off, 9856 trian
 CPU time and the peak RSS of the whole process tree (wait4: includes TetGen's forked child, which the
 CLI's own VmHWM does not see), cells produced, field bytes per active voxel and per triangle; then
 log-log slopes against triangles per stage (<= 1.1 is the target) and figures (PNG + SVG) of time and
-memory against triangles. Optional: --threads-sweep 1,2 repeats one level with each thread count
+memory against triangles. Each run's log (eikomesh's stderr) is kept in --out as <input>_<tag>.log.
+Optional: --threads-sweep 1,2 repeats one level with each thread count
 (speed-up of the parallel stages), --read-bench runs benchmarks/scale_read (read/weld/check phases,
 RSS after read against file size).
 
@@ -88,6 +89,8 @@ def mesh_row(a, surf, threads, tag):
     cmd += a.extra.split()
     print('running', ' '.join(cmd), file=sys.stderr, flush=True)
     rc, so, se, wall, cpu, tree_rss = run_measured(cmd, a.as_limit)
+    with open(out[:-4] + '.log', 'w') as f:  # the whole log of a run that can take an hour
+        f.write(se)
     r = {'input': os.path.basename(surf), 'tag': tag, 'threads': threads, 'wall': wall, 'cpu': cpu,
          'tree_peak_rss_mib': tree_rss / 2**20, 'max_size': ms}
     if rc:
