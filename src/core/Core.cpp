@@ -605,6 +605,9 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         throw MeshingError(msg);
     }
     if (tetgenSeconds) *tetgenSeconds = watch.seconds();
+    if (out.qualityBounded)
+        logInfo("core fill: TetGen's quality refinement stopped at its bound (core/TetgenRun.cpp), the sliver "
+                "removal takes the bad tets left");
 
     // TetGen takes input points closer than its tolerance (-T, 1e-8 of the PLC's size) for one point and
     // drops the second: with a farfield box 50 times the body, 7e-5 apart on a 120-long OpenSCAD logo. Our

@@ -393,6 +393,7 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
     all.points.reserve(3 * pieces.points.size());
     for (const Vec3& x : pieces.points) all.points.insert(all.points.end(), {x[0], x[1], x[2]});
     OpenFaces open;
+    int bounded = 0; // pieces whose quality refinement stopped at its bound
     for (int p = 0; p < parts; ++p) {
         TetOutput r = pool.take(p);
         const Piece& pc = local[p];
@@ -409,8 +410,9 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
         m << "core fill: piece " << p + 1 << " of " << parts << ": " << pc.tris.size() << " boundary triangles, "
           << pieceSeeds[p].size() << " seeds -> " << r.numberoftetrahedra << " tets, "
           << r.numberofpoints - nLocal - static_cast<int>(pieceSeeds[p].size()) << " Steiner points in "
-          << r.seconds << " s";
+          << r.seconds << " s" << (r.qualityBounded ? ", its quality refinement stopped at the bound" : "");
         logInfo(m.str());
+        bounded += r.qualityBounded;
         appendPiece(all, open, r, fluidSide(r, pc.tris, nLocal, where), pc.global);
         local[p] = Piece{};
     }
@@ -425,7 +427,9 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
     all.status = 0;
     all.bind();
     logInfo("core fill: " + std::to_string(parts) + " plane-cut pieces meshed: " + std::to_string(all.numberoftetrahedra) +
-            " tets (" + std::to_string(watch.seconds()) + " s)");
+            " tets (" + std::to_string(watch.seconds()) + " s)" +
+            (bounded ? "; the quality refinement of " + std::to_string(bounded) + " stopped at its bound (core/TetgenRun.cpp), "
+                       "the sliver removal takes their bad tets" : std::string()));
     std::vector<char> onInterface(pieces.points.size(), 0);
     for (const Tri& t : pieces.caps)
         for (const std::int32_t g : t) onInterface[g] = 1;

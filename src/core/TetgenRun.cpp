@@ -239,8 +239,9 @@ template <class T> bool readAll(int fd, T* data, std::size_t n)
 /// it, so they get their own size exactly) and interpolates linearly inside its tetrahedra, for the
 /// input points and for every Steiner point it inserts (tetgen.cxx: interpolatemeshsize(),
 /// insertpoint() with assignmeshsize). Throws int like TetGen.
-void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg)
+void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, const BackgroundPoints* bg, bool& bounded)
 {
+    bounded = false;
     const char* own = std::getenv("EIKO_TETGEN_Q");
     QualitySwitch qs = takeQualitySwitch(switches);
     std::unique_ptr<QualityContext> context;
@@ -259,6 +260,7 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
     } reset{in};
     if (!bg) {
         tetrahedralize(&switches[0], &in, &out);
+        bounded = context && context->bad > context->maxBad;
         return;
     }
     const std::size_t n = bg->points.size();
@@ -284,6 +286,7 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
     bgMesh.pointmtrlist = new REAL[n];
     for (std::size_t i = 0; i < n; ++i) bgMesh.pointmtrlist[i] = bg->size[i];
     tetrahedralize(&switches[0], &in, &out, nullptr, &bgMesh);
+    bounded = context && context->bad > context->maxBad;
 }
 
 } // namespace
@@ -315,7 +318,7 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
     if (pid < 0) {
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg);
+            tetrahedralizeWith(sw, in, out, bg, job.done.qualityBounded);
             copyOut(out, job.done);
         } catch (int code) {
             job.done.status = code > 0 ? code : 2;
@@ -332,10 +335,10 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         ::close(fds[0]);
         std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
         TetOutput r;
-        std::int64_t head[6] = {0, 0, 0, 0, 0, 0};
+        std::int64_t head[7] = {0, 0, 0, 0, 0, 0, 0};
         tetgenio out;
         try {
-            tetrahedralizeWith(sw, in, out, bg);
+            tetrahedralizeWith(sw, in, out, bg, r.qualityBounded);
             copyOut(out, r);
         } catch (int code) {
             head[0] = code > 0 ? code : 2;
@@ -347,7 +350,8 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         head[3] = static_cast<std::int64_t>(r.trifaces.size());
         head[4] = r.numAttributes;
         head[5] = static_cast<std::int64_t>(r.neighbors.size());
-        bool ok = writeAll(fds[1], head, 6) && writeAll(fds[1], r.neighbors.data(), r.neighbors.size()) && writeAll(fds[1], r.points.data(), r.points.size()) &&
+        head[6] = r.qualityBounded;
+        bool ok = writeAll(fds[1], head, 7) && writeAll(fds[1], r.neighbors.data(), r.neighbors.size()) && writeAll(fds[1], r.points.data(), r.points.size()) &&
                   writeAll(fds[1], r.tets.data(), r.tets.size()) && writeAll(fds[1], r.trifaces.data(), r.trifaces.size()) &&
                   writeAll(fds[1], r.attributes.data(), r.attributes.size());
         std::fflush(nullptr);
@@ -367,10 +371,11 @@ TetOutput finishTetgen(TetgenJob& job)
         r.bind();
         return r;
     }
-    std::int64_t head[6];
-    bool ok = readAll(job.fd, head, 6);
+    std::int64_t head[7];
+    bool ok = readAll(job.fd, head, 7);
     if (ok) {
         r.status = static_cast<int>(head[0]);
+        r.qualityBounded = head[6] != 0;
         r.points.resize(static_cast<std::size_t>(head[1]));
         r.tets.resize(static_cast<std::size_t>(head[2]));
         r.trifaces.resize(static_cast<std::size_t>(head[3]));

@@ -44,6 +44,9 @@ QualitySwitch takeQualitySwitch(const std::string& switches);
 struct TetOutput {
     int status = 0; ///< 0 ok; > 0 TetGen's error code; < 0 killed by signal -status
     double seconds = 0; ///< wall time of the run (startTetgen to finishTetgen)
+    /// The quality refinement stopped at its bound (TetgenRun.cpp, tetUnsuitable): bad tets were left unsplit,
+    /// for the core's sliver removal.
+    bool qualityBounded = false;
     std::vector<REAL> points;
     std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;

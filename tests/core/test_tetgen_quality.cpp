@@ -132,3 +132,24 @@ TEST(TetgenQuality, CallbackRefinesAsTetgenDoesAwayFromTheWall)
     std::cout << "callback: " << ours.seconds << " s, " << addedOurs << " Steiner points, " << badOurs << " bad tets off the wall; TetGen's -q: "
               << addedTheirs << ", " << badTheirs << "\n";
 }
+
+TEST(TetgenQuality, RefinementStopsAtItsBoundAndSaysSo)
+{
+    std::vector<Vec3> pts;
+    std::vector<Tri> tris;
+    thinCube({48, 8, 8}, pts, tris);
+    // A run that ends under the bound does not report it.
+    const TetOutput met = tetrahedralizePlc(pts, tris, "pYq1.5/10a0.0002nQ");
+    ASSERT_EQ(met.status, 0);
+    EXPECT_FALSE(met.qualityBounded);
+    // A minimum dihedral angle of 40 degrees no refinement reaches: the tets keep failing it, and the run stops
+    // at the bound (20,000 bad tets for this small input) with a valid mesh of the cube.
+    const TetOutput bounded = tetrahedralizePlc(pts, tris, "pYq1.2/40a0.0002nQ");
+    ASSERT_EQ(bounded.status, 0);
+    EXPECT_TRUE(bounded.qualityBounded);
+    const TetWalk walk = walkTets(bounded);
+    std::set<std::array<std::int32_t, 3>> boundary;
+    onceUsedFaces(walk, boundary);
+    EXPECT_EQ(boundary, sortedTriangles(tris));
+    EXPECT_NEAR(walk.volume, 1.0, 1e-9);
+}
