@@ -427,6 +427,8 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         size.resize(pts.size(), maxSize);
     }
 
+    const bool metric = options.sizeMetric && options.tetgenMetric;
+
     // The seeds go in after the PLC's points as isolated vertices: TetGen inserts them with the PLC's
     // points in its initial Delaunay tetrahedralization (Hilbert order, a few µs each); its -i route
     // locates each added point from scratch after boundary recovery (120 µs each on homer L2).
@@ -437,7 +439,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         in.pointlist = new REAL[numIn * 3];
         for (std::size_t i = 0; i < numIn; ++i)
             for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = i < pts.size() ? pts[i][k] : seeds[i - pts.size()][k];
-        if (options.sizeMetric && options.tetgenMetric) {
+        if (metric) {
             in.numberofpointmtrs = 1;
             in.pointmtrlist = new REAL[numIn];
             for (std::size_t i = 0; i < numIn; ++i) in.pointmtrlist[i] = i < pts.size() ? size[i] : seedSize[i - pts.size()];
@@ -459,7 +461,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     sw << "pY";
     if (options.tetgenRefine) {
         if (options.radiusEdge > 0) sw << "q" << options.radiusEdge << "/" << options.minDihedral;
-        sw << (options.sizeMetric && options.tetgenMetric ? "m" : "") << "a" << maxVolume;
+        sw << (metric ? "m" : "") << "a" << maxVolume;
     }
     sw << "n"
        << (options.verbose ? "V" : "Q");
@@ -467,7 +469,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     if (options.verbose) logInfo("core fill: tetgen -" + switches);
 
     Stopwatch watch;
-    const BackgroundPoints* bg = background.points.empty() || !options.tetgenMetric ? nullptr : &background;
+    const BackgroundPoints* bg = background.points.empty() || !metric ? nullptr : &background;
     auto geometric = [](int code) { return tetgenToleranceFailure(code) || code < 0; };
     auto reason = [](int code) { return code < 0 ? "crashed, signal " + std::to_string(-code) : tetgenReason(code); };
     TetOutput out;
@@ -540,10 +542,16 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         fillPlc(seeded, true);
         out = runTetgen(switches, seeded, bg);
         seededOut = out.status == 0;
-        if (out.status != 0) // the seeds are an optimisation: never the reason a mesh is not made
+        if (out.status != 0 && !(out.status < 0 && bg)) // the seeds are an optimisation: never the reason a mesh is not made
             logInfo("core fill: TetGen failed with interior seeds (" + reason(out.status) + "); without them:");
     }
-    if (!split && (seeds.empty() || out.status != 0)) out = runTetgen(switches, plainPlc(), bg);
+    // A crash under -m goes to the run without -m below first: TetGen 1.5.0 tests -m's size before the
+    // tetunsuitable callback, so it splits caps (four nearly coplanar corners) at circumcentres far outside
+    // the domain, then locates them by walks meant for convex meshes. flange.stl scaled 0.84 x 0.92 x 0.38,
+    // from outside: with the seeds and without, -m aborted in the background mesh (scoutpoint, `ori4 != 0`),
+    // and the next retry with -m (-T1e-15) walked through the same 1,410 tets for 15 minutes.
+    const bool crashedUnderMetric = !split && !seeds.empty() && out.status < 0 && bg;
+    if (!split && (seeds.empty() || out.status != 0) && !crashedUnderMetric) out = runTetgen(switches, plainPlc(), bg);
     out.bind();
     // A retry that succeeded replaces the failed run; `seeded`: it was given the interior seeds.
     auto adopt = [&](TetOutput&& retry, bool seeded, const std::string& how) {
@@ -553,23 +561,25 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         out.bind();
         seededOut = seeded;
     };
-    if (geometric(out.status)) {
-        // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
-        // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
-        // intersection check already passed, so retry with a tolerance near round-off first.
-        adopt(runTetgen(switches + "T1e-15", plainPlc(), bg), seededOut,
-              " with its default tolerance; succeeded with -T1e-15");
-    }
     if (out.status < 0 && bg && !split) {
         // TetGen 1.5 can abort locating points in the background mesh of -m (an assertion in scoutpoint
-        // on a degenerate orientation: fandisk.off with --layers 0, with and without seeds and -T). The
-        // seeds alone then carry the graded sizes.
+        // on a degenerate orientation: fandisk.off with --layers 0, with and without seeds and -T; flange
+        // above), so that comes first: without it (and its own tolerance) before -T1e-15 with it. The seeds
+        // alone then carry the graded sizes (coarser: bullet.stl 84 k tets against 151 k with -m, mean tet
+        // NES 0.56 against 0.47).
         std::string noMetric = switches;
         noMetric.erase(std::remove(noMetric.begin(), noMetric.end(), 'm'), noMetric.end());
         tetgenio seeded;
         fillPlc(seeded, !seeds.empty());
         adopt(runTetgen(noMetric, seeded, nullptr), !seeds.empty(),
               " with the background size mesh (-m); succeeded without it");
+    }
+    if (geometric(out.status)) {
+        // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
+        // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
+        // intersection check already passed, so retry with a tolerance near round-off first.
+        adopt(runTetgen(switches + "T1e-15", plainPlc(), bg), seededOut,
+              " with its default tolerance; succeeded with -T1e-15");
     }
     if (out.status < 0 && !split) {
         // TetGen's Delaunay aborts on some exactly symmetric point sets (runTetgenJittered says which):

@@ -24,6 +24,7 @@
 #ifdef __linux__
 #include <sys/prctl.h>
 #endif
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,10 +44,10 @@ std::string tetgenReason(int code)
 }
 
 
-bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
+namespace {
+/// The circumcentre of tet p minus p[3] (solving 2 (p_i - p_3) . x = |p_i - p_3|^2); false when flat.
+bool circumcentreOffset(const Vec3 (&p)[4], Vec3& x)
 {
-    const Vec3 p[4] = {Vec3(a[0], a[1], a[2]), Vec3(b[0], b[1], b[2]), Vec3(c[0], c[1], c[2]), Vec3(d[0], d[1], d[2])};
-    // Circumcentre relative to p[3]: solve 2 (p_i - p_3) . x = |p_i - p_3|^2.
     Eigen::Matrix3d m;
     Eigen::Vector3d rhs;
     for (int i = 0; i < 3; ++i) {
@@ -55,12 +56,22 @@ bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, do
         rhs[i] = 0.5 * e.squaredNorm();
     }
     const Eigen::PartialPivLU<Eigen::Matrix3d> lu(m);
-    const double det = lu.determinant();
+    if (!(std::abs(lu.determinant()) > 1e-300)) return false;
+    x = lu.solve(rhs);
+    return x.allFinite();
+}
+Vec3 toVec(const REAL* a) { return Vec3(a[0], a[1], a[2]); }
+} // namespace
+
+bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
+{
+    const Vec3 p[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
     double shortest = std::numeric_limits<double>::max();
     for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) shortest = std::min(shortest, (p[i] - p[j]).norm());
-    if (!(std::abs(det) > 1e-300) || shortest <= 0) return true;
-    if (radiusEdge > 0 && lu.solve(rhs).norm() > radiusEdge * shortest) return true;
+    Vec3 centre;
+    if (!circumcentreOffset(p, centre) || shortest <= 0) return true;
+    if (radiusEdge > 0 && centre.norm() > radiusEdge * shortest) return true;
     if (minDihedralDeg <= 0) return false;
     // Unit normals of the faces opposite each corner, pointing away from it; the dihedral angle at the
     // edge shared by faces i and j is pi minus the angle between their normals.
@@ -78,6 +89,8 @@ bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, do
             if (-n[i].dot(n[j]) > cosMin) return true;
     return false;
 }
+
+std::string unreachableQuality() { return "q1" + std::string(300, '0') + "/0"; }
 
 QualitySwitch takeQualitySwitch(const std::string& switches)
 {
@@ -97,8 +110,11 @@ QualitySwitch takeQualitySwitch(const std::string& switches)
     number(end, q.radiusEdge);
     if (end < switches.size() && switches[end] == '/') number(++end, q.minDihedral);
     q.present = true;
-    // A ratio TetGen cannot reach and no angle: its own test never splits, the callback decides.
-    q.switches = switches.substr(0, at) + "q1000000/0" + switches.substr(end);
+    // A ratio TetGen cannot reach and no angle: its own test never splits, the callback decides. TetGen 1.5.0
+    // goes on to its own test when the callback declines (checktet4split), so the ratio must be out of reach
+    // of caps too: 10^6 was not, a cap of flange.stl (scaled, from outside) had 10^14 and was split at a
+    // circumcentre 10^11 away. TetGen reads digits only here, no exponent.
+    q.switches = switches.substr(0, at) + unreachableQuality() + switches.substr(end);
     return q;
 }
 
@@ -126,9 +142,17 @@ struct QualityContext {
     /// Tets found bad so far, and the most that are split: see tetUnsuitable.
     mutable long bad = 0;
     long maxBad = 0;
+    /// The input points' box, grown by a hundredth of its diagonal: the domain lies inside it.
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
 
     explicit QualityContext(const tetgenio& in)
     {
+        for (int i = 0; i < in.numberofpoints; ++i) {
+            lo = lo.cwiseMin(toVec(in.pointlist + 3 * i));
+            hi = hi.cwiseMax(toVec(in.pointlist + 3 * i));
+        }
+        const Vec3 margin = Vec3::Constant(0.01 * (hi - lo).norm());
+        lo -= margin, hi += margin;
         std::vector<std::pair<std::int32_t, std::int32_t>> incidence; // (point, facet)
         for (int f = 0; f < in.numberoffacets; ++f)
             for (int g = 0; g < in.facetlist[f].numberofpolygons; ++g) {
@@ -178,6 +202,18 @@ bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
     // and at most 1.1 per input point, couplingdown's 2,194 of 1,996) none is split any more, and the core's
     // own sliver removal takes the rest (core/Slivers.h): the wing in 6.6 minutes, checkMesh "Mesh OK".
     if (++q.bad > q.maxBad) return false;
+    // A tet whose circumcentre lies outside the domain's box (a cap: four nearly coplanar corners) cannot be
+    // split there, and TetGen 1.5 must first locate that point, by a walk meant for convex meshes: flange.stl
+    // scaled 0.84 x 0.92 x 0.38 from outside put one 1e11 away from a 0.1-sized body, and the walk cycled
+    // through the same 1,410 tets for 15 minutes (under -m, locating it in the background mesh aborted:
+    // scoutpoint, `ori4 != 0`). Declined like the others, for the sliver removal.
+    {
+        const Vec3 p[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
+        Vec3 centre;
+        if (!circumcentreOffset(p, centre)) return false;
+        centre += p[3];
+        if ((centre.array() < q.lo.array()).any() || (centre.array() > q.hi.array()).any()) return false;
+    }
     const REAL* p[4] = {a, b, c, d};
     std::int32_t id[4];
     int onPlc = 0;
@@ -333,6 +369,10 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         if (::getppid() != parent) ::_exit(1);
 #endif
         ::close(fds[0]);
+        // TetGen's assertions abort the child, which the parent expects and retries: no core file of the
+        // child's memory (hundreds of MB) left in the user's directory where core dumps are on.
+        const rlimit noCore{0, 0};
+        ::setrlimit(RLIMIT_CORE, &noCore);
         std::setvbuf(stdout, nullptr, _IOLBF, 0); // TetGen's -V report survives an abort
         TetOutput r;
         std::int64_t head[7] = {0, 0, 0, 0, 0, 0, 0};

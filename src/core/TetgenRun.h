@@ -39,6 +39,8 @@ struct QualitySwitch {
     bool present = false;
 };
 QualitySwitch takeQualitySwitch(const std::string& switches);
+/// The quality switch takeQualitySwitch puts in: q10^300/0 (TetGen reads no exponent).
+std::string unreachableQuality();
 
 /// What the core needs from TetGen's output, owned (so that it can come back from a child process).
 struct TetOutput {

@@ -87,14 +87,15 @@ TEST(TetgenQuality, TakeQualitySwitchParsesTetgensSyntax)
     EXPECT_TRUE(q.present);
     EXPECT_DOUBLE_EQ(q.radiusEdge, 1.5);
     EXPECT_DOUBLE_EQ(q.minDihedral, 10);
-    EXPECT_EQ(q.switches, "pYq1000000/0a2.49501e-05nQ");
+    EXPECT_EQ(q.switches, "pY" + unreachableQuality() + "a2.49501e-05nQ");
+    EXPECT_EQ(unreachableQuality().size(), 304u);
     q = takeQualitySwitch("pYq1.2a0.1");
     EXPECT_DOUBLE_EQ(q.radiusEdge, 1.2);
     EXPECT_DOUBLE_EQ(q.minDihedral, 0);
-    EXPECT_EQ(q.switches, "pYq1000000/0a0.1");
+    EXPECT_EQ(q.switches, "pY" + unreachableQuality() + "a0.1");
     q = takeQualitySwitch("pYqnQ"); // bare -q: TetGen's defaults
     EXPECT_DOUBLE_EQ(q.radiusEdge, 2.0);
-    EXPECT_EQ(q.switches, "pYq1000000/0nQ");
+    EXPECT_EQ(q.switches, "pY" + unreachableQuality() + "nQ");
     q = takeQualitySwitch("pYa0.1nQ");
     EXPECT_FALSE(q.present);
     EXPECT_EQ(q.switches, "pYa0.1nQ");

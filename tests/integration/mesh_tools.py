@@ -126,6 +126,28 @@ def affine_off(src, dst, qst):
             i += n + 1
 
 
+# public_models.py --transform 264's map of flange.stl (same form; the model is an STL, read with meshio).
+FLANGE_264 = ([[0.842806554141257, 0.5320572612873624, -0.08119225953212195],
+               [0.3404423345060653, -0.6438471817131775, -0.6852443531150468],
+               [-0.41686464130770373, 0.5498871496147095, -0.7237734407368162]],
+              [0.8394901138641594, 0.9243416290456394, 0.37878486771190073],
+              [0.046650548895678406, 0.01973561541841115, 0.01687705958311994])
+
+
+def affine_meshio(src, dst, qst):
+    """affine_off for any surface meshio reads, computed as public_models.py does (the same bits)."""
+    try:
+        import meshio
+        import numpy as np
+    except ImportError:
+        skip("python3-meshio not installed")
+    q, sc, t = qst
+    m = meshio.read(src)
+    p = (m.points.astype(float) * sc) @ np.array(q).T + t
+    tri = [c.data for c in m.cells if c.type == "triangle"]
+    meshio.write(dst, meshio.Mesh(p, [("triangle", np.concatenate(tri))]), file_format="off")
+
+
 def extruded(args, out, fmt, external=False):
     """Prisms + tets without the layers stage: core_fill --extrude on an icosphere."""
     sphere = os.path.join(args.work, "sphere_l2.off")
@@ -418,6 +440,15 @@ def foam_external(args):
     said = [l for l in p.stdout.splitlines() if "gaps of the fluid" in l]
     print("two boxes 0.001 apart: " + (said[0].split("eikomesh: ")[-1][:140] if said else "FAIL: no thin-gap split"))
     ok &= bool(said) and check_mesh(case, "two boxes 0.001 apart, outside")
+    # flange.stl under public_models.py --transform 264, one layer, in a sphere: TetGen's -m split a cap of the
+    # core (four nearly coplanar corners) at its circumcentre 1e11 away and aborted locating it in the background
+    # mesh, or walked through the same 1,410 tets for good (no mesh in 15 minutes). Now 1 s.
+    flange = os.path.join(args.work, "flange_264.off")
+    affine_meshio(model(args, "flange.stl"), flange, FLANGE_264)
+    case = os.path.join(args.work, "external_flange_264")
+    run([args.eikomesh, "mesh", flange, "-o", case, "-q", "--layers", "1", "--growth", "1.09", "--side", "out",
+         "--farfield", "sphere"], timeout=300)
+    ok &= check_mesh(case, "flange.stl mapped (264), outside")
     return ok
 
 
