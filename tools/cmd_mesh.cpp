@@ -289,6 +289,10 @@ void registerMesh(CLI::App& app)
                     "runs at a time (large surfaces: TetGen's refinement slows down and its memory grows with the "
                     "mesh); 0: one run")
         ->capture_default_str();
+    cmd->add_option("--tetgen-time-limit", a->job.tetgenTimeLimit,
+                    "seconds per TetGen run before it is killed and the core tried another way (TetGen 1.5 can "
+                    "walk a cycle of tetrahedra for good); 0: max(600, 1 ms per input point); negative: none")
+        ->capture_default_str();
     cmd->add_flag("--verbose-core", a->job.verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->job.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--report", a->report, "write an HTML report: quality histograms, layers, a cut through the mesh");

@@ -64,6 +64,9 @@ struct CoreOptions {
     /// that fails, from one unrefined run over the whole as above. false: always the latter.
     bool planeCuts = true;
     bool verbose = false;      ///< TetGen's own output on stdout (else -Q)
+    /// Wall-time limit of each TetGen run, seconds: 0 max(600, 1 ms per input point), < 0 none
+    /// (core/TetgenRun.h, setTetgenTimeLimit: a run that never ends is killed and the next way tried).
+    double tetgenTimeLimit = 0;
 };
 
 /// What the core fill measured, for the caller's summary and repairs.

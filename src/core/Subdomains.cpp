@@ -229,7 +229,7 @@ int refinePieces(const TetSet& set, const std::vector<std::int32_t>& part, int p
             const Piece& pc = pieces[p];
             retryAndVerify(r, switches, [&](tetgenio& in) { fill(pc, points, in); }, points, pc.global);
             if (r.status != 0) {
-                logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
+                logInfo("core fill: subdomain " + std::to_string(p) + " failed (" + tetgenReason(r) + ")");
                 return r.status;
             }
             const int nLocal = static_cast<int>(pc.global.size());
@@ -400,7 +400,7 @@ TetOutput refineByPlaneCuts(const PlcPieces& pieces, std::size_t numPlcTris, con
         retryAndVerify(r, switches, [&](tetgenio& in) { fill(p, in); }, pieces.points, pc.global);
         const int nLocal = static_cast<int>(pc.global.size());
         if (r.status != 0) {
-            logInfo("core fill: plane-cut piece " + std::to_string(p) + " failed (" + tetgenReason(r.status) + ")");
+            logInfo("core fill: plane-cut piece " + std::to_string(p) + " failed (" + tetgenReason(r) + ")");
             TetOutput failed;
             failed.status = r.status;
             return failed;

@@ -18,6 +18,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <unordered_map>
 
 #include <poll.h>
@@ -62,6 +63,17 @@ bool circumcentreOffset(const Vec3 (&p)[4], Vec3& x)
 }
 Vec3 toVec(const REAL* a) { return Vec3(a[0], a[1], a[2]); }
 } // namespace
+std::string tetgenReason(const TetOutput& run)
+{
+    if (run.timedOut) {
+        std::ostringstream m;
+        m << "killed at its time limit of " << std::chrono::duration<double>(run.seconds).count()
+          << " s (--tetgen-time-limit)";
+        return m.str();
+    }
+    if (run.status < 0) return "crashed, signal " + std::to_string(-run.status);
+    return tetgenReason(run.status);
+}
 
 bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
 {
@@ -327,6 +339,19 @@ void tetrahedralizeWith(std::string& switches, tetgenio& in, tetgenio& out, cons
 
 } // namespace
 
+namespace {
+double gTimeLimit = 0;
+}
+
+void setTetgenTimeLimit(double seconds) { gTimeLimit = seconds; }
+
+std::chrono::steady_clock::duration tetgenTimeLimit(std::size_t numPoints)
+{
+    if (gTimeLimit < 0) return std::chrono::steady_clock::duration::max();
+    const double s = gTimeLimit > 0 ? gTimeLimit : std::max(600.0, 1e-3 * static_cast<double>(numPoints));
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg)
 {
     if (const char* dir = std::getenv("EIKO_TETGEN_DUMP"); dir && *dir) {
@@ -400,6 +425,9 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
     ::close(fds[1]);
     job.pid = pid;
     job.fd = fds[0];
+    if (const auto limit = tetgenTimeLimit(static_cast<std::size_t>(std::max(0, in.numberofpoints)));
+        limit != std::chrono::steady_clock::duration::max())
+        job.deadline = job.start + limit;
     return job;
 }
 
@@ -411,8 +439,22 @@ TetOutput finishTetgen(TetgenJob& job)
         r.bind();
         return r;
     }
+    // The child writes only at its end: wait for that or the deadline.
+    for (;;) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now >= job.deadline) {
+            ::kill(job.pid, SIGKILL);
+            job.killed = true;
+            break;
+        }
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(job.deadline - now).count();
+        pollfd p{job.fd, POLLIN, 0};
+        const int n = ::poll(&p, 1, static_cast<int>(std::min<long long>(left + 1, 1 << 30)));
+        if (n > 0) break;
+        if (n < 0 && errno != EINTR) break;
+    }
     std::int64_t head[7];
-    bool ok = readAll(job.fd, head, 7);
+    bool ok = !job.killed && readAll(job.fd, head, 7);
     if (ok) {
         r.status = static_cast<int>(head[0]);
         r.qualityBounded = head[6] != 0;
@@ -431,9 +473,10 @@ TetOutput finishTetgen(TetgenJob& job)
     while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
     }
     job.pid = -1;
-    if (WIFSIGNALED(wstatus)) {
+    if (WIFSIGNALED(wstatus) || job.killed) {
         r = TetOutput{};
-        r.status = -WTERMSIG(wstatus);
+        r.status = job.killed ? -SIGKILL : -WTERMSIG(wstatus);
+        r.timedOut = job.killed;
     } else if (!ok) {
         r = TetOutput{};
         r.status = 2;
@@ -479,9 +522,19 @@ TetOutput TetgenPool::take(int task)
             fds[i] = {slots_[i].job.fd, POLLIN, 0};
         }
         if (!inProcess) {
-            while (::poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
+            // The first child to finish, or to reach its deadline (finishTetgen kills it).
+            auto first = std::chrono::steady_clock::time_point::max();
+            for (std::size_t i = 0; i < slots_.size(); ++i)
+                if (slots_[i].job.deadline < first) first = slots_[i].job.deadline, k = i;
+            int wait = -1;
+            if (first != std::chrono::steady_clock::time_point::max())
+                wait = static_cast<int>(std::clamp<long long>(
+                    std::chrono::duration_cast<std::chrono::milliseconds>(first - std::chrono::steady_clock::now()).count() + 1,
+                    0, 1 << 30));
+            int n;
+            while ((n = ::poll(fds.data(), fds.size(), wait)) < 0 && errno == EINTR) {
             }
-            for (std::size_t i = 0; i < fds.size(); ++i)
+            for (std::size_t i = 0; i < fds.size() && n > 0; ++i)
                 if (fds[i].revents) {
                     k = i;
                     break;

@@ -21,6 +21,10 @@ namespace eiko {
 /// Readable reason for TetGen's integer exit codes (tetgen.h, terminatetetgen()).
 std::string tetgenReason(int code);
 
+struct TetOutput;
+/// tetgenReason for a run's outcome: also a crash (signal) or the time limit (setTetgenTimeLimit).
+std::string tetgenReason(const TetOutput& run);
+
 /// TetGen's exit codes for intersecting, coincident or nearly coplanar facets (3, 4, 5, 10): what its
 /// coplanarity tolerance (-T) can cause on sliver triangles, so worth one retry with -T1e-15.
 inline bool tetgenToleranceFailure(int code) { return code == 3 || code == 4 || code == 5 || code == 10; }
@@ -49,6 +53,8 @@ struct TetOutput {
     /// The quality refinement stopped at its bound (TetgenRun.cpp, tetUnsuitable): bad tets were left unsplit,
     /// for the core's sliver removal.
     bool qualityBounded = false;
+    /// The run was killed at its time limit (setTetgenTimeLimit); status is then −SIGKILL.
+    bool timedOut = false;
     std::vector<REAL> points;
     std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;
@@ -81,6 +87,8 @@ struct TetgenJob {
     pid_t pid = -1;
     int fd = -1;
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+    bool killed = false; ///< killed at the deadline
     TetOutput done; ///< the in-process result when fork() was unavailable
 };
 
@@ -103,8 +111,18 @@ struct TetgenJob {
 /// process; TetGen reports each save on stdout), so that one run can be repeated with the tetgen program:
 /// `tetgen -<switches> DIR/run<N>.poly`.
 TetgenJob startTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
-/// Waits for the job and reads its output back (status < 0: the child died of signal −status).
+/// Waits for the job and reads its output back (status < 0: the child died of signal −status), killing the
+/// child at its deadline.
 TetOutput finishTetgen(TetgenJob& job);
+
+/// The wall-time limit of each TetGen run started from now on: `seconds` > 0 a fixed limit, 0 (the default)
+/// max(600 s, 1 ms per input point), < 0 none. A liveness guard, not a speed target: TetGen 1.5.0 can
+/// walk a cycle of tetrahedra for good when it locates a point in a non-convex mesh (tetgen.cxx locate(),
+/// "designed for convex triangulations"), and the core's next fallback can only run once that child is
+/// killed. A killed run fails like a crash (status −SIGKILL, TetOutput::timedOut).
+void setTetgenTimeLimit(double seconds);
+/// The limit a run with `numPoints` input points gets (infinite when none).
+std::chrono::steady_clock::duration tetgenTimeLimit(std::size_t numPoints);
 /// startTetgen + finishTetgen.
 TetOutput runTetgen(const std::string& switches, tetgenio& in, const BackgroundPoints* bg = nullptr);
 

@@ -366,6 +366,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     co.farfield = far;
     co.seedInterior = a.seedCore;
     co.subdomainFaces = a.subdomainFaces;
+    co.tetgenTimeLimit = a.tetgenTimeLimit;
     co.verbose = a.verboseCore;
     logInfo("core: TetGen");
     CoreReport coreReport;

@@ -52,6 +52,7 @@ struct MeshJob {
     double voxel = 0, maxSize = 0; ///< 0: from the surface
     bool seedCore = true, verboseCore = false;
     std::size_t subdomainFaces = CoreOptions{}.subdomainFaces;
+    double tetgenTimeLimit = CoreOptions{}.tetgenTimeLimit;
     int threads = 0; ///< 0: all cores
 };
 

@@ -204,6 +204,28 @@ TEST(Core, SelfIntersectingCoreIsAMeshingErrorWithWhere)
     }
 }
 
+TEST(Core, TetgenPastItsTimeLimitIsAMeshingErrorThatSaysSo)
+{
+    // Every TetGen run of this core takes longer than 1 ms (the refined ones, the unrefined last resort):
+    // each is killed at the limit, and the error names it (a run that never ends, TetGen's cycling walk,
+    // fails the same way instead of hanging).
+    const Surface s = test::icosphere(4);
+    CoreOptions o;
+    o.maxSize = 0.05;
+    o.tetgenTimeLimit = 1e-3;
+    try {
+        buildHybridMesh(s, noLayers(s, false), o);
+        FAIL() << "expected a MeshingError";
+    } catch (const MeshingError& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("time limit"), std::string::npos) << w;
+        std::cout << "message: " << w << "\n";
+    }
+    // The limit is the run's, not the process's: the next core has its own default again.
+    const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
+    expectValid(m, &s);
+}
+
 TEST(Core, BadCorePointIdIsRejected)
 {
     const Surface s = test::icosphere(0);

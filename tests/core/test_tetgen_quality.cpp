@@ -154,3 +154,28 @@ TEST(TetgenQuality, RefinementStopsAtItsBoundAndSaysSo)
     EXPECT_EQ(boundary, sortedTriangles(tris));
     EXPECT_NEAR(walk.volume, 1.0, 1e-9);
 }
+
+TEST(TetgenRun, ARunPastItsTimeLimitIsKilledAndSaysSo)
+{
+    using namespace std::chrono;
+    EXPECT_EQ(tetgenTimeLimit(1000), duration_cast<steady_clock::duration>(seconds(600)));
+    EXPECT_EQ(tetgenTimeLimit(10000000), duration_cast<steady_clock::duration>(seconds(10000)));
+    setTetgenTimeLimit(-1);
+    EXPECT_EQ(tetgenTimeLimit(1000), steady_clock::duration::max());
+    // A refinement to ~2 M tets (seconds) under a 0.2 s limit: killed, promptly, and said so.
+    std::vector<Vec3> pts;
+    std::vector<Tri> tris;
+    thinCube({8, 8, 8}, pts, tris);
+    setTetgenTimeLimit(0.2);
+    const TetOutput killed = tetrahedralizePlc(pts, tris, "pYa0.0000005nQ");
+    setTetgenTimeLimit(0);
+    EXPECT_TRUE(killed.timedOut);
+    EXPECT_LT(killed.status, 0);
+    EXPECT_EQ(killed.numberoftetrahedra, 0);
+    EXPECT_LT(killed.seconds, 10.0);
+    EXPECT_NE(tetgenReason(killed).find("time limit"), std::string::npos) << tetgenReason(killed);
+    // Under the default limit the same input runs to its end.
+    const TetOutput whole = tetrahedralizePlc(pts, tris, "pYa0.0005nQ");
+    EXPECT_EQ(whole.status, 0);
+    EXPECT_FALSE(whole.timedOut);
+}
