@@ -67,8 +67,7 @@ std::string tetgenReason(const TetOutput& run)
 {
     if (run.timedOut) {
         std::ostringstream m;
-        m << "killed at its time limit of " << std::chrono::duration<double>(run.seconds).count()
-          << " s (--tetgen-time-limit)";
+        m << "killed at its time limit (--tetgen-time-limit) after " << run.seconds << " s";
         return m.str();
     }
     if (run.status < 0) return "crashed, signal " + std::to_string(-run.status);
