@@ -63,6 +63,7 @@ bool circumcentreOffset(const Vec3 (&p)[4], Vec3& x)
 }
 Vec3 toVec(const REAL* a) { return Vec3(a[0], a[1], a[2]); }
 } // namespace
+
 std::string tetgenReason(const TetOutput& run)
 {
     if (run.timedOut) {
@@ -347,7 +348,8 @@ void setTetgenTimeLimit(double seconds) { gTimeLimit = seconds; }
 std::chrono::steady_clock::duration tetgenTimeLimit(std::size_t numPoints)
 {
     if (gTimeLimit < 0) return std::chrono::steady_clock::duration::max();
-    const double s = gTimeLimit > 0 ? gTimeLimit : std::max(600.0, 1e-3 * static_cast<double>(numPoints));
+    // At most ~30 years: a larger limit would overflow the clock's duration.
+    const double s = std::min(1e9, gTimeLimit > 0 ? gTimeLimit : std::max(600.0, 1e-3 * static_cast<double>(numPoints)));
     return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
 }
 
