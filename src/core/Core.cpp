@@ -472,9 +472,6 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     Stopwatch watch;
     const BackgroundPoints* bg = background.points.empty() || !metric ? nullptr : &background;
     auto geometric = [](int code) { return tetgenToleranceFailure(code) || code < 0; };
-    // A run killed at its time limit is retried only in ways that change what TetGen walks through.
-    auto late = [](const TetOutput& run) { return run.timedOut; };
-    auto reason = [](const TetOutput& run) { return tetgenReason(run); };
     TetOutput out;
     bool seededOut = false;
     // Issue #7: a large core is refined by subdomains of one unrefined tetrahedralization
@@ -519,7 +516,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
             });
             split = out.status == 0;
             seededOut = split && !seeds.empty();
-            if (!split) logInfo("core fill: by plane cuts failed (" + reason(out) + "); by subdomains of one unrefined run instead:");
+            if (!split) logInfo("core fill: by plane cuts failed (" + tetgenReason(out) + "); by subdomains of one unrefined run instead:");
         }
     }
     if (parts > 1 && !split) {
@@ -538,7 +535,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         }
         split = out.status == 0;
         seededOut = split && !seeds.empty();
-        if (!split) logInfo("core fill: by subdomains failed (" + reason(out) + "); one TetGen run instead:");
+        if (!split) logInfo("core fill: by subdomains failed (" + tetgenReason(out) + "); one TetGen run instead:");
     }
     if (!split && !seeds.empty()) {
         tetgenio seeded;
@@ -546,7 +543,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         out = runTetgen(switches, seeded, bg);
         seededOut = out.status == 0;
         if (out.status != 0 && !(out.status < 0 && bg)) // the seeds are an optimisation: never the reason a mesh is not made
-            logInfo("core fill: TetGen failed with interior seeds (" + reason(out) + "); without them:");
+            logInfo("core fill: TetGen failed with interior seeds (" + tetgenReason(out) + "); without them:");
     }
     // A crash under -m goes to the run without -m below first: TetGen 1.5.0 tests -m's size before the
     // tetunsuitable callback, so it splits caps (four nearly coplanar corners) at circumcentres far outside
@@ -559,7 +556,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
     // A retry that succeeded replaces the failed run; `seeded`: it was given the interior seeds.
     auto adopt = [&](TetOutput&& retry, bool seeded, const std::string& how) {
         if (retry.status != 0) return;
-        logInfo("core fill: TetGen failed (" + reason(out) + ")" + how);
+        logInfo("core fill: TetGen failed (" + tetgenReason(out) + ")" + how);
         out = std::move(retry);
         out.bind();
         seededOut = seeded;
@@ -577,14 +574,16 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         adopt(runTetgen(noMetric, seeded, nullptr), !seeds.empty(),
               " with the background size mesh (-m); succeeded without it");
     }
-    if (geometric(out.status) && !late(out)) {
+    // A run killed at its time limit is retried only in ways that change what TetGen walks through: without
+    // -m above, without refinement below; not with another tolerance or points moved by 1e-9.
+    if (geometric(out.status) && !out.timedOut) {
         // TetGen's coplanarity tolerance (-T, 1e-8 relative) takes sliver triangles such as a
         // wing's trailing edge (1 long, 3e-6 wide) for intersecting or coincident facets; our own
         // intersection check already passed, so retry with a tolerance near round-off first.
         adopt(runTetgen(switches + "T1e-15", plainPlc(), bg), seededOut,
               " with its default tolerance; succeeded with -T1e-15");
     }
-    if (out.status < 0 && !split && !late(out)) {
+    if (out.status < 0 && !split && !out.timedOut) {
         // TetGen's Delaunay aborts on some exactly symmetric point sets (runTetgenJittered says which):
         // every point moved by up to 1e-9 of the core's size for the run, the PLC's put back after.
         tetgenio jittered;
@@ -592,7 +591,7 @@ HybridMesh buildHybridMesh(const Surface& surface, LayerStack&& layers, const Co
         adopt(runTetgenJittered(switches, jittered, bg, 1e-9 * coreDiag, static_cast<int>(pts.size())), !seeds.empty(),
               "; succeeded with the points moved by up to 1e-9 of the core's size, the surface's put back");
     }
-    if (late(out) && !split && options.tetgenRefine) {
+    if (out.timedOut && !split && options.tetgenRefine) {
         // The last resort after a run that did not end: no refinement, so no point for TetGen to locate; the
         // seeds carry the sizes and the sliver removal the quality (as with tetgenRefine off).
         tetgenio unrefined;

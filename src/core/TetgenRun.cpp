@@ -44,6 +44,16 @@ std::string tetgenReason(int code)
     }
 }
 
+std::string tetgenReason(const TetOutput& run)
+{
+    if (run.timedOut) {
+        std::ostringstream m;
+        m << "killed at its time limit (--tetgen-time-limit) after " << run.seconds << " s";
+        return m.str();
+    }
+    if (run.status < 0) return "crashed, signal " + std::to_string(-run.status);
+    return tetgenReason(run.status);
+}
 
 namespace {
 /// The circumcentre of tet p minus p[3] (solving 2 (p_i - p_3) . x = |p_i - p_3|^2); false when flat.
@@ -62,28 +72,18 @@ bool circumcentreOffset(const Vec3 (&p)[4], Vec3& x)
     return x.allFinite();
 }
 Vec3 toVec(const REAL* a) { return Vec3(a[0], a[1], a[2]); }
-} // namespace
-
-std::string tetgenReason(const TetOutput& run)
+/// failsQuality on p; `centre` (optional) receives the circumcentre, and stays NaN for a flat tet.
+bool failsQualityAt(const Vec3 (&p)[4], double radiusEdge, double minDihedralDeg, Vec3* centre)
 {
-    if (run.timedOut) {
-        std::ostringstream m;
-        m << "killed at its time limit (--tetgen-time-limit) after " << run.seconds << " s";
-        return m.str();
-    }
-    if (run.status < 0) return "crashed, signal " + std::to_string(-run.status);
-    return tetgenReason(run.status);
-}
-
-bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
-{
-    const Vec3 p[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
     double shortest = std::numeric_limits<double>::max();
     for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) shortest = std::min(shortest, (p[i] - p[j]).norm());
-    Vec3 centre;
-    if (!circumcentreOffset(p, centre) || shortest <= 0) return true;
-    if (radiusEdge > 0 && centre.norm() > radiusEdge * shortest) return true;
+    Vec3 offset;
+    if (centre) centre->setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (!circumcentreOffset(p, offset)) return true;
+    if (centre) *centre = p[3] + offset;
+    if (shortest <= 0) return true;
+    if (radiusEdge > 0 && offset.norm() > radiusEdge * shortest) return true;
     if (minDihedralDeg <= 0) return false;
     // Unit normals of the faces opposite each corner, pointing away from it; the dihedral angle at the
     // edge shared by faces i and j is pi minus the angle between their normals.
@@ -100,6 +100,13 @@ bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, do
         for (int j = i + 1; j < 4; ++j)
             if (-n[i].dot(n[j]) > cosMin) return true;
     return false;
+}
+} // namespace
+
+bool failsQuality(const REAL* a, const REAL* b, const REAL* c, const REAL* d, double radiusEdge, double minDihedralDeg)
+{
+    const Vec3 p[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
+    return failsQualityAt(p, radiusEdge, minDihedralDeg, nullptr);
 }
 
 std::string unreachableQuality() { return "q1" + std::string(300, '0') + "/0"; }
@@ -206,7 +213,9 @@ thread_local const QualityContext* tQuality = nullptr;
 bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
 {
     const QualityContext& q = *tQuality;
-    if (!failsQuality(a, b, c, d, q.radiusEdge, q.minDihedral)) return false;
+    const Vec3 corner[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
+    Vec3 centre;
+    if (!failsQualityAt(corner, q.radiusEdge, q.minDihedral, &centre)) return false;
     // A bound on the refinement, which need not terminate near small input angles and can crawl: a NACA 0011
     // wing meshed from inside (49,660 triangles, the core a thin wedge at its trailing edge) found 80-150 bad
     // tets a second, about 10 ms each against bunny00's 10,218 in under 10 s, and was not done in 10 minutes.
@@ -219,13 +228,8 @@ bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
     // scaled 0.84 x 0.92 x 0.38 from outside put one 1e11 away from a 0.1-sized body, and the walk cycled
     // through the same 1,410 tets for 15 minutes (under -m, locating it in the background mesh aborted:
     // scoutpoint, `ori4 != 0`). Declined like the others, for the sliver removal.
-    {
-        const Vec3 p[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
-        Vec3 centre;
-        if (!circumcentreOffset(p, centre)) return false;
-        centre += p[3];
-        if ((centre.array() < q.lo.array()).any() || (centre.array() > q.hi.array()).any()) return false;
-    }
+    if (!centre.allFinite() || (centre.array() < q.lo.array()).any() || (centre.array() > q.hi.array()).any())
+        return false;
     const REAL* p[4] = {a, b, c, d};
     std::int32_t id[4];
     int onPlc = 0;

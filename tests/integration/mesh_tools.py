@@ -126,26 +126,16 @@ def affine_off(src, dst, qst):
             i += n + 1
 
 
-# public_models.py --transform 264's map of flange.stl (same form; the model is an STL, read with meshio).
-FLANGE_264 = ([[0.842806554141257, 0.5320572612873624, -0.08119225953212195],
-               [0.3404423345060653, -0.6438471817131775, -0.6852443531150468],
-               [-0.41686464130770373, 0.5498871496147095, -0.7237734407368162]],
-              [0.8394901138641594, 0.9243416290456394, 0.37878486771190073],
-              [0.046650548895678406, 0.01973561541841115, 0.01687705958311994])
-
-
-def affine_meshio(src, dst, qst):
-    """affine_off for any surface meshio reads, computed as public_models.py does (the same bits)."""
+def public_models_map(seed, name, src, dst):
+    """The surface src mapped to dst as `public_models.py --transform SEED` maps model `name` (its own code)."""
     try:
-        import meshio
-        import numpy as np
+        import meshio  # noqa: F401 (transformed() reads and writes with it)
     except ImportError:
         skip("python3-meshio not installed")
-    q, sc, t = qst
-    m = meshio.read(src)
-    p = (m.points.astype(float) * sc) @ np.array(q).T + t
-    tri = [c.data for c in m.cells if c.type == "triangle"]
-    meshio.write(dst, meshio.Mesh(p, [("triangle", np.concatenate(tri))]), file_format="off")
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+    import random
+    from public_models import transformed
+    transformed(random.Random("%d %s" % (seed, name)), src, dst)
 
 
 def extruded(args, out, fmt, external=False):
@@ -444,7 +434,7 @@ def foam_external(args):
     # core (four nearly coplanar corners) at its circumcentre 1e11 away and aborted locating it in the background
     # mesh, or walked through the same 1,410 tets for good (no mesh in 15 minutes). Now 1 s.
     flange = os.path.join(args.work, "flange_264.off")
-    affine_meshio(model(args, "flange.stl"), flange, FLANGE_264)
+    public_models_map(264, "flange", model(args, "flange.stl"), flange)
     case = os.path.join(args.work, "external_flange_264")
     run([args.eikomesh, "mesh", flange, "-o", case, "-q", "--layers", "1", "--growth", "1.09", "--side", "out",
          "--farfield", "sphere"], timeout=300)
