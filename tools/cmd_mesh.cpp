@@ -291,7 +291,9 @@ void registerMesh(CLI::App& app)
         ->capture_default_str();
     cmd->add_option("--tetgen-time-limit", a->job.tetgenTimeLimit,
                     "seconds per TetGen run before it is killed and the core tried another way (TetGen 1.5 can "
-                    "walk a cycle of tetrahedra for good); 0: max(600, 1 ms per input point); negative: none")
+                    "walk a cycle of tetrahedra for good; a refinement that makes no progress for max(20 s, its CPU time so "
+                    "far) of CPU time is stopped sooner); 0: max(600, 1 ms per input point); negative: none (and no "
+                    "stall watch)")
         ->capture_default_str();
     cmd->add_flag("--verbose-core", a->job.verboseCore, "TetGen's own phase report and the core's sizing on stdout");
     cmd->add_option("--threads", a->job.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);

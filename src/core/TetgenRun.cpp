@@ -7,6 +7,7 @@
 #include "surface/Predicates.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -26,6 +27,7 @@
 #include <sys/prctl.h>
 #endif
 #include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,6 +48,12 @@ std::string tetgenReason(int code)
 
 std::string tetgenReason(const TetOutput& run)
 {
+    if (run.stalled) {
+        std::ostringstream m;
+        m << "stopped after " << run.seconds << " s: its refinement made no progress for " << tetgenStallSeconds()
+          << " s of CPU time or more (a cycle in TetGen's point location; see --tetgen-time-limit)";
+        return m.str();
+    }
     if (run.timedOut) {
         std::ostringstream m;
         m << "killed at its time limit (--tetgen-time-limit) after " << run.seconds << " s";
@@ -208,10 +216,61 @@ struct QualityContext {
 };
 thread_local const QualityContext* tQuality = nullptr;
 
+/// The child's watchdog over TetGen's refinement (see setTetgenStallSeconds in TetgenRun.h): tetUnsuitable
+/// counts its calls, many a second while TetGen refines; a SIGPROF every quarter second of the child's CPU
+/// time looks at the count. Once the refinement has begun (a first call), a count that stays still for
+/// max(the stall limit, the CPU time up to its last change) ends the child: TetGen is walking a cycle.
+/// The second bound leaves room for the phases after the refinement (sliver optimisation, output), which
+/// make no calls (homer.off twice subdivided, 158 k triangles, one run: 15.0 s of CPU time until the last
+/// call, 0.5 s after it).
+std::atomic<long> gCallbackCalls{0};
+constexpr long kTicksPerSecond = 4;
+constexpr int kStalledExit = 86; ///< the child's exit status when its watchdog stopped it
+long gTicks = 0, gSeenCalls = 0, gBusyTicks = 0, gMaxIdleTicks = 0, gStallTicks = 20 * kTicksPerSecond;
+/// EIKO_TETGEN_STALL_AFTER=N (for the tests): the callback spins for good at its N-th call, as TetGen
+/// does when its walk cycles.
+long gSpinAfter = 0;
+static_assert(std::atomic<long>::is_always_lock_free, "read in a signal handler");
+
+void onCpuTick(int)
+{
+    ++gTicks;
+    const long calls = gCallbackCalls.load(std::memory_order_relaxed);
+    if (calls != gSeenCalls) {
+        gSeenCalls = calls, gBusyTicks = gTicks;
+        return;
+    }
+    if (calls == 0) return; // not refining yet
+    const long idle = gTicks - gBusyTicks;
+    gMaxIdleTicks = std::max(gMaxIdleTicks, idle);
+    if (idle > std::max(gStallTicks, gBusyTicks)) ::_exit(kStalledExit);
+}
+
+/// Starts (on) or stops the watchdog in the child.
+void cpuWatchdog(bool on)
+{
+    if (on) {
+        gCallbackCalls = 0, gTicks = gSeenCalls = gBusyTicks = gMaxIdleTicks = 0;
+        const char* spin = std::getenv("EIKO_TETGEN_STALL_AFTER");
+        gSpinAfter = spin ? std::atol(spin) : 0;
+        struct sigaction sa {};
+        sa.sa_handler = onCpuTick;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESTART;
+        ::sigaction(SIGPROF, &sa, nullptr);
+    }
+    const long us = on ? 1000000 / kTicksPerSecond : 0;
+    const itimerval it{{0, us}, {0, us}};
+    ::setitimer(ITIMER_PROF, &it, nullptr);
+}
+
 /// -q's test, except for a tet with a face on a kept facet or all four corners on the PLC (see startTetgen
 /// in TetgenRun.h).
 bool tetUnsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
 {
+    if (gCallbackCalls.fetch_add(1, std::memory_order_relaxed) + 1 == gSpinAfter)
+        for (volatile long spin = 0;; ++spin) {
+        }
     const QualityContext& q = *tQuality;
     const Vec3 corner[4] = {toVec(a), toVec(b), toVec(c), toVec(d)};
     Vec3 centre;
@@ -349,6 +408,12 @@ double gTimeLimit = 0;
 
 void setTetgenTimeLimit(double seconds) { gTimeLimit = seconds; }
 
+void setTetgenStallSeconds(double seconds)
+{
+    gStallTicks = std::max(1L, std::lround(std::min(1e9, seconds) * kTicksPerSecond));
+}
+double tetgenStallSeconds() { return double(gStallTicks) / kTicksPerSecond; }
+
 std::chrono::steady_clock::duration tetgenTimeLimit(std::size_t numPoints)
 {
     if (gTimeLimit < 0) return std::chrono::steady_clock::duration::max();
@@ -407,14 +472,22 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         TetOutput r;
         std::int64_t head[7] = {0, 0, 0, 0, 0, 0, 0};
         tetgenio out;
+        const bool watched = gTimeLimit >= 0;
+        if (watched) cpuWatchdog(true);
         try {
             tetrahedralizeWith(sw, in, out, bg, r.qualityBounded);
+            if (watched) cpuWatchdog(false);
             copyOut(out, r);
         } catch (int code) {
             head[0] = code > 0 ? code : 2;
         } catch (...) {
             head[0] = 1;
         }
+        if (watched) cpuWatchdog(false);
+        if (const char* stats = std::getenv("EIKO_TETGEN_WATCHDOG"); stats && *stats)
+            std::fprintf(stderr, "eikomesh: TetGen watchdog: %.2f s CPU, refinement calls until %.2f s, longest pause %.2f s, tail %.2f s\n",
+                         double(gTicks) / kTicksPerSecond, double(gBusyTicks) / kTicksPerSecond,
+                         double(gMaxIdleTicks) / kTicksPerSecond, double(gTicks - gBusyTicks) / kTicksPerSecond);
         head[1] = static_cast<std::int64_t>(r.points.size());
         head[2] = static_cast<std::int64_t>(r.tets.size());
         head[3] = static_cast<std::int64_t>(r.trifaces.size());
@@ -478,10 +551,12 @@ TetOutput finishTetgen(TetgenJob& job)
     while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
     }
     job.pid = -1;
-    if (WIFSIGNALED(wstatus) || job.killed) {
+    const bool stalled = !ok && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == kStalledExit;
+    if (WIFSIGNALED(wstatus) || job.killed || stalled) {
         r = TetOutput{};
-        r.status = job.killed ? -SIGKILL : -WTERMSIG(wstatus);
-        r.timedOut = job.killed;
+        r.status = job.killed || stalled ? -SIGKILL : -WTERMSIG(wstatus);
+        r.timedOut = job.killed || stalled;
+        r.stalled = stalled;
     } else if (!ok) {
         r = TetOutput{};
         r.status = 2;

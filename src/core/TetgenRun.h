@@ -53,8 +53,12 @@ struct TetOutput {
     /// The quality refinement stopped at its bound (TetgenRun.cpp, tetUnsuitable): bad tets were left unsplit,
     /// for the core's sliver removal.
     bool qualityBounded = false;
-    /// The run was killed at its time limit (setTetgenTimeLimit); status is then −SIGKILL.
+    /// The run was killed at its time limit (setTetgenTimeLimit) or stopped by its watchdog (`stalled`);
+    /// status is then −SIGKILL.
     bool timedOut = false;
+    /// Stopped by the child's watchdog (setTetgenStallSeconds): the refinement had made no progress for a
+    /// while (timedOut is set too).
+    bool stalled = false;
     std::vector<REAL> points;
     std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;
@@ -121,6 +125,15 @@ TetOutput finishTetgen(TetgenJob& job);
 /// "designed for convex triangulations"), and the core's next fallback can only run once that child is
 /// killed. A killed run fails like a crash (status −SIGKILL, TetOutput::timedOut).
 void setTetgenTimeLimit(double seconds);
+/// The watchdog inside each child (unless the time limit is < 0: none) catches such a cycle long before the
+/// time limit: once TetGen's quality refinement has begun (its first `tetunsuitable` call; many follow
+/// every second while it refines), a refinement that makes no call for max(`seconds`, the CPU time of the
+/// run until its last call) of the child's CPU time ends the child, as a time-out would (stalled). CPU
+/// time, not wall time, so that a loaded machine does not stop a run that is only slow; the second bound
+/// leaves the phases after the refinement (sliver optimisation, output: no calls) as long as the run had
+/// taken until then. Default 20 s; runs without -q (no callback) are not watched.
+void setTetgenStallSeconds(double seconds);
+double tetgenStallSeconds();
 /// The limit a run with `numPoints` input points gets (infinite when none).
 std::chrono::steady_clock::duration tetgenTimeLimit(std::size_t numPoints);
 /// startTetgen + finishTetgen.

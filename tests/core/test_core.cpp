@@ -226,6 +226,24 @@ TEST(Core, TetgenPastItsTimeLimitIsAMeshingErrorThatSaysSo)
     expectValid(m, &s);
 }
 
+TEST(Core, AStalledTetgenRefinementEndsInSecondsAndTheCoreIsStillMade)
+{
+    // Every refinement spins at its 500th quality test (EIKO_TETGEN_STALL_AFTER: TetGen's cycling walk),
+    // so each refined run is stopped by its watchdog (0.5 s of CPU time here, 20 s by default) instead of
+    // the 600 s time limit, and the unrefined last resort makes the core: valid, conforming, the surface kept.
+    const Surface s = test::icosphere(4);
+    CoreOptions o;
+    o.maxSize = 0.12;
+    ::setenv("EIKO_TETGEN_STALL_AFTER", "500", 1);
+    setTetgenStallSeconds(0.5);
+    HybridMesh m;
+    EXPECT_NO_THROW(m = buildHybridMesh(s, noLayers(s, false), o));
+    ::unsetenv("EIKO_TETGEN_STALL_AFTER");
+    setTetgenStallSeconds(20);
+    expectValid(m, &s);
+    EXPECT_GT(m.numCells(), 1000u);
+}
+
 TEST(Core, BadCorePointIdIsRejected)
 {
     const Surface s = test::icosphere(0);

@@ -10,9 +10,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <set>
 #include <vector>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace eiko;
 
@@ -178,4 +183,54 @@ TEST(TetgenRun, ARunPastItsTimeLimitIsKilledAndSaysSo)
     const TetOutput whole = tetrahedralizePlc(pts, tris, "pYa0.0005nQ");
     EXPECT_EQ(whole.status, 0);
     EXPECT_FALSE(whole.timedOut);
+}
+
+TEST(TetgenRun, ARefinementThatStallsIsStoppedByItsWatchdog)
+{
+    // EIKO_TETGEN_STALL_AFTER makes the quality callback spin at its 200th call, as TetGen does when its
+    // point location walks a cycle: the child's watchdog ends it after the stall limit of CPU time (here
+    // 0.5 s), long before the time limit (600 s), and the reason says what happened.
+    std::vector<Vec3> pts;
+    std::vector<Tri> tris;
+    thinCube({8, 8, 8}, pts, tris);
+    const std::string sw = "pYq1.4/0a0.0005nQ";
+    ::setenv("EIKO_TETGEN_STALL_AFTER", "200", 1);
+    setTetgenStallSeconds(0.5);
+    const TetOutput stalled = tetrahedralizePlc(pts, tris, sw);
+    ::unsetenv("EIKO_TETGEN_STALL_AFTER");
+    EXPECT_TRUE(stalled.stalled);
+    EXPECT_TRUE(stalled.timedOut);
+    EXPECT_LT(stalled.status, 0);
+    EXPECT_EQ(stalled.numberoftetrahedra, 0);
+    EXPECT_LT(stalled.seconds, 60.0);
+    EXPECT_NE(tetgenReason(stalled).find("no progress"), std::string::npos) << tetgenReason(stalled);
+    std::cout << "reason: " << tetgenReason(stalled) << "\n";
+    // The same refinement, not stalled, under the same short limit: its pauses are far shorter.
+    const TetOutput whole = tetrahedralizePlc(pts, tris, sw);
+    setTetgenStallSeconds(20);
+    EXPECT_EQ(whole.status, 0) << tetgenReason(whole);
+    EXPECT_FALSE(whole.stalled);
+    EXPECT_GT(whole.numberoftetrahedra, 1000);
+    // Without a time limit (< 0) there is no watchdog either: the spinning child is still there 3 s later.
+    tetgenio in;
+    in.firstnumber = 0;
+    in.numberofpoints = static_cast<int>(pts.size());
+    in.pointlist = new REAL[3 * pts.size()];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
+    setTriangleFacets(in, tris);
+    ::setenv("EIKO_TETGEN_STALL_AFTER", "200", 1);
+    setTetgenStallSeconds(0.5);
+    setTetgenTimeLimit(-1);
+    TetgenJob job = startTetgen(sw, in);
+    ::unsetenv("EIKO_TETGEN_STALL_AFTER");
+    setTetgenTimeLimit(0);
+    ASSERT_GT(job.pid, 0);
+    ::sleep(3);
+    int wstatus = 0;
+    EXPECT_EQ(::waitpid(job.pid, &wstatus, WNOHANG), 0) << "the unwatched child ended";
+    ::kill(job.pid, SIGKILL);
+    const TetOutput killed = finishTetgen(job);
+    setTetgenStallSeconds(20);
+    EXPECT_FALSE(killed.stalled);
 }
