@@ -7,7 +7,7 @@ meshed by `eikomesh mesh` with its defaults, internal and external (--side out -
 usage: benchmarks/cad_sweep.py [--count 20] [--seed 1] [--eikomesh build/eikomesh] [--work DIR]
                                [--sides in,out] [--extra "--layers 10"] [--only 3,7] [--size 0.3]
                                [--random-options] [--graded] [--quads] [--manifold MODULES_DIR [--neighbours|--lattices]]
-                               [--wings] [--openscad EXAMPLES_DIR]
+                               [--wings] [--ducts] [--openscad EXAMPLES_DIR]
 
 --manifold takes the solids from the Manifold CSG library instead (benchmarks/manifold_shapes.mjs; raw
 boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar steps), with Node.js and
@@ -16,6 +16,10 @@ boolean output with its slivers, n-gon cylinders, thin slabs, near-coplanar step
 
 --wings takes random wings instead (benchmarks/wing_shapes.py: NACA sections on structured, stretched
 CFD surface grids, sharp or blunt trailing edges, taper, sweep, twist, flat tips).
+
+--ducts takes random ducts for internal flow instead (benchmarks/duct_shapes.py: pipes, square ducts, reducers,
+elbows, T and Y branches, oblique end cuts, rods, baffles, balls and blocks inside), meshed inside only with
+`--no-layers` on their inlet and outlets.
 
 --random-options draws each run's layer count (1-20), growth (1.05-1.35), first height (default or
 1e-4..5e-3 of the solid's ~2.5 diagonal), core size (inside) and farfield (box or sphere) from the seed, and
@@ -157,6 +161,7 @@ def main():
     ap.add_argument("--neighbours", action="store_true", help="with --manifold: a second body a thin gap away")
     ap.add_argument("--lattices", action="store_true", help="with --manifold: triply periodic sheets and metaballs")
     ap.add_argument("--wings", action="store_true", help="random NACA wings (benchmarks/wing_shapes.py)")
+    ap.add_argument("--ducts", action="store_true", help="random ducts, inlet and outlets un-layered (benchmarks/duct_shapes.py)")
     ap.add_argument("--openscad", default="", help="render and mesh every .scad example under this directory")
     a = ap.parse_args()
     a.work = a.work or tempfile.mkdtemp(prefix="eiko_cad_")
@@ -187,6 +192,14 @@ def main():
                 why = [l for l in p.stderr.splitlines() if "ERROR" in l or "WARNING" in l] or [" ".join(p.stderr.split())[-80:]]
                 print("| s%02d | %s | | not a solid: %s | | | | | | |" % (i, ops[0], why[0][:80]))
                 continue
+        elif a.ducts:
+            p = subprocess.run([sys.executable, os.path.join(here, "duct_shapes.py"), str(seed), stl, "--gmsh", a.gmsh],
+                               capture_output=True, text=True)
+            if p.returncode:
+                print("| s%02d | | | gmsh failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
+                continue
+            ops, ends = p.stdout.strip().splitlines()
+            ops = [ops]
         elif a.wings:
             p = subprocess.run([sys.executable, os.path.join(here, "wing_shapes.py"), str(seed), stl],
                                capture_output=True, text=True, check=True)
@@ -199,7 +212,8 @@ def main():
                 print("| s%02d | | | manifold failed: %s | | | | | | |" % (i, p.stderr.strip()[-80:]))
                 continue
             ops = [p.stdout.strip()]
-        for finishing in (True, False) if not (a.manifold or a.wings or a.openscad) else ():  # a fillet OCC cannot make: the solid without it
+        generated = a.manifold or a.wings or a.openscad or a.ducts
+        for finishing in (True, False) if not generated else ():  # a fillet OCC cannot make: the solid without it
             if os.path.exists(stl):
                 os.remove(stl)
             geo, ops = shape(seed, finishing, a.size, a.graded)
@@ -213,19 +227,20 @@ def main():
                     msh22_to_obj(out, stl)
                 break
         else:
-            if not (a.manifold or a.wings or a.openscad):
+            if not generated:
                 print("| s%02d | %s | | gmsh failed: %s | | | | | | |" % (i, " ".join(ops), p.stderr.strip()[-80:]))
                 continue
         tris = sum(1 for l in open(stl) if l.lstrip().startswith("f " if stl.endswith(".obj") else "facet"))
-        for side in a.sides.split(","):
+        for side in a.sides.split(",") if not a.ducts else ["in"]:
             side_args = ["--side", "out", "--farfield", "box"] if side == "out" else []
+            no_layers = ["--no-layers", ends] if a.ducts else []
             label = " ".join(ops)
             if a.random_options:
                 side_args = (["--side", "out"] if side == "out" else []) + random_options(
                     random.Random("%d %s" % (seed, side)), side)
                 label += " `" + " ".join(side_args) + "`"
             name = "s%02d_%s" % (i, side)
-            j, verdict, dt = run_case(a, name, stl, side_args)
+            j, verdict, dt = run_case(a, name, stl, side_args + no_layers)
             if j is None:
                 bad += 1
                 print("| s%02d | %s | %s | %d | %s | | | %.1f | | |" % (i, label, side, tris, verdict, dt),
