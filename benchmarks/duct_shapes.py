@@ -131,13 +131,14 @@ def duct(seed):
             w = rng.uniform(0, 2 * math.pi)
             perp = [math.cos(w) * q[i] + math.sin(w) * q2[i] for i in range(3)]
             n = unit([math.cos(ang) * d[i] + math.sin(ang) * perp[i] for i in range(3)])
-            back = re * math.tan(ang) * 1.05  # the whole cut inside the pipe's end
+            reach = re * (math.sqrt(2) if square else 1)  # a square duct's corners lie further out
+            back = reach * math.tan(ang) * 1.05  # the whole cut inside the pipe's end
             p0 = [e[i] - back * d[i] for i in range(3)]
             # The box: just over the pipe's end beyond the plane (so that it cuts nothing else), rotated so
             # that its -x face is the plane.
             t = new()
-            w = 1.3 * re / math.cos(ang)
-            L.append("Box(%s) = {0,%.17g,%.17g, %.17g,%.17g,%.17g};" % (t, -w, -w, 2.2 * re * math.sin(ang) + 0.3 * re, 2 * w, 2 * w))
+            w = 1.3 * reach / math.cos(ang)
+            L.append("Box(%s) = {0,%.17g,%.17g, %.17g,%.17g,%.17g};" % (t, -w, -w, 2.2 * reach * math.sin(ang) + 0.3 * re, 2 * w, 2 * w))
             ax = cross([1, 0, 0], n)
             sa = math.sqrt(dot(ax, ax))
             if sa > 1e-9:

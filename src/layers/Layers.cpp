@@ -481,7 +481,12 @@ void setupGuides(Work& W)
         Vec3 n = ok ? constrain(W.sign * grad.normalized()) : Vec3::Zero();
         double md = kInf;
         for (const Vec3& fn : nrm) md = std::min(md, fn.dot(n));
-        if (!ok || n.norm() < 0.5 || md < 0.03) {
+        // The field's direction is taken where its faces see it at least a quarter as well as they see their
+        // visibility normal: next to a wall about a voxel thick the band mixes both sides, and its gradient
+        // can run along the wall (a baffle 1.3 voxels thick in a duct: 81 degrees off the normal of a flat
+        // face, prisms sheared to checkMesh aspect ratio 1762). layers_models --side both: thickness reached
+        // 77.30 -> 77.82 % on average, full-thickness faces 52.9 -> 53.3 % (at half as well: 77.08 %).
+        if (!ok || n.norm() < 0.5 || md < std::max(0.03, 0.25 * visDot)) {
             g.straight = true;
             g.dir = vis.norm() > 0.5 ? vis : Vec3(nrm.front());
             ++straight;
@@ -718,9 +723,13 @@ CoreBuild buildCore(const Work& W)
 /// above lim; counts them in W.skewFaces and keeps the worst value in W.worstSkew. nodeBad (per
 /// wall node, optional) gets the wall nodes whose collapse removes such a face: the edge's two for
 /// a side face, the column's for a face between layers. pairs (optional) gets the base faces of
-/// the two cells of each such face ({f, f} between layers), once per pair.
+/// the two cells of each such face ({f, f} between layers), once per pair. With `rims`, also the side faces
+/// the layer cells have on a no-layer patch (boundary faces; in nodeBad the rim edge's two nodes): their
+/// skewness is about 2.5 |cot φ| for a wall meeting the patch at fluid-side angle φ, whatever the layers'
+/// thickness (a square duct's corner left by an oblique end cut, φ = 154°: 5.06), so only ending the layers
+/// there mends it.
 void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr,
-                   std::vector<std::array<std::int32_t, 2>>* pairs = nullptr)
+                   std::vector<std::array<std::int32_t, 2>>* pairs = nullptr, bool rims = false)
 {
     const Surface& s = W.s;
     const std::size_t nf = s.numFaces();
@@ -770,6 +779,21 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
         }
         for (int e = 0; e < m; ++e) {
             const std::int32_t g = W.topo.faceAcross[f][e];
+            if (rims && g >= 0 && !W.topo.faceLayered[g]) {
+                for (int k = 1; k <= N; ++k) {
+                    std::array<std::pair<int, std::int32_t>, 4> sf;
+                    const int n = sideFace(W, k, q[e], q[(e + 1) % m], sf);
+                    if (n < 3) break;
+                    const double sk = foamBoundaryFaceSkewness(
+                        n, [&](int i) -> const Vec3& { return W.at(sf[i].first, sf[i].second); }, cc[f * N + (k - 1)]);
+                    wl = std::max(wl, sk);
+                    if (sk > lim) {
+                        skew[f] = 1, ++count;
+                        if (nodeBad) edgeSkew[f] |= std::uint8_t(1u << e);
+                    }
+                }
+                continue;
+            }
             if (g < 0 || std::size_t(g) <= f || !W.topo.faceLayered[g]) continue; // each pair once
             const std::int32_t a = q[e], c = q[(e + 1) % m];
             for (int k = 1; k <= N; ++k) {
@@ -1501,7 +1525,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
         if (nb == 0 && canCollapse && (opt.collapseSkewness > 0 || opt.collapseAspect > 0) && skewRounds < 8) {
             // then end the layers where checkMesh's face skewness would still exceed its bound
             std::vector<char> faceSkew(s.numFaces(), 0), nodeSkew(W.nW, 0), nodeFlat(W.nW, 0);
-            if (opt.collapseSkewness > 0) markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew);
+            if (opt.collapseSkewness > 0) markSkewFaces(W, faceSkew, opt.collapseSkewness, &nodeSkew, nullptr, true);
             if (opt.collapseAspect > 0) markFlatEnds(W, 0.8 * 1000.0, nodeFlat);
             std::fill(changed.begin(), changed.end(), 0);
             int ended = 0;
@@ -1624,14 +1648,14 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     LayerStack st = assemble(W);
     st.iterations = it;
     {
-        // OpenFOAM's checkMesh bound (4) on the internal faces of the layer cells, reported
+        // OpenFOAM's checkMesh bound (4) on the faces of the layer cells, reported
         std::vector<char> skew(s.numFaces(), 0);
-        markSkewFaces(W, skew, 4.0);
+        markSkewFaces(W, skew, 4.0, nullptr, nullptr, true);
         st.skewFaces = W.skewFaces;
         st.worstSkewness = W.worstSkew;
         for (std::size_t f = 0; f < s.numFaces(); ++f)
             if (skew[f]) {
-                logWarning("layers: " + std::to_string(st.skewFaces) + " internal layer faces have OpenFOAM skewness > 4 "
+                logWarning("layers: " + std::to_string(st.skewFaces) + " layer faces have OpenFOAM skewness > 4 "
                            "(worst " + std::to_string(st.worstSkewness) + "), first by the wall face at " +
                            formatPoint(s.faceCentroid(f)) + " (sharp concave edge? thin cells in a fluid wedge "
                            "below ~64 degrees exceed it whatever their thickness)");

@@ -307,10 +307,11 @@ def foam_layers(args):
         return ran and check_mesh(case, label)
 
     # A strip 1.4e-5 wide that TetGen cannot mesh once remeshed and defeatured (it asserts in
-    # add_steinerpt_in_segment on every try) and whose mesh as it is keeps an inverted face pyramid: the last
-    # try, the surface as it is with its short edges collapsed, is "Mesh OK" (Manifold sweep seed 51, s00).
+    # add_steinerpt_in_segment on every try): the last tries mesh the surface as it is — since session 29's
+    # layers (no march along a gradient that runs along the wall) without the short edges collapsed too
+    # (before, its mesh as it was kept an inverted face pyramid) — and that is "Mesh OK" (Manifold sweep seed 51).
     ok &= repaired("csg_strip_tetgen.obj", ["--layers", "1", "--growth", "1.10", "--first-height", "0.0048"],
-                   "meshing the surface as it is with the edges shorter than",
+                   "meshing the surface as it is",
                    "CSG strip TetGen cannot take remeshed", "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
     # Raw CSG whose layers thin out on its long thin triangles, and whose surface remeshed at the layers' scale
     # gets no valid prism layer (a gap 2.6e-6 wide left there): the surface as it was, its layers thinned,
@@ -319,13 +320,17 @@ def foam_layers(args):
                    ["--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28"],
                    "so the surface as it was, its layers thinned where they are", "CSG whose layers' remeshing fails",
                    "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
-    # Raw CSG with a neighbour 0.0018 away and an explicit first height 0.00042: its wall edges longer than 1000
-    # first layers, split at their midpoints, made needles whose prisms reached checkMesh's aspect ratio 1253, and
-    # no repair removed them; the surface as it is, unsplit, has none past 1000 (Manifold sweep seed 55 s00).
-    ok &= repaired("csg_neighbour_split.obj",
-                   ["--layers", "3", "--growth", "1.26", "--first-height", "0.00042", "--max-size", "0.34"],
-                   "without the splits and the remeshing of the repairs", "CSG whose long-edge splits make needles",
-                   "raw CSG whose long-edge splits make needle prisms, 3 layers")
+    # Raw CSG with a neighbour 0.0018 away (a tenth of a voxel) and an explicit first height 0.00042: its wall
+    # edges longer than 1000 first layers, split at their midpoints, carried prisms of checkMesh aspect ratio 1253
+    # that no repair removed, the surface as it is had none (Manifold sweep seed 55 s00). They were sheared: the
+    # field's gradient in the gap runs along the walls, and since session 29 the layers do not follow it there;
+    # the first attempt is "Mesh OK", no repair needed.
+    case = os.path.join(args.work, "layers_csg_neighbour_split")
+    p = run([args.eikomesh, "mesh", os.path.join(TEST_DATA, "csg_neighbour_split.obj"), "-o", case, "--fix-orientation",
+             "--layers", "3", "--growth", "1.26", "--first-height", "0.00042", "--max-size", "0.34"])
+    repairs = [l for l in p.stdout.splitlines() if "meshing again" in l or "meshing the surface" in l]
+    print("CSG whose long-edge splits made needles: %s" % ("; ".join(l[:120] for l in repairs) or "no repair"))
+    ok &= not repairs and check_mesh(case, "raw CSG whose long-edge splits made needle prisms, 3 layers")
     # screw_gmsh.stl outside with 10 layers: along the 90-degree roots of its thread the edge node reaches
     # only 0.71 of its marched length from the walls, so layers of equal share dip into the root and the
     # side faces across it reached skewness 4.4 at layer 9 until the thinning levelled the distance reached.
@@ -799,6 +804,19 @@ def foam_cad(args):
         p = run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3))
         print("eikomesh check %s: exit %d" % (name, p.returncode))
         ok &= p.returncode == 0
+    # A duct for internal flow (benchmarks/duct_shapes.py, seed 32021: a reducer, two branches, oblique end cuts,
+    # a baffle 1.3 voxels thick fused with a block) with thin layers and un-layered ends: on the baffle the
+    # field's gradient runs along its faces, and following it sheared prisms to checkMesh aspect ratio 1762.
+    stl = os.path.join(args.work, "duct.stl")
+    bench = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks")
+    p = run([sys.executable, os.path.join(bench, "duct_shapes.py"), "32021", stl, "--gmsh", gmsh])
+    ends = p.stdout.strip().splitlines()[-1]
+    case = os.path.join(args.work, "cad_duct")
+    meshed = case + "_surface.stl"
+    j = mesh_json(args, stl, case, "--fix-orientation", "--write-surface", meshed, "--no-layers", ends, "--layers", "10",
+                  "--first-height", "1e-4", "--growth", "1.25")
+    ok &= j["cells"]["prism"] > 0 and check_mesh(case, "duct 32021, 10 layers from 1e-4, un-layered " + ends)
+    ok &= run([args.eikomesh, "check", case, "--surface", meshed, "-q"], ok=(0, 3)).returncode == 0
     # A quad-dominant surface (gmsh's recombined mesh of a cylinder with four cuts, as OBJ quads). Hexahedra
     # cannot end the layers at its sharp edges: by default the quads are split (the same surface); with
     # --keep-quads the layers or the core fail on them and the retry splits them, rather than remeshing.

@@ -136,12 +136,13 @@ TEST(Pipeline, TheRepairsRemeshASurfaceOfLongThinTrianglesTheLayersCannotCover)
     EXPECT_TRUE(checkMesh(repaired.mesh).ok());
 }
 
-TEST(Pipeline, WhatNoRepairMendsIsTriedAsItIsWithoutThePipelinesSplits)
+TEST(Pipeline, RawCsgWithANeighbourATenthOfAVoxelAwayMeshesWithoutNeedles)
 {
-    // Raw CSG with needles 206 : 1 under an explicit first height 0.00042: the wall edges longer than 1000 first
-    // layers, split at their midpoints, leave needle prisms past checkMesh's aspect ratio 1000 that neither the
-    // remeshing (a CAD tessellation: all of it, at the same length) nor the collapse removes; the surface as it
-    // is, unsplit, has none. The ladder's last tries include it.
+    // Raw CSG with needles 206 : 1 and a neighbour 0.0018 away, under an explicit first height 0.00042: the wall
+    // edges longer than 1000 first layers are split at their midpoints, and the prisms on them reached
+    // checkMesh's aspect ratio 1253, sheared along the walls by the field's gradient in the gap (a tenth of a
+    // voxel), which no repair removed (the ladder's last try, the surface as it is unsplit, had none). The
+    // layers no longer follow such a gradient: the split surface itself meshes without needles.
     setQuiet(true);
     MeshJob job;
     job.surface = std::string(EIKO_SOURCE_DIR) + "/tests/data/csg_neighbour_split.obj";
@@ -153,7 +154,7 @@ TEST(Pipeline, WhatNoRepairMendsIsTriedAsItIsWithoutThePipelinesSplits)
     const MeshResult r = meshSurface(job);
     EXPECT_EQ(r.needles, 0u);
     EXPECT_TRUE(r.foam.ok());
-    EXPECT_EQ(r.triangles, 64u); // the input's own triangles
+    EXPECT_GT(r.triangles, 64u); // the split surface, not the input's own triangles
     EXPECT_TRUE(checkMesh(r.mesh).ok());
 }
 
@@ -187,6 +188,76 @@ TEST(Pipeline, TheRepairsRemeshWhereTheCellsFailedAndKeepTheRest)
     for (const Vec3& q : input.points)
         keptAll += std::any_of(all.points.begin(), all.points.end(), [&](const Vec3& x) { return (x - q).norm() < 1e-12; });
     EXPECT_LT(keptAll, input.numPoints() / 2);
+}
+
+/// A prism (the polygon `poly`, counter-clockwise in z = 0, extruded to z = 1) of quads: each side n x n,
+/// the caps a fan of triangles from their centroid; the side on poly's edge `patchEdge` is patch "outlet",
+/// the rest "wall".
+Surface extrudedPolygon(const std::vector<Vec3>& poly, int patchEdge, int n)
+{
+    Surface s;
+    s.patchNames = {"wall", "outlet"};
+    const int m = static_cast<int>(poly.size());
+    auto ring = [&](double z) { // the boundary points at height z, n per edge
+        std::vector<std::int32_t> ids;
+        for (int e = 0; e < m; ++e)
+            for (int i = 0; i < n; ++i) {
+                const Vec3 p = poly[e] + (poly[(e + 1) % m] - poly[e]) * (double(i) / n);
+                ids.push_back(static_cast<std::int32_t>(s.points.size()));
+                s.points.emplace_back(p.x(), p.y(), z);
+            }
+        return ids;
+    };
+    std::vector<std::vector<std::int32_t>> rings;
+    for (int k = 0; k <= n; ++k) rings.push_back(ring(double(k) / n));
+    const int per = m * n;
+    for (int k = 0; k < n; ++k)
+        for (int i = 0; i < per; ++i) {
+            const int j = (i + 1) % per;
+            s.faces.push_back({rings[k][i], rings[k][j], rings[k + 1][j], rings[k + 1][i]}); // outward: CCW seen from outside
+            s.facePatch.push_back(i / n == patchEdge ? 1 : 0);
+        }
+    for (int cap = 0; cap < 2; ++cap) {
+        Vec3 c = Vec3::Zero();
+        for (const Vec3& p : poly) c += p / m;
+        const auto centre = static_cast<std::int32_t>(s.points.size());
+        s.points.emplace_back(c.x(), c.y(), cap);
+        const auto& r = rings[cap ? n : 0];
+        for (int i = 0; i < per; ++i) {
+            const int j = (i + 1) % per;
+            if (cap) s.faces.push_back({centre, r[i], r[j], -1});
+            else s.faces.push_back({centre, r[j], r[i], -1});
+            s.facePatch.push_back(0);
+        }
+    }
+    return s;
+}
+
+TEST(Pipeline, LayersEndWhereAWallMeetsAnUnlayeredPatchAlmostFlat)
+{
+    // A wall meeting the un-layered outlet at a fluid-side angle of 154 degrees (a square duct's corner left
+    // by an oblique end cut): the layer cells along that rim have a face on the outlet whose checkMesh
+    // skewness is about 2.5 |cot 154°| = 5.1 however thin they are, so the layers end there; elsewhere
+    // they stay.
+    setQuiet(true);
+    const double turn = 26 * M_PI / 180; // 180 - 154
+    const Vec3 p3(2, 0.8, 0), p4 = p3 + 0.5 * Vec3(-std::sin(turn), std::cos(turn), 0);
+    const Surface s = extrudedPolygon({Vec3(0, 0, 0), Vec3(2, 0, 0), p3, p4, Vec3(0, p4.y(), 0)}, 2, 6);
+    ASSERT_GT(s.signedVolume(), 0);
+    MeshJob job;
+    job.surface = written(s, "shallow_rim.obj");
+    job.keepQuads = false;
+    job.remesh = "0.08";
+    job.noLayers = {"outlet"};
+    job.layers = 3;
+    job.firstHeight = 0.003;
+    const MeshResult r = meshSurface(job);
+    ASSERT_TRUE(r.foamCriteriaDone);
+    EXPECT_EQ(r.foam.skewFaces, 0u) << "worst skewness " << r.foam.maxSkewness;
+    EXPECT_EQ(r.needles, 0u);
+    EXPECT_GT(r.collapsedNodes, 0);
+    EXPECT_GT(r.mesh.count(CellType::Wedge), 1000u);
+    EXPECT_GT(r.wallFacesAllLayers, 0.9);
 }
 
 TEST(Pipeline, ContradictoryOptionsAreUsageErrorsAndBadFilesInputErrors)
