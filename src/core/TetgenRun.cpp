@@ -59,7 +59,8 @@ std::string tetgenReason(const TetOutput& run)
         m << "killed at its time limit (--tetgen-time-limit) after " << run.seconds << " s";
         return m.str();
     }
-    if (run.status < 0) return "crashed, signal " + std::to_string(-run.status);
+    if (run.status < 0)
+        return "crashed, signal " + std::to_string(-run.status) + (run.message.empty() ? "" : ": " + run.message);
     return tetgenReason(run.status);
 }
 
@@ -441,12 +442,22 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
     }
     TetgenJob job;
     std::string sw = switches;
+    // The child's stderr goes to a file of its own (unlinked): an assertion TetGen aborts on becomes the
+    // run's `message` rather than a line on the user's terminal.
+    job.errFd = [] {
+        FILE* f = std::tmpfile();
+        if (!f) return -1;
+        const int fd = ::dup(::fileno(f));
+        std::fclose(f);
+        return fd;
+    }();
     int fds[2];
     std::cout.flush();
     std::fflush(nullptr);
     const pid_t parent = ::getpid();
     const pid_t pid = ::pipe(fds) == 0 ? ::fork() : -1;
     if (pid < 0) {
+        if (job.errFd >= 0) ::close(job.errFd), job.errFd = -1;
         tetgenio out;
         try {
             tetrahedralizeWith(sw, in, out, bg, job.done.qualityBounded);
@@ -464,6 +475,8 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         if (::getppid() != parent) ::_exit(1);
 #endif
         ::close(fds[0]);
+        const int userErr = ::dup(STDERR_FILENO); // for EIKO_TETGEN_WATCHDOG's figures
+        if (job.errFd >= 0) ::dup2(job.errFd, STDERR_FILENO);
         // TetGen's assertions abort the child, which the parent expects and retries: no core file of the
         // child's memory (hundreds of MB) left in the user's directory where core dumps are on.
         const rlimit noCore{0, 0};
@@ -485,7 +498,7 @@ TetgenJob startTetgen(const std::string& switches, tetgenio& in, const Backgroun
         }
         if (watched) cpuWatchdog(false);
         if (const char* stats = std::getenv("EIKO_TETGEN_WATCHDOG"); stats && *stats)
-            std::fprintf(stderr, "eikomesh: TetGen watchdog: %.2f s CPU, refinement calls until %.2f s, longest pause %.2f s, tail %.2f s\n",
+            ::dprintf(userErr, "eikomesh: TetGen watchdog: %.2f s CPU, refinement calls until %.2f s, longest pause %.2f s, tail %.2f s\n",
                          double(gTicks) / kTicksPerSecond, double(gBusyTicks) / kTicksPerSecond,
                          double(gMaxIdleTicks) / kTicksPerSecond, double(gTicks - gBusyTicks) / kTicksPerSecond);
         head[1] = static_cast<std::int64_t>(r.points.size());
@@ -551,6 +564,22 @@ TetOutput finishTetgen(TetgenJob& job)
     while (::waitpid(job.pid, &wstatus, 0) < 0 && errno == EINTR) {
     }
     job.pid = -1;
+    std::string message;
+    if (job.errFd >= 0) {
+        // The last line the child wrote there, without the program's name and TetGen's build path.
+        char buf[1024];
+        const off_t end = ::lseek(job.errFd, 0, SEEK_END);
+        const off_t from = std::max<off_t>(0, end - off_t(sizeof buf));
+        const ssize_t n = end > 0 ? ::pread(job.errFd, buf, std::size_t(end - from), from) : 0;
+        if (n > 0) {
+            std::string text(buf, std::size_t(n));
+            while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+            message = text.substr(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+            if (const auto at = message.find("tetgen.cxx:"); at != std::string::npos) message = message.substr(at);
+        }
+        ::close(job.errFd);
+        job.errFd = -1;
+    }
     const bool stalled = !ok && WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == kStalledExit;
     if (WIFSIGNALED(wstatus) || job.killed || stalled) {
         r = TetOutput{};
@@ -561,6 +590,7 @@ TetOutput finishTetgen(TetgenJob& job)
         r = TetOutput{};
         r.status = 2;
     }
+    r.message = std::move(message);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
     r.bind();
     return r;

@@ -59,6 +59,8 @@ struct TetOutput {
     /// Stopped by the child's watchdog (setTetgenStallSeconds): the refinement had made no progress for a
     /// while (timedOut is set too).
     bool stalled = false;
+    /// The last line the run's child wrote to its stderr (TetGen's failed assertion, say), for tetgenReason.
+    std::string message;
     std::vector<REAL> points;
     std::vector<int> tets, trifaces, neighbors;
     std::vector<REAL> attributes;
@@ -93,6 +95,7 @@ struct TetgenJob {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
     bool killed = false; ///< killed at the deadline
+    int errFd = -1;       ///< the child's stderr (a temporary file), read by finishTetgen
     TetOutput done; ///< the in-process result when fork() was unavailable
 };
 

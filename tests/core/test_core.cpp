@@ -327,7 +327,11 @@ TEST(Core, TetgenAbortOnASymmetricPointSetIsRetriedWithTheSurfaceKept)
         in.pointlist = new REAL[3 * s.numPoints()];
         for (std::size_t i = 0; i < s.numPoints(); ++i)
             for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = s.points[i][k];
-        ASSERT_LT(runTetgen("Q", in).status, 0) << "premise: TetGen's Delaunay of these points aborts";
+        const TetOutput aborted = runTetgen("Q", in);
+        ASSERT_LT(aborted.status, 0) << "premise: TetGen's Delaunay of these points aborts";
+        // Its assertion is the run's message (the child's stderr), not a line on the user's terminal.
+        EXPECT_NE(aborted.message.find("Assertion"), std::string::npos) << aborted.message;
+        EXPECT_NE(tetgenReason(aborted).find(aborted.message), std::string::npos) << tetgenReason(aborted);
     }
     const HybridMesh m = buildHybridMesh(s, noLayers(s, false), CoreOptions{});
     double vol = 0;
