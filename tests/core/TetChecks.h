@@ -21,18 +21,24 @@ struct TetWalk {
     double volume = 0;                               ///< sum of |tet volume|
 };
 
-/// TetGen run on the PLC of points `pts` and triangles `tris` (points not on a triangle are isolated
+/// Fills `in` with the PLC of points `pts` and triangles `tris` (points not on a triangle are isolated
 /// vertices, as the core's seeds).
-inline eiko::TetOutput tetrahedralizePlc(const std::vector<eiko::Vec3>& pts, const std::vector<eiko::Tri>& tris,
-                                         const std::string& switches)
+inline void fillPlc(tetgenio& in, const std::vector<eiko::Vec3>& pts, const std::vector<eiko::Tri>& tris)
 {
-    tetgenio in;
     in.firstnumber = 0;
     in.numberofpoints = static_cast<int>(pts.size());
     in.pointlist = new REAL[3 * pts.size()];
     for (std::size_t i = 0; i < pts.size(); ++i)
         for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
     eiko::setTriangleFacets(in, tris);
+}
+
+/// TetGen run on the PLC of fillPlc.
+inline eiko::TetOutput tetrahedralizePlc(const std::vector<eiko::Vec3>& pts, const std::vector<eiko::Tri>& tris,
+                                         const std::string& switches)
+{
+    tetgenio in;
+    fillPlc(in, pts, tris);
     return eiko::runTetgen(switches, in);
 }
 

@@ -213,12 +213,7 @@ TEST(TetgenRun, ARefinementThatStallsIsStoppedByItsWatchdog)
     EXPECT_GT(whole.numberoftetrahedra, 1000);
     // Without a time limit (< 0) there is no watchdog either: the spinning child is still there 3 s later.
     tetgenio in;
-    in.firstnumber = 0;
-    in.numberofpoints = static_cast<int>(pts.size());
-    in.pointlist = new REAL[3 * pts.size()];
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = pts[i][k];
-    setTriangleFacets(in, tris);
+    fillPlc(in, pts, tris);
     ::setenv("EIKO_TETGEN_STALL_AFTER", "200", 1);
     setTetgenStallSeconds(0.5);
     setTetgenTimeLimit(-1);
