@@ -130,6 +130,7 @@ int runMesh(const MeshArgs& a)
         {"faces past checkMesh's skewness 4", fcDone ? std::to_string(r.foam.skewFaces) : "not computed"},
         {"max face skewness (checkMesh's)", fcDone ? fmt(r.foam.maxSkewness, 4) : "not computed"},
         {"inverted face pyramids (checkMesh's)", fcDone ? std::to_string(r.foam.wrongPyramids) : "not computed"},
+        {"faces failing face tets (checkMesh -allGeometry's)", fcDone ? std::to_string(r.foam.faceTets) : "not computed"},
     };
 
     if (!a.report.empty()) {
@@ -234,6 +235,11 @@ void registerMesh(CLI::App& app)
     cmd->add_option("--collapse-skewness", a->job.collapseSkewness,
                     "thin, then end, the layers where OpenFOAM's face skewness of a layer face is above this (0: never)")
         ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--face-tets-cut", a->job.faceTetsCut,
+                    "thin the layers by this factor a round where a side face between layer cells fails checkMesh "
+                    "-allGeometry's face tets (a twisted quad beside a sliver prism; 0: never)")
+        ->check(CLI::Range(0.0, 0.99))
         ->capture_default_str();
     cmd->add_flag("--keep-quads", a->job.keepQuads,
                   "keep the surface's quads: hexahedral layers over them (by default each quad is split into two "

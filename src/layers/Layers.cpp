@@ -728,11 +728,11 @@ CoreBuild buildCore(const Work& W)
 /// skewness is about 2.5 |cot φ| for a wall meeting the patch at fluid-side angle φ, whatever the layers'
 /// thickness (a square duct's corner left by an oblique end cut, φ = 154°: 5.06), so only ending the layers
 /// there mends it.
-void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr,
-                   std::vector<std::array<std::int32_t, 2>>* pairs = nullptr, bool rims = false)
+/// OpenFOAM's centre (quality/CellGeometry.h, foamCellCentre) of every layer cell, at f · N + (k − 1) for
+/// layer k over wall face f (zero where there is none).
+std::vector<Vec3> layerCellCentres(const Work& W)
 {
-    const Surface& s = W.s;
-    const std::size_t nf = s.numFaces();
+    const std::size_t nf = W.s.numFaces();
     const int N = W.N;
     std::vector<Vec3> cc(nf * std::size_t(N), Vec3::Zero());
     tbb::parallel_for(std::size_t(0), nf, [&](std::size_t f) {
@@ -743,6 +743,16 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
             cc[f * N + (k - 1)] = foamCellCentre(c.type, [&](int i) -> const Vec3& { return W.at(c.level[i], c.pt[i]); });
         }
     });
+    return cc;
+}
+
+void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::vector<char>* nodeBad = nullptr,
+                   std::vector<std::array<std::int32_t, 2>>* pairs = nullptr, bool rims = false)
+{
+    const Surface& s = W.s;
+    const std::size_t nf = s.numFaces();
+    const int N = W.N;
+    const std::vector<Vec3> cc = layerCellCentres(W);
     std::vector<char> skew(nf, 0);
     std::vector<std::uint8_t> edgeSkew(nodeBad ? nf : 0, 0); // bit e: side face on edge e, bit 4: between layers
     std::atomic<std::size_t> count{0};
@@ -834,6 +844,61 @@ void markSkewFaces(const Work& W, std::vector<char>& faceBad, double lim, std::v
                 (*nodeBad)[W.topo.wallId[q[(e + 1) % m]]] = 1;
             }
     }
+}
+
+/// checkMesh -allGeometry's face tets (quality/CellGeometry.h, foamFaceTetsOk) on the side quads of the layer
+/// cells, between columns and on no-layer patches: over a sliver wall triangle (joint.off's, 0.5 mm wide under
+/// 4.5 mm of layers) the lateral edges lean apart and twist the quad past the sliver prism's close centre. The
+/// defect scales with the thickness over the triangle's width, so thinning mends it. Marks in nodeBad the live
+/// nodes of the narrower wall face under the two cells of each failing face; returns the number of such faces.
+std::size_t markFaceTets(const Work& W, std::vector<char>& nodeBad)
+{
+    const Surface& s = W.s;
+    const int N = W.N;
+    const std::vector<Vec3> cc = layerCellCentres(W);
+    std::vector<char> faceBad(s.numFaces(), 0); // per failing face, the narrower wall face of its two cells
+    auto width = [&](std::size_t f) { // ~ inradius: area over perimeter
+        const Face& q = s.faces[f];
+        double perimeter = 0;
+        for (int i = 0; i < Surface::arity(q); ++i)
+            perimeter += (s.points[q[(i + 1) % Surface::arity(q)]] - s.points[q[i]]).norm();
+        return s.faceAreaVector(f).norm() / std::max(perimeter, 1e-300);
+    };
+    std::atomic<std::size_t> count{0};
+    tbb::parallel_for(std::size_t(0), s.numFaces(), [&](std::size_t f) {
+        if (!W.topo.faceLayered[f]) return;
+        const Face& q = s.faces[f];
+        const int m = Surface::arity(q);
+        for (int e = 0; e < m; ++e) {
+            const std::int32_t g = W.topo.faceAcross[f][e];
+            const bool rim = g >= 0 && !W.topo.faceLayered[g];
+            if (!rim && (g < 0 || std::size_t(g) <= f)) continue; // each pair once
+            for (int k = 1; k <= N; ++k) {
+                std::array<std::pair<int, std::int32_t>, 4> sf;
+                const int n = sideFace(W, k, q[e], q[(e + 1) % m], sf);
+                if (n < 3) break;
+                const Vec3& own = cc[f * N + (k - 1)];
+                const Vec3* nei = rim ? nullptr : &cc[std::size_t(g) * N + (k - 1)];
+                Vec3 fc, fa;
+                auto fwd = [&](int i) -> const Vec3& { return W.at(sf[i].first, sf[i].second); };
+                auto rev = [&](int i) -> const Vec3& { return fwd((n - i) % n); };
+                foamFaceCentre(n, fwd, fc, fa);
+                // the normal out of this column's cell (only a face already folded could fool this)
+                const bool outward = fa.dot(nei ? Vec3(*nei - own) : Vec3(fc - own)) >= 0;
+                if (outward ? foamFaceTetsOk(n, fwd, fc, own, nei) : foamFaceTetsOk(n, rev, fc, own, nei)) continue;
+                faceBad[rim || width(f) <= width(std::size_t(g)) ? f : std::size_t(g)] = 1; // (benign race: all write 1)
+                ++count;
+            }
+        }
+    });
+    // all its nodes (the edge's two among them): thinning only those would tilt the sliver's top across its width
+    for (std::size_t f = 0; f < s.numFaces(); ++f)
+        if (faceBad[f])
+            for (int i = 0; i < Surface::arity(s.faces[f]); ++i) {
+                const int w = W.topo.wallId[s.faces[f][i]];
+                if (w >= 0 && !W.collapsed[w]) nodeBad[w] = 1;
+            }
+    return count.load();
 }
 
 /// Levels the thickness across skewed layer faces: checkMesh's skewness of a face between two columns
@@ -1462,8 +1527,17 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<int> smoothed(W.nW, 0), badCount(W.nW, 0);
     std::vector<std::vector<int>> chainNbr;
     std::vector<char> skewEnded;
-    int skewRounds = 0, levelRounds = 0, stepRounds = 0;
-    constexpr int kLevelRounds = 12;
+    int skewRounds = 0, levelRounds = 0, stepRounds = 0, tetRounds = 0;
+    constexpr int kLevelRounds = 12, kTetRounds = 12;
+    // The valid stack before a face-tets round, restored when that round breaks cells.
+    struct TetUndo {
+        bool active = false;
+        std::vector<double> alpha;
+        std::vector<char> collapsed;
+        std::vector<Vec3> pos;
+        std::vector<int> thinned;
+    } tetUndo;
+    std::vector<char> tetFrozen(W.nW, 0); // nodes whose thinning broke cells: no more face-tets rounds
     // One round of levelSkewFaces over the faces past collapseSkewness; false (and no more such rounds)
     // once it changes nothing.
     auto levelRound = [&](bool steps, int& rounds) {
@@ -1518,9 +1592,60 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
         }
+        if (tetUndo.active) {
+            if (nb > 0) {
+                // the last face-tets thinning broke cells (sliver prisms next to the thinned ones tilt over):
+                // back to the valid stack before it; the thinned nodes near the broken cells are left as they were
+                // (thinning their neighbours along with them, tried, mends joint.off's last 12 faces at 8 % of its
+                // layers' thickness)
+                bool near = false;
+                for (const int w : tetUndo.thinned) {
+                    bool hit = bad[w] != 0;
+                    for (const int v : W.topo.wallNbr[w]) hit = hit || bad[v];
+                    if (hit) tetFrozen[w] = 1, near = true;
+                }
+                if (!near)
+                    for (const int w : tetUndo.thinned) tetFrozen[w] = 1;
+                W.alpha = std::move(tetUndo.alpha), W.collapsed = std::move(tetUndo.collapsed), W.pos = std::move(tetUndo.pos);
+                tetUndo = TetUndo{};
+                redo.clear();
+                continue;
+            }
+            tetUndo = TetUndo{};
+        }
         if (nb == 0 && opt.collapseSkewness > 0 && levelRounds < kLevelRounds) {
             // valid: first thin the thick side of skewed faces (the thin side's layers stay)
             if (levelRound(false, levelRounds)) continue;
+        }
+        if (nb == 0 && opt.faceTetsCut > 0 && tetRounds < kTetRounds) {
+            // valid: thin the layers where checkMesh -allGeometry's face tets fail, down to skewFloor · T
+            std::vector<char> nodeTets(W.nW, 0);
+            const std::size_t n = markFaceTets(W, nodeTets);
+            TetUndo undo{true, W.alpha, W.collapsed, W.pos, {}};
+            std::fill(changed.begin(), changed.end(), 0);
+            std::vector<double> t(std::size_t(W.N));
+            for (int w = 0; w < W.nW; ++w) {
+                if (!nodeTets[w] || tetFrozen[w] || W.collapsed[w] || !(W.alpha[w] > opt.skewFloor * (1 + 1e-9))) continue;
+                const double a = std::max(opt.faceTetsCut * W.alpha[w], opt.skewFloor);
+                if (opt.collapseAspect > 0) { // not into cells flatter than smoothAndEnd lets live (checkMesh's aspect ratio)
+                    nodeTargets(W, a, t.data());
+                    double thin = t[0];
+                    for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
+                    if (thin < W.nodeEdge[w] / opt.collapseAspect) continue;
+                }
+                W.alpha[w] = a, changed[w] = 1;
+                undo.thinned.push_back(w);
+            }
+            if (debug)
+                logInfo("layers: face tets fail on " + std::to_string(n) + " side faces" +
+                        (undo.thinned.empty() ? "" : ": " + std::to_string(undo.thinned.size()) + " nodes thinned"));
+            ++tetRounds;
+            if (!undo.thinned.empty()) {
+                tetUndo = std::move(undo);
+                redo = smoothAndEnd(W, changed);
+                continue;
+            }
+            tetRounds = kTetRounds;
         }
         if (nb == 0 && canCollapse && (opt.collapseSkewness > 0 || opt.collapseAspect > 0) && skewRounds < 8) {
             // then end the layers where checkMesh's face skewness would still exceed its bound

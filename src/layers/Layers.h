@@ -94,6 +94,10 @@ struct LayerOptions {
     /// then, where that is not enough, their nodes collapse, which removes those faces (a concave
     /// edge whose step moves on from one round to the next ends whole). 0 = off.
     double collapseSkewness = 3.5;
+    /// Once the stack is valid, the nodes of side quads failing checkMesh -allGeometry's face tets (a twisted
+    /// quad next to a sliver prism: quality/CellGeometry.h, foamFaceTetsOk) are thinned by this factor per
+    /// round (a few rounds), never below skewFloor · T. 0 = off.
+    double faceTetsCut = 0.85;
     /// Shrunk nodes keep the first height h1 (their growth ratio is re-solved so that d_N = αT;
     /// uniform layers of αT/N once αT < N h1) instead of scaling every layer by α: the wall
     /// resolution (y+) and the first cells' aspect ratio survive moderate limiting.

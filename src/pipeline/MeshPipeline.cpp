@@ -269,6 +269,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     lo.collapseAngle = a.collapseAngle;
     lo.collapseRatio = a.collapseRatio;
     lo.collapseSkewness = a.collapseSkewness;
+    lo.faceTetsCut = a.faceTetsCut;
     lo.keepFirstHeight = !a.scaleLayers;
     lo.threads = a.threads;
     std::vector<double> d;

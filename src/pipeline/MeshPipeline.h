@@ -39,6 +39,7 @@ struct MeshJob {
     double firstHeight = 0; ///< 0: from the layered walls (5e-4 of their diagonal, see defaultFirstHeight)
     double growth = 1.2, thickness = 0;
     double collapseAngle = 110, collapseRatio = 0.1, collapseSkewness = 3.5;
+    double faceTetsCut = 0.85; ///< LayerOptions::faceTetsCut (0: layer quads failing -allGeometry's face tets stay)
     bool scaleLayers = false; ///< where the thickness is limited, scale every layer (not keep h1)
     bool keepQuads = false;   ///< hexahedral layers over a surface's quads (split into triangles otherwise)
     // Surface preparation (io/SurfaceIO.h, PrepareOptions).

@@ -242,4 +242,44 @@ double foamBoundaryFaceSkewness(int m, const PointOf& pt, const Vec3& ownCentre)
     return foamBoundaryFaceSkewness(m, pt, fc, fa, ownCentre);
 }
 
+/// OpenFOAM's tetrahedron quality (tetrahedron::quality): signed volume of (a, b, c, d) over that of the
+/// regular tet with the same circumradius; ~0 for a flat one (circumradius capped at 1e15 like OpenFOAM's `great`).
+inline double foamTetQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+    const Vec3 u = b - a, v = c - a, w = d - a;
+    const double det = u.dot(v.cross(w));
+    const Vec3 num = u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v);
+    const double r = std::abs(det) < 1e-150 ? 1e15 : std::min(num.norm() / (2 * std::abs(det)), 1e15);
+    return (det / 6.0) / (8.0 / (9.0 * std::sqrt(3.0)) * r * r * r + 1e-150);
+}
+
+/// OpenFOAM's face tets (polyMeshTetDecomposition::checkFaceTets, run by checkMesh -allGeometry; the tet
+/// decomposition particle tracking and cellPoint interpolation use): every tet (p_i, p_i+1, face centre, cell
+/// centre) has the sign of its side, and some fan from one face node makes only positive tets (quality above
+/// 1e-30) with the owner's centre and with the neighbour's (`nei`, null for a boundary face). The m nodes
+/// `pt(i)` are ordered with the right-hand normal out of the cell whose centre is `own`; `fc` from
+/// foamFaceCentre. Triangles pass exactly when their face pyramids do; a quad fails when twisted against a
+/// close cell centre (a thick prism over a narrow triangle whose lateral edges lean apart).
+template <class PointOf>
+bool foamFaceTetsOk(int m, const PointOf& pt, const Vec3& fc, const Vec3& own, const Vec3* nei)
+{
+    constexpr double tol = 1e-30; // OpenFOAM's minTetQuality, sqr(small)
+    for (int i = 0; i < m; ++i) {
+        const Vec3 a = pt(i), b = pt((i + 1) % m);
+        if (foamTetQuality(a, b, fc, own) > -tol) return false;
+        if (nei && foamTetQuality(a, b, fc, *nei) < tol) return false;
+    }
+    for (int base = 0; base < m; ++base) {
+        double q = std::numeric_limits<double>::infinity();
+        const Vec3 p0 = pt(base);
+        for (int t = 1; t < m - 1; ++t) {
+            const Vec3 a = pt((base + t) % m), b = pt((base + t + 1) % m);
+            q = std::min(q, foamTetQuality(own, p0, a, b));
+            if (nei) q = std::min(q, foamTetQuality(*nei, p0, b, a));
+        }
+        if (q > tol) return true;
+    }
+    return false;
+}
+
 } // namespace eiko

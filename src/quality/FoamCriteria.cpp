@@ -22,7 +22,9 @@ struct Acc {
     std::int64_t aspectCell = -1, skewCell = -1;
     int skewFace = 0;
     bool skewBoundary = false;
-    std::size_t pyramids = 0;
+    std::size_t pyramids = 0, faceTets = 0;
+    std::int64_t faceTetsCell = -1;
+    int faceTetsFace = -1;
     double pyramid = 0; // the worst inverted one: volume / area^1.5 (negative)
     std::int64_t pyramidCell = -1;
     int pyramidFace = -1;
@@ -30,6 +32,9 @@ struct Acc {
     void join(const Acc& o)
     {
         aspectCells += o.aspectCells, skewFaces += o.skewFaces, pyramids += o.pyramids;
+        if (faceTetsCell < 0 || (o.faceTetsCell >= 0 && o.faceTetsCell < faceTetsCell))
+            faceTetsCell = o.faceTetsCell, faceTetsFace = o.faceTetsFace;
+        faceTets += o.faceTets;
         if (o.pyramid < pyramid) pyramid = o.pyramid, pyramidCell = o.pyramidCell, pyramidFace = o.pyramidFace;
         if (o.aspect > aspect) aspect = o.aspect, aspectCell = o.aspectCell;
         if (o.skew > skew) skew = o.skew, skewCell = o.skewCell, skewFace = o.skewFace, skewBoundary = o.skewBoundary;
@@ -73,8 +78,13 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
                         if (rel < acc.pyramid) acc.pyramid = rel, acc.pyramidCell = static_cast<std::int64_t>(c), acc.pyramidFace = f;
                     }
                     if (u >= 0 && static_cast<std::size_t>(u) < c) continue; // each interior face's skewness once
-                    const double s = u >= 0 ? foamFaceSkewness(m, fp, fcen, farea, own, centre(static_cast<std::size_t>(u)))
+                    const Vec3 nei = u >= 0 ? centre(static_cast<std::size_t>(u)) : Vec3::Zero();
+                    const double s = u >= 0 ? foamFaceSkewness(m, fp, fcen, farea, own, nei)
                                             : foamBoundaryFaceSkewness(m, fp, fcen, farea, own);
+                    if (!foamFaceTetsOk(m, fp, fcen, own, u >= 0 ? &nei : nullptr)) {
+                        ++acc.faceTets;
+                        if (acc.faceTetsCell < 0) acc.faceTetsCell = static_cast<std::int64_t>(c), acc.faceTetsFace = f;
+                    }
                     acc.skewFaces += s > FoamCriteria::kMaxSkewness;
                     if (s > acc.skew)
                         acc.skew = s, acc.skewCell = static_cast<std::int64_t>(c), acc.skewFace = f, acc.skewBoundary = u < 0;
@@ -95,6 +105,14 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
         const auto pt = pointsOf(static_cast<std::size_t>(a.pyramidCell));
         Vec3 area;
         foamFaceCentre(fs[a.pyramidFace][3] >= 0 ? 4 : 3, [&](int i) { return pt(fs[a.pyramidFace][i]); }, r.wrongPyramidAt, area);
+    }
+    r.faceTets = a.faceTets;
+    if (a.faceTetsCell >= 0) {
+        std::array<std::int8_t, 4> fs[6];
+        cellFaces(mesh.cellType[a.faceTetsCell], fs);
+        const auto pt = pointsOf(static_cast<std::size_t>(a.faceTetsCell));
+        Vec3 area;
+        foamFaceCentre(fs[a.faceTetsFace][3] >= 0 ? 4 : 3, [&](int i) { return pt(fs[a.faceTetsFace][i]); }, r.faceTetsAt, area);
     }
     r.maxAspect = a.aspect, r.maxSkewness = a.skew;
     if (a.aspectCell >= 0) r.maxAspectAt = centre(static_cast<std::size_t>(a.aspectCell));
@@ -121,7 +139,9 @@ nlohmann::json FoamCriteria::toJson() const
             {"max_skewness", maxSkewness},
             {"max_skewness_at", {maxSkewnessAt.x(), maxSkewnessAt.y(), maxSkewnessAt.z()}},
             {"inverted_face_pyramids", wrongPyramids},
-            {"inverted_face_pyramid_at", {wrongPyramidAt.x(), wrongPyramidAt.y(), wrongPyramidAt.z()}}};
+            {"inverted_face_pyramid_at", {wrongPyramidAt.x(), wrongPyramidAt.y(), wrongPyramidAt.z()}},
+            {"face_tets_failing", faceTets},
+            {"face_tets_failing_at", {faceTetsAt.x(), faceTetsAt.y(), faceTetsAt.z()}}};
 }
 
 std::string FoamCriteria::text() const
@@ -133,6 +153,10 @@ std::string FoamCriteria::text() const
       << " at " << formatPoint(maxSkewnessAt) << "\n";
     s << (wrongPyramids ? "  FAIL " : "  ok   ") << "checkmesh-face-pyramids: " << wrongPyramids;
     if (wrongPyramids) s << "  first at " << formatPoint(wrongPyramidAt);
+    s << "\n";
+    // -allGeometry only: plain checkMesh (and the solvers' finite-volume operators) do not use the tet decomposition
+    s << (faceTets ? "  note " : "  ok   ") << "checkmesh-allgeometry-face-tets: " << faceTets;
+    if (faceTets) s << "  first at " << formatPoint(faceTetsAt);
     s << "\n";
     return s.str();
 }

@@ -2,7 +2,7 @@
 // aspect ratio past 1000, face skewness past 4 (primitiveMeshTools::cellClosedness, faceSkewness and
 // boundaryFaceSkewness) and inverted face pyramids (primitiveMesh::checkFacePyramids: the pyramid from a
 // cell's centre to one of its faces has a negative volume — a sliver prism whose centre falls outside it),
-// with OpenFOAM's own face and cell centres: quality/CellGeometry.h.
+// with OpenFOAM's own face and cell centres: quality/CellGeometry.h. Also counted: -allGeometry's face tets.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #pragma once
 
@@ -36,6 +36,11 @@ struct FoamCriteria {
     std::int64_t wrongPyramidCell = -1;
     int wrongPyramidFace = -1;
     Vec3 wrongPyramidAt = Vec3::Zero();
+
+    /// Faces failing checkMesh -allGeometry's face tets (quality/CellGeometry.h, foamFaceTetsOk; each face once) and
+    /// the first one's centre. Not in ok(): plain checkMesh does not run it, the finite-volume solvers do not need it.
+    std::size_t faceTets = 0;
+    Vec3 faceTetsAt = Vec3::Zero();
 
     bool ok() const { return highAspectCells == 0 && skewFaces == 0 && wrongPyramids == 0; }
     nlohmann::json toJson() const;

@@ -310,14 +310,20 @@ def foam_layers(args):
     # add_steinerpt_in_segment on every try): the last tries mesh the surface as it is — since session 29's
     # layers (no march along a gradient that runs along the wall) without the short edges collapsed too
     # (before, its mesh as it was kept an inverted face pyramid) — and that is "Mesh OK" (Manifold sweep seed 51).
-    ok &= repaired("csg_strip_tetgen.obj", ["--layers", "1", "--growth", "1.10", "--first-height", "0.0048"],
+    # Since session 30 its layers, thinned where their quads fail checkMesh -allGeometry's face tets, let TetGen
+    # mesh the remeshed surface at once: `--face-tets-cut 0` keeps the rung this fixture is for.
+    ok &= repaired("csg_strip_tetgen.obj", ["--layers", "1", "--growth", "1.10", "--first-height", "0.0048",
+                                            "--face-tets-cut", "0"],
                    "meshing the surface as it is",
                    "CSG strip TetGen cannot take remeshed", "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
     # Raw CSG whose layers thin out on its long thin triangles, and whose surface remeshed at the layers' scale
     # gets no valid prism layer (a gap 2.6e-6 wide left there): the surface as it was, its layers thinned,
     # was written with a core face of skewness 15.4; now its own repairs follow (Manifold sweep seed 53 s10).
+    # With session 30's face-tets thinning the surface as it was gets that face again and the whole ladder
+    # follows (Mesh OK, 49,217 cells, 264 s); `--face-tets-cut 0` keeps this test at its 76 s.
     ok &= repaired("csg_layers_remesh_fails.obj",
-                   ["--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28"],
+                   ["--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28",
+                    "--face-tets-cut", "0"],
                    "so the surface as it was, its layers thinned where they are", "CSG whose layers' remeshing fails",
                    "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
     # Raw CSG with a neighbour 0.0018 away (a tenth of a voxel) and an explicit first height 0.00042: its wall

@@ -10,6 +10,7 @@
 #include "pipeline/MeshPipeline.h"
 #include "surface/Primitives.h"
 #include "surface/SurfaceCheck.h"
+#include "SharedData.h"
 
 #include <gtest/gtest.h>
 
@@ -258,6 +259,29 @@ TEST(Pipeline, LayersEndWhereAWallMeetsAnUnlayeredPatchAlmostFlat)
     EXPECT_GT(r.collapsedNodes, 0);
     EXPECT_GT(r.mesh.count(CellType::Wedge), 1000u);
     EXPECT_GT(r.wallFacesAllLayers, 0.9);
+}
+
+TEST(Pipeline, LayersThinWhereTheirQuadsFailCheckMeshsFaceTets)
+{
+    // joint.off's sliver wall triangles (0.5 mm wide under 4.5 mm of layers): the side quads of their prisms
+    // twist past the slivers' centres, 15 of them failing checkMesh -allGeometry's face tets, unless the layers
+    // there are thinned (LayerOptions::faceTetsCut) — where that does not break the slivers' neighbours.
+    EIKO_REQUIRE_SHARED(path, "joint.off");
+    setQuiet(true);
+    MeshJob job;
+    job.surface = path;
+    job.faceTetsCut = 0;
+    const MeshResult off = meshSurface(job);
+    ASSERT_TRUE(off.foamCriteriaDone);
+    EXPECT_GT(off.foam.faceTets, 0u);
+    job.faceTetsCut = MeshJob{}.faceTetsCut;
+    const MeshResult r = meshSurface(job);
+    ASSERT_TRUE(r.foamCriteriaDone);
+    EXPECT_LT(r.foam.faceTets, off.foam.faceTets); // session 30: 15 -> 12
+    EXPECT_EQ(r.invalidCells, 0u);
+    EXPECT_TRUE(r.foam.ok()) << r.foam.text();
+    EXPECT_EQ(r.mesh.count(CellType::Wedge), off.mesh.count(CellType::Wedge)); // thinner, not fewer
+    EXPECT_GT(r.thicknessReached, 0.99);
 }
 
 TEST(Pipeline, ContradictoryOptionsAreUsageErrorsAndBadFilesInputErrors)

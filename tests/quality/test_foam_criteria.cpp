@@ -120,3 +120,83 @@ TEST(FoamCriteria, APrismOnAStripWhoseCentreFallsOutsideAFaceIsAnInvertedPyramid
     good.addCell(CellType::Wedge, g, 1);
     EXPECT_EQ(foamCriteria(good).wrongPyramids, 0u);
 }
+
+namespace {
+
+/// Wedges from (bottom, top) node triples, each turned so that its corner Jacobians are positive.
+HybridMesh wedges(const std::vector<Vec3>& p, const std::vector<std::array<std::int32_t, 6>>& cells)
+{
+    HybridMesh m;
+    m.points = p;
+    for (std::array<std::int32_t, 6> w : cells) {
+        auto pt = [&](int i) { return m.points[w[i]]; };
+        double det[8], scaled[8];
+        if (cornerJacobians(CellType::Wedge, pt, det, scaled) && det[0] < 0) std::swap(w[1], w[2]), std::swap(w[4], w[5]);
+        m.addCell(CellType::Wedge, w.data(), 1);
+    }
+    return m;
+}
+
+} // namespace
+
+TEST(FoamCriteria, ATwistedQuadBesideASliverPrismFailsFaceTetsAsCheckMeshDoes)
+{
+    // Two prisms of eikomesh's mesh of joint.off (session 30), 4.5e-3 thick, one over a sliver wall triangle
+    // 5e-4 wide: checkMesh -allGeometry flagged their shared side quad ("Error in face tets"), the sliver's
+    // centre on the wrong side of the plane through one of the quad's edges and its centre.
+    const std::vector<Vec3> p = {{-0.3667194990386427, -0.49175745109331565, 0.151196},
+                                 {-0.3682851306890297, -0.4931936475703974, 0.47038774136024536},
+                                 {-0.36672511089436627, -0.44249537187103005, 0.29860573897091014},
+                                 {-0.3666390581844618, -0.4385943939570456, 0.2825392910148423},
+                                 {-0.3635014323167551, -0.4885776246946305, 0.151196},
+                                 {-0.36566580255182696, -0.49059330408761476, 0.4677718015515261},
+                                 {-0.36354610950105054, -0.4457018704894329, 0.2983233492820945},
+                                 {-0.3634449001310024, -0.4415995815917789, 0.2814325702943258}};
+    const std::vector<std::array<std::int32_t, 6>> cells = {{3, 1, 0, 7, 5, 4}, {2, 1, 3, 6, 5, 7}};
+    auto sharedQuadOk = [&](const std::vector<Vec3>& q) {
+        const HybridMesh m = wedges(q, cells);
+        double det[8], scaled[8];
+        Vec3 centre[2];
+        for (std::size_t c = 0; c < 2; ++c) {
+            auto pt = [&](int i) { return m.points[m.cell(c)[i]]; };
+            const int n = cornerJacobians(CellType::Wedge, pt, det, scaled);
+            for (int k = 0; k < n; ++k) EXPECT_GT(det[k], 0) << "cell " << c << " corner " << k;
+            centre[c] = foamCellCentre(CellType::Wedge, pt);
+        }
+        const std::array<int, 4> quad = {3, 1, 5, 7}; // 0.19 long, 4.5e-3 high
+        auto fwd = [&](int i) { return q[quad[std::size_t(i)]]; };
+        auto rev = [&](int i) { return q[quad[std::size_t((4 - i) % 4)]]; };
+        Vec3 fc, fa;
+        foamFaceCentre(4, fwd, fc, fa);
+        const bool outOfFirst = fa.dot(centre[1] - centre[0]) > 0;
+        const bool ok = outOfFirst ? foamFaceTetsOk(4, fwd, fc, centre[0], &centre[1])
+                                   : foamFaceTetsOk(4, rev, fc, centre[0], &centre[1]);
+        // symmetric in which cell owns the face
+        EXPECT_EQ(ok, outOfFirst ? foamFaceTetsOk(4, rev, fc, centre[1], &centre[0])
+                                 : foamFaceTetsOk(4, fwd, fc, centre[1], &centre[0]));
+        return ok;
+    };
+    EXPECT_FALSE(sharedQuadOk(p));
+    const FoamCriteria c = foamCriteria(wedges(p, cells));
+    EXPECT_GE(c.faceTets, 1u) << c.text();
+    EXPECT_EQ(c.toJson()["face_tets_failing"], c.faceTets);
+
+    // The same columns at a quarter of the thickness: the twist against the sliver's width shrinks with it.
+    std::vector<Vec3> thin = p;
+    for (int i = 4; i < 8; ++i) thin[i] = p[i - 4] + 0.25 * (p[i] - p[i - 4]);
+    EXPECT_TRUE(sharedQuadOk(thin));
+}
+
+TEST(FoamCriteria, FaceTetsOfAKuhnBoxAndOfATetPass)
+{
+    HybridMesh m;
+    test::addKuhnBox(m, 2, Vec3::Zero(), Vec3::Ones());
+    EXPECT_EQ(foamCriteria(m).faceTets, 0u);
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0), own(0.25, 0.25, -0.5), nei(0.25, 0.25, 0.5);
+    auto tri = [&](int i) { return i == 0 ? a : i == 1 ? b : c; }; // normal +z, out of `own`'s side
+    const Vec3 fc = (a + b + c) / 3.0;
+    EXPECT_TRUE(foamFaceTetsOk(3, tri, fc, own, &nei));
+    EXPECT_TRUE(foamFaceTetsOk(3, tri, fc, own, nullptr));
+    EXPECT_FALSE(foamFaceTetsOk(3, tri, fc, nei, &own)); // the normal into the owner
+    EXPECT_GT(foamTetQuality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)), 0.0);
+}
