@@ -1621,8 +1621,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             // valid: thin the layers where checkMesh -allGeometry's face tets fail, down to skewFloor · T
             std::vector<char> nodeTets(W.nW, 0);
             const std::size_t n = markFaceTets(W, nodeTets);
-            TetUndo undo{true, W.alpha, W.collapsed, W.pos, {}};
-            std::fill(changed.begin(), changed.end(), 0);
+            std::vector<std::pair<int, double>> cuts; // node, its new α
             std::vector<double> t(std::size_t(W.N));
             for (int w = 0; w < W.nW; ++w) {
                 if (!nodeTets[w] || tetFrozen[w] || W.collapsed[w] || !(W.alpha[w] > opt.skewFloor * (1 + 1e-9))) continue;
@@ -1633,9 +1632,12 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
                     if (thin < W.nodeEdge[w] / opt.collapseAspect) continue;
                 }
-                W.alpha[w] = a, changed[w] = 1;
-                undo.thinned.push_back(w);
+                cuts.emplace_back(w, a);
             }
+            TetUndo undo;
+            if (!cuts.empty()) undo = TetUndo{true, W.alpha, W.collapsed, W.pos, {}};
+            std::fill(changed.begin(), changed.end(), 0);
+            for (const auto& [w, a] : cuts) W.alpha[w] = a, changed[w] = 1, undo.thinned.push_back(w);
             if (debug)
                 logInfo("layers: face tets fail on " + std::to_string(n) + " side faces" +
                         (undo.thinned.empty() ? "" : ": " + std::to_string(undo.thinned.size()) + " nodes thinned"));
