@@ -856,7 +856,7 @@ std::size_t markFaceTets(const Work& W, std::vector<char>& nodeBad)
     const Surface& s = W.s;
     const int N = W.N;
     const std::vector<Vec3> cc = layerCellCentres(W);
-    std::vector<char> faceBad(s.numFaces(), 0); // per failing face, the narrower wall face of its two cells
+    tbb::enumerable_thread_specific<std::vector<std::size_t>> narrower; // per failing face, the narrower wall face
     auto width = [&](std::size_t f) { // ~ inradius: area over perimeter
         const Face& q = s.faces[f];
         double perimeter = 0;
@@ -886,14 +886,14 @@ std::size_t markFaceTets(const Work& W, std::vector<char>& nodeBad)
                 // the normal out of this column's cell (only a face already folded could fool this)
                 const bool outward = fa.dot(nei ? Vec3(*nei - own) : Vec3(fc - own)) >= 0;
                 if (outward ? foamFaceTetsOk(n, fwd, fc, own, nei) : foamFaceTetsOk(n, rev, fc, own, nei)) continue;
-                faceBad[rim || width(f) <= width(std::size_t(g)) ? f : std::size_t(g)] = 1; // (benign race: all write 1)
+                narrower.local().push_back(rim || width(f) <= width(std::size_t(g)) ? f : std::size_t(g));
                 ++count;
             }
         }
     });
     // all its nodes (the edge's two among them): thinning only those would tilt the sliver's top across its width
-    for (std::size_t f = 0; f < s.numFaces(); ++f)
-        if (faceBad[f])
+    for (const auto& faces : narrower)
+        for (const std::size_t f : faces)
             for (int i = 0; i < Surface::arity(s.faces[f]); ++i) {
                 const int w = W.topo.wallId[s.faces[f][i]];
                 if (w >= 0 && !W.collapsed[w]) nodeBad[w] = 1;
