@@ -600,6 +600,16 @@ std::vector<int> smoothRatio(Work& W, std::vector<char>& changed)
     return out;
 }
 
+/// The thinnest of a node's layers at share alpha of T (nodeTargets' distances); t: scratch of N.
+double thinnestLayer(const Work& W, double alpha, std::vector<double>& t)
+{
+    t.resize(std::size_t(W.N));
+    nodeTargets(W, alpha, t.data());
+    double thin = t[0];
+    for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
+    return thin;
+}
+
 /// Collapses the limited nodes whose thinnest layer is below nodeEdge / collapseAspect (when the
 /// unlimited first layer was not: see LayerOptions::collapseAspect), then re-smooths around them.
 /// Returns the nodes to re-march (smoothRatio's list).
@@ -608,16 +618,13 @@ std::vector<int> smoothAndEnd(Work& W, std::vector<char>& changed)
     std::vector<int> redo = smoothRatio(W, changed);
     const double A = W.opt.collapseAspect;
     if (!(A > 0) || !(W.opt.collapseRatio > 0) || W.N == 0) return redo;
-    std::vector<double> t(W.N);
+    std::vector<double> t;
     bool any = false;
     for (int w = 0; w < W.nW; ++w) {
         if (W.collapsed[w] || W.alpha[w] >= 1.0) continue;
         const double lim = W.nodeEdge[w] / A;
         if (W.d[0] < lim) continue; // thinner than that at full thickness: the user's choice
-        nodeTargets(W, W.alpha[w], t.data());
-        double thin = t[0];
-        for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
-        if (thin < lim && W.collapse(w)) changed[w] = 1, any = true;
+        if (thinnestLayer(W, W.alpha[w], t) < lim && W.collapse(w)) changed[w] = 1, any = true;
     }
     return any ? smoothRatio(W, changed) : redo;
 }
@@ -1529,9 +1536,9 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
     std::vector<char> skewEnded;
     int skewRounds = 0, levelRounds = 0, stepRounds = 0, tetRounds = 0;
     constexpr int kLevelRounds = 12, kTetRounds = 12;
-    // The valid stack before a face-tets round, restored when that round breaks cells.
+    // The valid stack before a face-tets round, restored when that round breaks cells (pending while `thinned`
+    // is not empty).
     struct TetUndo {
-        bool active = false;
         std::vector<double> alpha;
         std::vector<char> collapsed;
         std::vector<Vec3> pos;
@@ -1592,7 +1599,7 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
                     std::to_string(amin) + ", band exits " + std::to_string(W.bandExits) + ", straight " +
                     std::to_string(W.straightNodes));
         }
-        if (tetUndo.active) {
+        if (!tetUndo.thinned.empty()) {
             if (nb > 0) {
                 // the last face-tets thinning broke cells (sliver prisms next to the thinned ones tilt over):
                 // back to the valid stack before it; the thinned nodes near the broken cells are left as they were
@@ -1622,20 +1629,16 @@ LayerStack growOnce(const Surface& s, const FieldSampler& field, const LayerOpti
             std::vector<char> nodeTets(W.nW, 0);
             const std::size_t n = markFaceTets(W, nodeTets);
             std::vector<std::pair<int, double>> cuts; // node, its new α
-            std::vector<double> t(std::size_t(W.N));
+            std::vector<double> t;
             for (int w = 0; w < W.nW; ++w) {
                 if (!nodeTets[w] || tetFrozen[w] || W.collapsed[w] || !(W.alpha[w] > opt.skewFloor * (1 + 1e-9))) continue;
                 const double a = std::max(opt.faceTetsCut * W.alpha[w], opt.skewFloor);
-                if (opt.collapseAspect > 0) { // not into cells flatter than smoothAndEnd lets live (checkMesh's aspect ratio)
-                    nodeTargets(W, a, t.data());
-                    double thin = t[0];
-                    for (int k = 1; k < W.N; ++k) thin = std::min(thin, t[k] - t[k - 1]);
-                    if (thin < W.nodeEdge[w] / opt.collapseAspect) continue;
-                }
+                // not into cells flatter than smoothAndEnd lets live (checkMesh's aspect ratio)
+                if (opt.collapseAspect > 0 && thinnestLayer(W, a, t) < W.nodeEdge[w] / opt.collapseAspect) continue;
                 cuts.emplace_back(w, a);
             }
             TetUndo undo;
-            if (!cuts.empty()) undo = TetUndo{true, W.alpha, W.collapsed, W.pos, {}};
+            if (!cuts.empty()) undo = TetUndo{W.alpha, W.collapsed, W.pos, {}};
             std::fill(changed.begin(), changed.end(), 0);
             for (const auto& [w, a] : cuts) W.alpha[w] = a, changed[w] = 1, undo.thinned.push_back(w);
             if (debug)

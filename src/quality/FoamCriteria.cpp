@@ -96,36 +96,33 @@ FoamCriteria foamCriteria(const HybridMesh& mesh)
             x.join(y);
             return x;
         });
+    // OpenFOAM's centre of face f (cellFaces order) of cell c; its corners into `corners` when given
+    auto faceCentreOf = [&](std::int64_t c, int f, std::array<Vec3, 4>* corners = nullptr, int* size = nullptr) {
+        std::array<std::int8_t, 4> fs[6];
+        cellFaces(mesh.cellType[std::size_t(c)], fs);
+        const auto pt = pointsOf(static_cast<std::size_t>(c));
+        const int m = fs[f][3] >= 0 ? 4 : 3;
+        auto corner = [&](int i) { return pt(fs[f][i]); };
+        if (corners)
+            for (int i = 0; i < m; ++i) (*corners)[std::size_t(i)] = corner(i);
+        if (size) *size = m;
+        Vec3 centre, area;
+        foamFaceCentre(m, corner, centre, area);
+        return centre;
+    };
     FoamCriteria r;
     r.highAspectCells = a.aspectCells, r.skewFaces = a.skewFaces, r.wrongPyramids = a.pyramids;
     if (a.pyramidCell >= 0) {
         r.wrongPyramidCell = a.pyramidCell, r.wrongPyramidFace = a.pyramidFace;
-        std::array<std::int8_t, 4> fs[6];
-        cellFaces(mesh.cellType[a.pyramidCell], fs);
-        const auto pt = pointsOf(static_cast<std::size_t>(a.pyramidCell));
-        Vec3 area;
-        foamFaceCentre(fs[a.pyramidFace][3] >= 0 ? 4 : 3, [&](int i) { return pt(fs[a.pyramidFace][i]); }, r.wrongPyramidAt, area);
+        r.wrongPyramidAt = faceCentreOf(a.pyramidCell, a.pyramidFace);
     }
     r.faceTets = a.faceTets;
-    if (a.faceTetsCell >= 0) {
-        std::array<std::int8_t, 4> fs[6];
-        cellFaces(mesh.cellType[a.faceTetsCell], fs);
-        const auto pt = pointsOf(static_cast<std::size_t>(a.faceTetsCell));
-        Vec3 area;
-        foamFaceCentre(fs[a.faceTetsFace][3] >= 0 ? 4 : 3, [&](int i) { return pt(fs[a.faceTetsFace][i]); }, r.faceTetsAt, area);
-    }
+    if (a.faceTetsCell >= 0) r.faceTetsAt = faceCentreOf(a.faceTetsCell, a.faceTetsFace);
     r.maxAspect = a.aspect, r.maxSkewness = a.skew;
     if (a.aspectCell >= 0) r.maxAspectAt = centre(static_cast<std::size_t>(a.aspectCell));
     if (a.skewCell >= 0) {
-        std::array<std::int8_t, 4> fs[6];
-        cellFaces(mesh.cellType[a.skewCell], fs);
-        const auto pt = pointsOf(static_cast<std::size_t>(a.skewCell));
-        const int m = fs[a.skewFace][3] >= 0 ? 4 : 3;
-        for (int i = 0; i < m; ++i) r.maxSkewnessFace[std::size_t(i)] = pt(fs[a.skewFace][i]);
-        r.maxSkewnessFaceSize = m;
+        r.maxSkewnessAt = faceCentreOf(a.skewCell, a.skewFace, &r.maxSkewnessFace, &r.maxSkewnessFaceSize);
         r.maxSkewnessOnBoundary = a.skewBoundary;
-        Vec3 area;
-        foamFaceCentre(m, [&](int i) { return pt(fs[a.skewFace][i]); }, r.maxSkewnessAt, area);
     }
     return r;
 }
