@@ -248,7 +248,7 @@ void registerMesh(CLI::App& app)
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
     cmd->add_option("--voxel", a->job.voxel, "distance-field voxel size (default: from the surface)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--max-size", a->job.maxSize, "largest tetrahedron edge in the core (default: from the surface)")
+    cmd->add_option("--max-size", a->job.maxSize, "largest tetrahedron edge in the core (default: 1/20 of the domain's diagonal inside, 1/10 of the farfield's outside). Surface edges longer than 1.5 times it (by default 1.5/20 of the surface's diagonal) are split at their midpoints unless --remesh off")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--farfield", a->farfield, "external flow domain: box | sphere | none")
         ->check(CLI::IsMember({"auto", "box", "sphere", "none"}));
@@ -270,7 +270,8 @@ void registerMesh(CLI::App& app)
                     "(the default) remeshes around sliver triangles (the faces past 100 : 1 and two rings of neighbours, each "
                     "part at the length of the edges around it; all of the surface at 'auto' when that is over a quarter "
                     "of it or its faces are a CAD tessellation's, over 4 % past 10 : 1), remeshes where the mesh has cells "
-                    "checkMesh would fail, then 'auto' (then with --defeature at their width too), and splits wall triangles far larger than "
+                    "checkMesh would fail, then 'auto' (then with --defeature at their width too), splits edges longer than 1.5 "
+                    "--max-size at their midpoints and flips the flat parts' triangles to Delaunay (the geometry kept), and splits wall triangles far larger than "
                     "the layers are thick where the layers thin out across them (in the repairs also triangles across gaps "
                     "of the fluid narrower than 1/50 of their size); 'off' never")
         ->capture_default_str()

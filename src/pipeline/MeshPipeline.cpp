@@ -12,6 +12,7 @@
 #include "layers/Layers.h"
 #include "quality/FoamCriteria.h"
 #include "quality/Quality.h"
+#include "surface/DelaunayFlips.h"
 #include "surface/Refine.h"
 #include "surface/Remesh.h"
 #include "surface/SurfaceCheck.h"
@@ -132,6 +133,40 @@ std::size_t splitWallEdgesLongerThan(Surface& surface, double maxLength, const s
                 ") split at their midpoints, " + std::to_string(before) + " -> " + std::to_string(surface.numFaces()) +
                 " faces: the prisms on them stay within checkMesh's aspect ratio (--remesh off keeps the triangles)");
     return r.split;
+}
+
+/// The core's tetrahedra are at most --max-size (by default a twentieth of the surface's diagonal), and TetGen
+/// keeps the surface face for face: a coarser surface (a CAD export's box face in two triangles) left the
+/// whole core as coarse as its triangles and its prisms as wide (a 12-triangle cube: 12 core tetrahedra, 72
+/// cells). Its edges longer than the core's (`maxLength`: 1.5 times that, which TetGen's refinement keeps its
+/// edges within, see Core.cpp) are split at their midpoints (surface/Refine.h), if the surface stays of a size
+/// to mesh; before and after, the flat parts' triangles are flipped to Delaunay (surface/DelaunayFlips.h: a
+/// CAD fan's slivers, which the splits alone only shorten), and what the flips made long is split again. The
+/// input's geometry exactly, but for the flatness tolerance of the flips; all of it said.
+bool refineToCoreSize(Surface& surface, double maxLength, bool explicitSize)
+{
+    const std::size_t before = surface.numFaces();
+    const std::string size = explicitSize ? "1.5 --max-size (" + fmt(maxLength, 3) + ")"
+                                          : "the core's tetrahedra (" + fmt(maxLength, 3) + ", 1.5/20 of the diagonal)";
+    // Flipped first: the fan's spokes split at their midpoints crowd their points towards the apex (a slab's
+    // fan: 0.9 degrees before and after); flipped, split, flipped: 8.1 degrees (tests/surface).
+    std::size_t split = 0, flips = flipCoplanarToDelaunay(surface);
+    for (int round = 0; round < 3; ++round) {
+        const LongEdgeSplit r = splitEdgesLongerThan(surface, maxLength, {}, repairFaceBudget(before));
+        if (r.refused && round == 0) // the core then takes the triangles' size: a mesh all the same
+            logInfo("surface: triangles up to " + fmt(r.longest, 3) + " long, coarser than " + size +
+                    ", not split: that would make ~" + fmt(r.projectedFaces, 3) + " faces");
+        split += r.split;
+        if (!r.split) break;
+        flips += flipCoplanarToDelaunay(surface);
+    }
+    if (split)
+        logInfo("surface: " + std::to_string(split) + " edges longer than " + size + " split at their midpoints, " +
+                std::to_string(before) + " -> " + std::to_string(surface.numFaces()) + " faces (kept as they are with remeshing off)");
+    if (flips)
+        logInfo("surface: " + std::to_string(flips) + " edges flipped to Delaunay in the flat parts (their triangles' "
+                "shapes; the points and creases kept; not with remeshing off)");
+    return split || flips;
 }
 
 /// Facing triangles across a thin gap of the fluid larger than kThinGapRatio times it (coarse CAD or CSG
@@ -255,6 +290,10 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
     if (side == Side::In && far.kind != FarfieldOptions::Kind::None)
         throw UsageError("--farfield", "a farfield needs external flow (--side out)");
 
+    // Not after --remesh LENGTH: the surface is then at the length asked for.
+    bool refined = (a.remesh == "needed" || a.remesh == "auto") &&
+                   refineToCoreSize(surface, 1.5 * (a.maxSize > 0 ? a.maxSize : diag / 20), a.maxSize > 0);
+
     // 3. Layer distances.
     LayerOptions lo;
     lo.layers = a.layers;
@@ -281,7 +320,7 @@ int runMeshOnce(const Attempt& a, RepairHint* repair, const Stopwatch& total, bo
         throw UsageError("layers", m);
     }
     const double T = d.empty() ? 0.0 : d.back();
-    bool refined = a.thinGaps && a.remesh != "off" && splitAcrossThinGaps(surface, side, diag);
+    refined = (a.thinGaps && a.remesh != "off" && splitAcrossThinGaps(surface, side, diag)) || refined;
     refined = (lo.layers > 0 && a.remesh != "off" && splitWallEdgesLongerThan(surface, 1000 * d.front(), noLayers)) || refined;
     if (refined && !a.writeSurfaceTo.empty()) writeSurface(surface, a.writeSurfaceTo);
     if (repair) {

@@ -265,9 +265,11 @@ def foam_layers(args):
     # Raw CSG (Manifold, tests/data): wall triangles ~1 across under layers 0.033 thick, held down at thin spots.
     # csg_refine_box.obj: their edges are split where the layers thin out and the layers grown again
     # (src/pipeline/MeshPipeline.cpp, refineWhereLayersThin): more of the thickness on exactly the input's geometry.
+    # Since session 31 the defaults split its edges (up to 2.3) to the core's size first and the layers do not
+    # thin out: --max-size 10 keeps the rung these two fixtures are for.
     csg = os.path.join(TEST_DATA, "csg_refine_box.obj")
     case = os.path.join(args.work, "layers_csg_refine_box")
-    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json", "--max-size", "10"])
     said = [l for l in p.stdout.splitlines() if "refined where" in l]
     m = re.search(r"thickness reached ([0-9.]+)% -> ([0-9.]+)%", said[0]) if said else None
     print("CSG refine box: " + (re.search(r"\d+ edges split.*", said[0]).group(0) if said else "NOT refined"))
@@ -280,7 +282,7 @@ def foam_layers(args):
     # creases are all kept (an 8-gon), so the boundary is still the input's.
     csg = os.path.join(TEST_DATA, "csg_step_box.obj")
     case = os.path.join(args.work, "layers_csg_step_box")
-    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json"])
+    p = run([args.eikomesh, "mesh", csg, "-o", case, "--json", "--max-size", "10"])
     out = p.stdout
     j = json.loads(out[out.rindex("\n{") + 1:] if "\n{" in out else out[out.index("{"):])
     reached = j["layers"]["thickness_reached"]
@@ -318,14 +320,17 @@ def foam_layers(args):
                    "CSG strip TetGen cannot take remeshed", "raw CSG with a strip TetGen cannot take remeshed, 1 layer")
     # Raw CSG whose layers thin out on its long thin triangles, and whose surface remeshed at the layers' scale
     # gets no valid prism layer (a gap 2.6e-6 wide left there): the surface as it was, its layers thinned,
-    # was written with a core face of skewness 15.4; now its own repairs follow (Manifold sweep seed 53 s10).
-    # With session 30's face-tets thinning the surface as it was gets that face again and the whole ladder
-    # follows (Mesh OK, 49,217 cells, 264 s); `--face-tets-cut 0` keeps this test at its 76 s.
-    ok &= repaired("csg_layers_remesh_fails.obj",
-                   ["--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28",
-                    "--face-tets-cut", "0"],
-                   "so the surface as it was, its layers thinned where they are", "CSG whose layers' remeshing fails",
-                   "raw CSG whose remeshing at the layers' scale cannot be meshed, 3 layers")
+    # was written with a core face of skewness 15.4; then its own repairs followed (Manifold sweep seed 53 s10,
+    # 76 s). Since session 31 its edges longer than 1.5 --max-size are split first (2158 -> 5202 faces) and its
+    # layers reach 87 % of the thickness at once: "Mesh OK" in one attempt, about 6 s. (With --max-size 2, no
+    # split, it still takes that rung: 205 s, too long for this suite.)
+    case = os.path.join(args.work, "layers_csg_layers_remesh_fails")
+    p = run([args.eikomesh, "mesh", os.path.join(TEST_DATA, "csg_layers_remesh_fails.obj"), "-o", case,
+             "--fix-orientation", "--layers", "3", "--growth", "1.32", "--first-height", "0.0022", "--max-size", "0.28",
+             "--face-tets-cut", "0"])
+    repairs = [l for l in p.stdout.splitlines() if "meshing again" in l]  # its slivers' remeshing fails as before
+    print("CSG whose layers' remeshing failed: %s" % ("; ".join(l[:120] for l in repairs) or "no repair"))
+    ok &= not repairs and check_mesh(case, "raw CSG whose remeshing at the layers' scale could not be meshed, 3 layers")
     # Raw CSG with a neighbour 0.0018 away (a tenth of a voxel) and an explicit first height 0.00042: its wall
     # edges longer than 1000 first layers, split at their midpoints, carried prisms of checkMesh aspect ratio 1253
     # that no repair removed, the surface as it is had none (Manifold sweep seed 55 s00). They were sheared: the
@@ -423,7 +428,8 @@ def foam_external(args):
         ok = False
     # Two unit cubes of 12 triangles each 0.001 apart, outside: the core's tets across the gap were as flat
     # as 1 / 0.001 (checkMesh: aspect ratio 1000, failed). The repair splits the facing triangles to at
-    # most 50 times the gap (surface/ThinGaps.h).
+    # most 50 times the gap (surface/ThinGaps.h). --max-size 2: its long edges are not split to the core's size
+    # first (which alone, at 0.18, keeps those tets within checkMesh's bound: then no repair is needed).
     boxes = os.path.join(args.work, "two_boxes_gap.obj")
     with open(boxes, "w") as f:
         for dx in (0.0, 1.001):
@@ -437,7 +443,7 @@ def foam_external(args):
                 a, c, d, e = (b + i + 1 for i in q)
                 f.write("f %d %d %d\nf %d %d %d\n" % (a, c, d, a, d, e))
     case = os.path.join(args.work, "external_two_boxes_gap")
-    p = run([args.eikomesh, "mesh", boxes, "-o", case, "--json", "--side", "out", "--farfield", "box"])
+    p = run([args.eikomesh, "mesh", boxes, "-o", case, "--json", "--side", "out", "--farfield", "box", "--max-size", "2"])
     said = [l for l in p.stdout.splitlines() if "gaps of the fluid" in l]
     print("two boxes 0.001 apart: " + (said[0].split("eikomesh: ")[-1][:140] if said else "FAIL: no thin-gap split"))
     ok &= bool(said) and check_mesh(case, "two boxes 0.001 apart, outside")

@@ -103,6 +103,35 @@ TEST(Pipeline, ACubeOutsideInABoxFarfieldFillsTheBoxMinusTheCube)
     expectCellData(r);
 }
 
+TEST(Pipeline, ASurfaceCoarserThanTheCoreIsSplitToItsSizeExactly)
+{
+    // A CAD export's box: 12 triangles 1.41 long. As they were, the core was 12 tetrahedra and the prisms as
+    // wide as the cube; split to the core's size (1.5 x 1/20 of the diagonal), the same cube in finer faces.
+    setQuiet(true);
+    const Surface cube = cubeSurface(1, 1.0, false, true);
+    MeshJob job;
+    job.surface = written(cube, "cube12.stl");
+    const MeshResult r = meshSurface(job);
+    const double longest = 1.5 * std::sqrt(3.0) / 20;
+    EXPECT_GT(r.triangles, 12u * 100);
+    for (std::size_t f = 0; f < r.mesh.boundaryFaces.size(); ++f) {
+        const auto& q = r.mesh.boundaryFaces[f];
+        for (int i = 0; i < 3; ++i)
+            ASSERT_LE((r.mesh.points[q[i]] - r.mesh.points[q[(i + 1) % 3]]).norm(), longest) << "boundary face " << f;
+    }
+    EXPECT_GT(r.mesh.count(CellType::Tet), 1000u);
+    MeshCheckOptions o;
+    o.surface = &cube; // the input's geometry: every split point lies on it
+    const MeshCheckReport check = checkMesh(r.mesh, o);
+    EXPECT_TRUE(check.ok()) << check.text();
+    EXPECT_NEAR(check.cellVolume, 1.0, 1e-9);
+
+    job.remesh = "off"; // the triangles as they are
+    const MeshResult kept = meshSurface(job);
+    EXPECT_EQ(kept.triangles, 12u);
+    EXPECT_TRUE(checkMesh(kept.mesh, o).ok());
+}
+
 TEST(Pipeline, NoLayersIsTetrahedraOnly)
 {
     setQuiet(true);
@@ -122,6 +151,12 @@ TEST(Pipeline, TheRepairsRemeshASurfaceOfLongThinTrianglesTheLayersCannotCover)
     setQuiet(true);
     MeshJob job;
     job.surface = std::string(EIKO_SOURCE_DIR) + "/tests/data/csg_step_box.obj";
+    MeshJob split = job; // the defaults split its long edges to the core's size first: no repair needed
+    const MeshResult first = meshSurface(split);
+    EXPECT_GT(first.thicknessReached, 0.9);
+    EXPECT_NE(first.timings.front().first, "earlier attempts (surface repair)");
+    EXPECT_TRUE(checkMesh(first.mesh).ok());
+    job.maxSize = 10; // the ladder's rung: no split to the core's size (its longest edge is 2.24)
     MeshJob asIs = job;
     asIs.remesh = "off";
     const MeshResult kept = meshSurface(asIs);
@@ -270,6 +305,7 @@ TEST(Pipeline, LayersThinWhereTheirQuadsFailCheckMeshsFaceTets)
     setQuiet(true);
     MeshJob job;
     job.surface = path;
+    job.maxSize = 10; // no split to the core's size (its longest edge is 1.09): split, no quad of theirs fails
     job.faceTetsCut = 0;
     const MeshResult off = meshSurface(job);
     ASSERT_TRUE(off.foamCriteriaDone);
