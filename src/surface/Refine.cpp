@@ -73,7 +73,7 @@ LongEdgeSplit splitEdgesLongerThan(Surface& s, double maxLength, const std::vect
     const double faces0 = static_cast<double>(s.numFaces());
     for (int round = 0; round < 64; ++round) {
         std::vector<std::pair<std::int32_t, std::int32_t>> edges;
-        double longest = 0;
+        double longest = 0, projected = 0;
         for (std::size_t f = 0; f < s.numFaces(); ++f) {
             const auto& F = s.faces[f];
             if (Surface::isQuad(F)) continue;
@@ -84,13 +84,15 @@ LongEdgeSplit splitEdgesLongerThan(Surface& s, double maxLength, const std::vect
             for (int k = 0; k < 3; ++k) {
                 const double l = (s.points[F[k]] - s.points[F[(k + 1) % 3]]).norm();
                 longest = std::max(longest, l);
-                if (l > maxLength) edges.emplace_back(F[k], F[(k + 1) % 3]);
+                if (l > maxLength) edges.emplace_back(F[k], F[(k + 1) % 3]), projected += (l / maxLength) * (l / maxLength);
             }
         }
         if (round == 0) {
             r.longest = longest;
-            const double q = longest / maxLength;
-            r.projectedFaces = faces0 + static_cast<double>(edges.size()) * q * q;
+            // About (l / maxLength)^2 faces per edge of length l (an edge's triangles' red refinement), counted
+            // from both sides: over the count for fat triangles, far over for long thin ones; each edge at the
+            // longest edge's length, as this was, refused hinge.stl's 4,972 faces as ~136,000.
+            r.projectedFaces = faces0 + projected;
             if (!edges.empty() && r.projectedFaces > maxFaces) {
                 r.refused = true;
                 return r;

@@ -36,7 +36,7 @@ struct LongEdgeSplit {
 
 /// Splits (splitEdgesAtMidpoints), round after round, every edge longer than `maxLength` of the triangles whose
 /// patch is flagged in `patchSelected` (facePatch indexes it; every triangle when it is empty) until none is
-/// left. Refuses up front when about (longest / maxLength)^2 faces per long edge would take the surface past
+/// left. Refuses up front when about (length / maxLength)^2 faces per long edge would take the surface past
 /// `maxFaces`, and stops after the round that passes it.
 LongEdgeSplit splitEdgesLongerThan(Surface& surface, double maxLength, const std::vector<char>& patchSelected,
                                    double maxFaces);
