@@ -91,7 +91,7 @@ LongEdgeSplit splitEdgesLongerThan(Surface& s, double maxLength, const std::vect
             r.longest = longest;
             // About (l / maxLength)^2 faces per edge of length l (an edge's triangles' red refinement), counted
             // from both sides: over the count for fat triangles, far over for long thin ones; each edge at the
-            // longest edge's length, as this was, refused hinge.stl's 4,972 faces as ~136,000.
+            // longest edge's length, as this was, refused hinge.stl's split (6,272 faces) as ~136,000.
             r.projectedFaces = faces0 + projected;
             if (!edges.empty() && r.projectedFaces > maxFaces) {
                 r.refused = true;
