@@ -56,7 +56,7 @@ std::size_t flipCoplanarToDelaunay(Surface& s, double maxAngle)
         const auto it = edges.find(edgeKey(u, v));
         if (it == edges.end() || it->second[2] != 2) continue;
         const std::int32_t t = it->second[0], n = it->second[1];
-        if (patchOf(t) != patchOf(n)) continue;
+        if (t == n || patchOf(t) != patchOf(n)) continue;
         auto& T = s.faces[t];
         auto& N = s.faces[n];
         // T = (a, b, c) with the edge a -> b, N = (b, a, d).
