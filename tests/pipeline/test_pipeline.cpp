@@ -130,6 +130,12 @@ TEST(Pipeline, ASurfaceCoarserThanTheCoreIsSplitToItsSizeExactly)
     const MeshResult kept = meshSurface(job);
     EXPECT_EQ(kept.triangles, 12u);
     EXPECT_TRUE(checkMesh(kept.mesh, o).ok());
+
+    job.remesh = "0.5"; // remeshed at the length asked for, and not split below it
+    const MeshResult remeshed = meshSurface(job);
+    EXPECT_GT(remeshed.triangles, 12u);
+    EXPECT_LT(remeshed.triangles, 200u);
+    EXPECT_TRUE(checkMesh(remeshed.mesh).ok());
 }
 
 TEST(Pipeline, NoLayersIsTetrahedraOnly)
