@@ -1,6 +1,7 @@
 // eikomesh — flat cap triangles removed by edge flips.
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/Caps.h"
+#include "surface/EdgeFaces.h"
 #include "surface/SelfIntersection.h"
 
 #include "common/Keys.h"
@@ -29,18 +30,7 @@ std::size_t flipFlatCaps(Surface& s, double maxRatio)
     std::size_t flips = 0;
     for (int pass = 0; pass < 8; ++pass) {
         // Edge -> the triangles on it; any edge on a quad or on more than two faces is left alone.
-        std::unordered_map<std::uint64_t, std::array<std::int32_t, 3>> edges; // two faces + count
-        edges.reserve(2 * s.faces.size());
-        for (std::size_t f = 0; f < s.faces.size(); ++f) {
-            const auto& F = s.faces[f];
-            const int n = Surface::arity(F);
-            for (int k = 0; k < n; ++k) {
-                auto [it, fresh] = edges.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 3>{-1, -1, 0});
-                auto& e = it->second;
-                if (e[2] < 2) e[e[2]] = static_cast<std::int32_t>(f);
-                e[2] += n == 4 ? 3 : 1;
-            }
-        }
+        EdgeFaces edges = edgeFaces(s);
         // Point -> its faces, kept true under the flips: a flip is tested against the faces around its quad.
         std::vector<std::vector<std::int32_t>> around(s.points.size());
         for (std::size_t f = 0; f < s.faces.size(); ++f)

@@ -2,11 +2,10 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "surface/DelaunayFlips.h"
 
-#include "common/Keys.h"
+#include "surface/EdgeFaces.h"
 
 #include <array>
 #include <cmath>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -26,21 +25,15 @@ double angleAt(const Vec3& p, const Vec3& q, const Vec3& r)
 std::size_t flipCoplanarToDelaunay(Surface& s, double maxAngle)
 {
     const double cosMax = std::cos(maxAngle);
-    // Edge -> its two triangles; an edge on a quad or on more than two faces gets a count past 2.
-    std::unordered_map<std::uint64_t, std::array<std::int32_t, 3>> edges;
-    edges.reserve(2 * s.faces.size());
+    EdgeFaces edges = edgeFaces(s);
+    // Every triangle edge once, in the order of the faces that first hold it.
     std::vector<std::pair<std::int32_t, std::int32_t>> todo;
     todo.reserve(3 * s.faces.size());
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
         const auto& F = s.faces[f];
-        const int n = Surface::arity(F);
-        for (int k = 0; k < n; ++k) {
-            auto [it, fresh] = edges.try_emplace(edgeKey(F[k], F[(k + 1) % n]), std::array<std::int32_t, 3>{-1, -1, 0});
-            auto& e = it->second;
-            if (e[2] < 2) e[e[2]] = static_cast<std::int32_t>(f);
-            e[2] += n == 4 ? 3 : 1;
-            if (fresh && n == 3) todo.emplace_back(F[k], F[(k + 1) % n]);
-        }
+        if (Surface::isQuad(F)) continue;
+        for (int k = 0; k < 3; ++k)
+            if (edges.at(edgeKey(F[k], F[(k + 1) % 3]))[0] == static_cast<std::int32_t>(f)) todo.emplace_back(F[k], F[(k + 1) % 3]);
     }
     auto patchOf = [&](std::int32_t f) { return static_cast<std::size_t>(f) < s.facePatch.size() ? s.facePatch[f] : 0; };
     auto replace = [&](std::int32_t u, std::int32_t v, std::int32_t from, std::int32_t to) {
