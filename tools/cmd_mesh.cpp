@@ -248,7 +248,7 @@ void registerMesh(CLI::App& app)
                   "where the thickness is limited, scale every layer (default: keep the first height, re-solve the growth)");
     cmd->add_option("--voxel", a->job.voxel, "distance-field voxel size (default: from the surface)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--max-size", a->job.maxSize, "largest tetrahedron edge in the core (default: 1/20 of the domain's diagonal inside, 1/10 of the farfield's outside). Surface edges longer than 1.5 times it (by default 1.5/20 of the surface's diagonal) are split at their midpoints unless --remesh off")
+    cmd->add_option("--max-size", a->job.maxSize, "largest tetrahedron edge in the core (default: 1/20 of the domain's diagonal inside, 1/10 of the farfield's outside). Surface edges longer than 1.5 times it (by default 1.5/20 of the surface's diagonal) are split at their midpoints unless --remesh off or --remesh LENGTH")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--farfield", a->farfield, "external flow domain: box | sphere | none")
         ->check(CLI::IsMember({"auto", "box", "sphere", "none"}));
